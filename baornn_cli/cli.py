@@ -1,0 +1,386 @@
+"""The ``baornn`` command line: the only module that prints or exits.
+
+Each command parses its options, calls one library function and renders the result.
+Errors that baornn raises on purpose (:class:`~baornn_cli.errors.BaornnError`) are printed
+as one line and exit with their code (2 for bad input); anything else is an internal error,
+printed as one line too (``BAORNN_DEBUG=1`` shows the traceback).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import signal
+import sys
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from baornn_cli import __version__
+from baornn_cli.errors import BaornnError, ConfigError
+
+app = typer.Typer(
+    name="baornn",
+    help="Batch experiments with the BAORNN tracking and obstacle-avoidance controller.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    context_settings={"help_option_names": ["-h", "--help"]},
+)
+out_console = Console()
+err_console = Console(stderr=True)
+
+EXIT_INTERRUPTED = 130
+
+UrdfOpt = Annotated[
+    Path | None,
+    typer.Option(
+        "--urdf", help="Robot URDF (default: the shipped KUKA LBR iiwa 14).", dir_okay=False
+    ),
+]
+SceneOpt = Annotated[
+    Path | None,
+    typer.Option(
+        "--scene", help="Scene YAML of obstacles (default: the shipped scene).", dir_okay=False
+    ),
+]
+EeOpt = Annotated[
+    str | None,
+    typer.Option("--ee-link", help="End-effector link (default: tip of the longest chain)."),
+]
+PkgOpt = Annotated[
+    list[Path] | None,
+    typer.Option("--package-path", help="Directory searched for package:// meshes (repeatable)."),
+]
+
+
+def _parse_floats(text: str, option: str) -> tuple[float, ...]:
+    try:
+        values = tuple(float(v) for v in text.replace(",", " ").split())
+    except ValueError:
+        raise ConfigError(
+            f"{option}: '{text}' is not a list of numbers (allowed: e.g. \"0,0.5,0,-1,0,1,0\")"
+        ) from None
+    if not values or not all(math.isfinite(v) for v in values):
+        raise ConfigError(f"{option}: '{text}' must be finite numbers")
+    return values
+
+
+@app.command()
+def run(
+    traj: Annotated[
+        str | None,
+        typer.Option(
+            "--traj", help="Trajectory file (YAML/CSV) or built-in name: circle, rectangle, ..."
+        ),
+    ] = None,
+    lambda_: Annotated[
+        float | None, typer.Option("--lambda", help="Penalty weight Lambda (0: no avoidance).")
+    ] = None,
+    dmin: Annotated[
+        float | None, typer.Option("--dmin", help="Minimum distance d_min [m].")
+    ] = None,
+    beta: Annotated[float | None, typer.Option("--beta", help="Penalty exponent beta.")] = None,
+    c1: Annotated[
+        float | None, typer.Option("--c1", help="Antenna gain c1 (lambda_k = c1 sqrt(g_k)).")
+    ] = None,
+    c2: Annotated[
+        float | None, typer.Option("--c2", help="Step ratio c2 (delta_k = c2 lambda_k).")
+    ] = None,
+    ts: Annotated[float | None, typer.Option("--ts", help="Sampling time Ts [s].")] = None,
+    seed: Annotated[int | None, typer.Option("--seed", help="Random seed.")] = None,
+    urdf: UrdfOpt = None,
+    ee_link: EeOpt = None,
+    scene: SceneOpt = None,
+    package_path: PkgOpt = None,
+    controller: Annotated[
+        str | None,
+        typer.Option(
+            "--controller", help="Controller: baornn (default), jmpi, jmpi-nullspace, qp."
+        ),
+    ] = None,
+    gain: Annotated[
+        list[str] | None,
+        typer.Option("--gain", help="Controller gain NAME=VALUE (baselines; repeatable)."),
+    ] = None,
+    dmin_constraint: Annotated[
+        bool | None,
+        typer.Option(
+            "--dmin-constraint/--no-dmin-constraint",
+            help="Enforce d > d_min (off: collisions allowed and recorded, paper Fig. 3).",
+            show_default=False,
+        ),
+    ] = None,
+    q0: Annotated[
+        str | None, typer.Option("--q0", help="Start joint positions, comma-separated [rad].")
+    ] = None,
+    duration: Annotated[
+        float | None, typer.Option("--duration", help="Run only the first S seconds of the path.")
+    ] = None,
+    iterations: Annotated[
+        int | None, typer.Option("--iterations", help="Search iterations per control step.")
+    ] = None,
+    antenna_from_tracking: Annotated[
+        bool | None,
+        typer.Option(
+            "--antenna-from-tracking/--antenna-from-objective",
+            help="Size the antennae from the tracking term only (no penalty ripple).",
+            show_default=False,
+        ),
+    ] = None,
+    out: Annotated[
+        Path | None,
+        typer.Option(
+            "--out",
+            "-o",
+            help="Output log (default runs/<traj>-lambda<L>-seed<S>.mcap).",
+            dir_okay=False,
+        ),
+    ] = None,
+    config: Annotated[
+        Path | None,
+        typer.Option(
+            "--config",
+            help="Run YAML; every flag can be set there, flags override it.",
+            exists=True,
+            dir_okay=False,
+        ),
+    ] = None,
+    force: Annotated[
+        bool, typer.Option("--force", help="Overwrite an existing output file.")
+    ] = False,
+    quiet: Annotated[
+        bool, typer.Option("--quiet", "-q", help="No progress bar or summary.")
+    ] = False,
+) -> None:
+    """Run the controller along a path and record every step to a Foxglove-ready MCAP log."""
+    from baornn_cli.config import load_run_config
+    from baornn_cli.runner import default_output, record_run
+    from baornn_cli.simulate import prepare
+
+    overrides: dict[str, Any] = {
+        "traj": traj,
+        "lambda": lambda_,
+        "dmin": dmin,
+        "beta": beta,
+        "c1": c1,
+        "c2": c2,
+        "ts": ts,
+        "seed": seed,
+        "urdf": urdf,
+        "ee_link": ee_link,
+        "scene": scene,
+        "package_paths": package_path or None,
+        "controller": controller,
+        "gains": gain or None,
+        "dmin_constraint": dmin_constraint,
+        "duration": duration,
+        "iterations": iterations,
+        "antenna_from_tracking": antenna_from_tracking,
+        "out": out,
+        "q0": _parse_floats(q0, "--q0") if q0 is not None else None,
+    }
+    cfg = load_run_config(config, {k: v for k, v in overrides.items() if v is not None})
+    exp = prepare(cfg)
+    path = cfg.out if cfg.out is not None else default_output(exp)
+
+    stop = {"requested": False}
+
+    def request_stop(signum: int, frame: object) -> None:
+        stop["requested"] = True
+
+    previous = {s: signal.signal(s, request_stop) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        if quiet:
+            result = record_run(exp, path, force=force, should_stop=lambda: stop["requested"])
+        else:
+            result = _run_with_progress(exp, path, force, lambda: stop["requested"], record_run)
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+    if not quiet:
+        out_console.print(_summary_table(exp, result, path))
+    if result.status == "interrupted":
+        err_console.print(f"interrupted after {result.steps} steps; the log is valid: {path}")
+        raise typer.Exit(EXIT_INTERRUPTED)
+
+
+def _run_with_progress(exp: Any, path: Path, force: bool, should_stop: Any, record_run: Any) -> Any:
+    from rich.progress import (
+        BarColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    ts = exp.config.ts
+    columns = (
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        TextColumn("sim {task.fields[sim]:>6.2f} s"),
+        TextColumn("{task.fields[rate]:>8,.0f} steps/s"),
+        TimeElapsedColumn(),
+        TextColumn("ETA"),
+        TimeRemainingColumn(),
+    )
+    with Progress(*columns, console=err_console, transient=False) as bar:
+        task = bar.add_task(exp.trajectory.name, total=len(exp.times), sim=0.0, rate=0.0)
+
+        def progress(done: int, total: int) -> None:
+            elapsed = bar.tasks[task].elapsed or 0.0
+            rate = done / elapsed if elapsed > 0 else 0.0
+            bar.update(task, completed=done, sim=done * ts, rate=rate)
+
+        return record_run(exp, path, force=force, progress=progress, should_stop=should_stop)
+
+
+def _fmt_mm(v: float) -> str:
+    return "—" if not math.isfinite(v) else f"{v * 1e3:.3f} mm"
+
+
+def _summary_table(exp: Any, result: Any, path: Path) -> Table:
+    s = result.stats
+    p = exp.config.params
+    table = Table(
+        title=f"{exp.trajectory.name} · {exp.config.controller} · Lambda {p.Lambda:g}"
+        f" · d_min {p.dmin:g} m · seed {exp.config.seed}",
+        show_header=False,
+    )
+    table.add_column(style="bold")
+    table.add_column()
+    link = exp.robot.collision_links[s.min_distance_link].name if s.min_distance_link >= 0 else "—"
+    rows = [
+        (
+            "status",
+            f"{result.status}, {result.steps} steps in {result.wall_s:.2f} s "
+            f"({result.steps / max(result.wall_s, 1e-9):,.0f} steps/s)",
+        ),
+        ("converged (3 mm)", f"at t = {s.settle_time:.3f} s" if s.converged else "no"),
+        ("steady-state RMS error", _fmt_mm(s.steady_rms)),
+        ("steady-state max error", _fmt_mm(s.steady_max)),
+        (
+            "minimum distance",
+            f"{_fmt_mm(s.min_distance)} at t = {s.min_distance_time:.3f} s ({link})"
+            if math.isfinite(s.min_distance)
+            else "no obstacles",
+        ),
+        ("collisions", f"{s.collision_steps} steps in {s.collision_episodes} episodes"),
+        ("accepted steps", f"{100 * s.acceptance:.1f} %"),
+        (
+            "step time median / p99",
+            f"{s.compute_quantile(0.5):.1f} / {s.compute_quantile(0.99):.1f} µs",
+        ),
+        ("log", str(path)),
+    ]
+    for k, v in rows:
+        table.add_row(k, v)
+    return table
+
+
+@app.command()
+def inspect(
+    urdf: UrdfOpt = None,
+    scene: SceneOpt = None,
+    ee_link: EeOpt = None,
+    package_path: PkgOpt = None,
+    q: Annotated[
+        str | None,
+        typer.Option("--q", help="Joint positions, comma-separated [rad] (default: home)."),
+    ] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print one JSON object.")] = False,
+    geometry: Annotated[
+        bool, typer.Option("--geometry", help="With --json: world-frame hull vertices.")
+    ] = False,
+) -> None:
+    """Check a robot model and scene: joints, links, end effector and distances at q."""
+    from baornn_cli.inspection import inspect_model
+
+    info = inspect_model(
+        urdf,
+        scene,
+        ee_link,
+        tuple(package_path or ()),
+        _parse_floats(q, "--q") if q is not None else None,
+        geometry,
+    )
+    if as_json:
+        typer.echo(json.dumps(info))
+        return
+    _print_inspection(info)
+
+
+def _print_inspection(info: dict[str, Any]) -> None:
+    joints = Table(title=f"joints ({len(info['joints'])})")
+    for col in ("name", "type", "lower", "upper", "velocity", "q"):
+        joints.add_column(col, justify="right" if col != "name" else "left")
+    for j, qj in zip(info["joints"], info["q"], strict=True):
+        joints.add_row(
+            j["name"], j["type"], _num(j["lower"]), _num(j["upper"]), _num(j["velocity"]), _num(qj)
+        )
+    out_console.print(joints)
+    links = Table(title=f"collision links ({len(info['links'])})")
+    for col in ("link", "vertices", "hull vertices", "distance [m]"):
+        links.add_column(col, justify="right" if col != "link" else "left")
+    for name in info["links"]:
+        counts = info["link_counts"][name]
+        links.add_row(
+            name,
+            str(counts["vertices"]),
+            str(counts["hull_vertices"]),
+            _num(info["link_distances"][name]),
+        )
+    out_console.print(links)
+    x = info["ee_position"]
+    out_console.print(
+        f"end effector [bold]{info['ee_link']}[/] at ({x[0]:.4f}, {x[1]:.4f}, {x[2]:.4f}) m"
+    )
+    obstacles = ", ".join(o["name"] for o in info["obstacles"]) or "none"
+    out_console.print(f"obstacles: {obstacles}; minimum distance {_num(info['min_distance'])} m")
+
+
+def _num(v: float | None) -> str:
+    return "—" if v is None else f"{v:.4f}"
+
+
+def _fail(message: str, code: int) -> None:
+    # Plain stderr, never wrapped or markup-parsed: the message is one line as written.
+    sys.stderr.write(f"error: {message}\n")
+    sys.exit(code)
+
+
+def main() -> None:
+    """Console entry point: run the app, turning errors into one line and an exit code."""
+    import click
+
+    try:
+        rc = app(standalone_mode=False)
+    except BaornnError as exc:
+        _fail(str(exc), exc.exit_code)
+    except (KeyboardInterrupt, click.exceptions.Abort):
+        _fail("interrupted", EXIT_INTERRUPTED)
+    except click.ClickException as exc:
+        exc.show()
+        sys.exit(exc.exit_code)
+    except Exception as exc:  # a bug: still one line for the user
+        if os.environ.get("BAORNN_DEBUG"):
+            raise
+        _fail(
+            f"internal error: {type(exc).__name__}: {exc} "
+            "(please report it; BAORNN_DEBUG=1 shows the traceback)",
+            1,
+        )
+    sys.exit(rc if isinstance(rc, int) else 0)
+
+
+@app.callback(invoke_without_command=True)
+def _root(
+    version: Annotated[bool, typer.Option("--version", help="Print the version and exit.")] = False,
+) -> None:
+    if version:
+        typer.echo(f"baornn {__version__}")
+        raise typer.Exit(0)

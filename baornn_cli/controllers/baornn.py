@@ -1,0 +1,115 @@
+"""BAORNN: beetle-antennae search as a recurrent network (paper eqs. 14–23, Algorithm 1).
+
+Each control step draws a unit direction ``b``, evaluates the objective at the two antennae
+``q ± lambda_k b`` (projected onto the feasible set, eq. 16), steps ``delta_k`` away from the
+worse antenna (eq. 18) and keeps the candidate only if it improves the objective (eqs. 19–21).
+The objective at the current configuration is re-evaluated against the current reference
+every step (PAPER.md decision 1): the reference moves, a stale ``g_k`` freezes the arm.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from baornn_cli.controllers.base import StepOutput
+from baornn_cli.errors import ConfigError
+from baornn_cli.objective import Objective, State
+
+
+@dataclass(frozen=True, slots=True)
+class BaornnGains:
+    """Step-size law of BAORNN (eqs. 22, 23).
+
+    Attributes:
+        c1: Antenna gain: ``lambda_k = c1 * sqrt(g_k)``; proportional to the sampling time.
+        c2: Step ratio: ``delta_k = c2 * lambda_k`` (the paper suggests [1, 3]).
+        iterations: Search iterations per control step (the paper: 1).
+        antenna_from_tracking: Size the antennae from the tracking term only, so the
+            penalty's floor on ``g`` does not cause a ripple (PAPER.md decision 6).
+    """
+
+    c1: float = 0.002
+    c2: float = 2.0
+    iterations: int = 1
+    antenna_from_tracking: bool = False
+
+    def __post_init__(self) -> None:
+        if not (self.c1 > 0 and math.isfinite(self.c1)):
+            raise ConfigError(f"c1: {self.c1} is out of range (allowed: finite > 0)")
+        if not (self.c2 > 0 and math.isfinite(self.c2)):
+            raise ConfigError(f"c2: {self.c2} is out of range (allowed: finite > 0)")
+        if self.iterations < 1:
+            raise ConfigError(f"iterations: {self.iterations} is out of range (allowed: >= 1)")
+
+
+class Baornn:
+    """The BAORNN controller. Knows an objective and joint limits, not a robot."""
+
+    name = "baornn"
+
+    def __init__(self, objective: Objective, gains: BaornnGains, rng: np.random.Generator):
+        """Create the controller.
+
+        Args:
+            objective: The objective to minimise (owns the joint limits).
+            gains: Step-size law.
+            rng: Source of the search directions; the only randomness used.
+        """
+        self.objective = objective
+        self.gains = gains
+        self.rng = rng
+        self._lower = objective.lower
+        self._upper = objective.upper
+        self._m = len(self._lower)
+
+    def _project(self, q_k: np.ndarray, state_k: State, q: np.ndarray) -> State:
+        """P_Omega (eq. 16): clip to the joint limits; an infeasible point collapses to q_k."""
+        s = self.objective.state(np.clip(q, self._lower, self._upper))
+        return s if s.feasible else state_k
+
+    def _iterate(self, state: State, x_ref: np.ndarray) -> tuple[State, bool, float, float, float]:
+        obj = self.objective
+        g_k = obj.value(state, x_ref)
+        size = obj.tracking(state, x_ref) if self.gains.antenna_from_tracking else g_k
+        lam = self.gains.c1 * math.sqrt(size) if math.isfinite(size) else 0.0
+        delta = self.gains.c2 * lam
+        b = self.rng.standard_normal(self._m)
+        b /= math.sqrt(float(b @ b))
+        q_k = state.q
+        antennae = np.clip(np.stack((q_k + lam * b, q_k - lam * b)), self._lower, self._upper)
+        s_l, s_r = obj.states(antennae)
+        g_l = obj.value(s_l, x_ref) if s_l.feasible else g_k
+        g_r = obj.value(s_r, x_ref) if s_r.feasible else g_k
+        direction = float(np.sign(g_l - g_r))
+        if direction == 0.0 or lam == 0.0:
+            return state, False, g_k, lam, delta
+        cand = self._project(q_k, state, q_k - delta * direction * b)
+        g_c = obj.value(cand, x_ref)
+        if cand is not state and g_c < g_k:
+            return cand, True, g_c, lam, delta
+        return state, False, g_k, lam, delta
+
+    def step(self, q: np.ndarray, x_ref: np.ndarray, xdot_ref: np.ndarray) -> StepOutput:
+        """Run ``iterations`` search iterations against the reference of this step.
+
+        Args:
+            q: Current joint positions, shape (m,).
+            x_ref: Reference position of this step [m], shape (3,).
+            xdot_ref: Unused (BAORNN is position-level); part of the common interface.
+        """
+        state = self.objective.state(q)
+        accepted = False
+        g, lam, delta = 0.0, 0.0, 0.0
+        for _ in range(self.gains.iterations):
+            state, moved, g, lam, delta = self._iterate(state, x_ref)
+            accepted |= moved
+        return StepOutput(
+            q=state.q if accepted else q,
+            accepted=accepted,
+            objective=g,
+            antenna_length=lam,
+            step_size=delta,
+        )

@@ -1,0 +1,194 @@
+"""Convex-geometry helpers in plain numpy: hulls, face planes, bounds, a certified GJK.
+
+Everything here works on vertex arrays; nothing depends on python-fcl. The
+collision world uses these to build its shapes, to certify fcl's answers (an fcl
+distance is accepted only if a separating slab of the same width proves it) and
+as the exact fallback where fcl's GJK gives up early.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import ConvexHull, QhullError
+
+#: Gap between upper and lower distance bounds accepted as exact [m].
+EXACT_TOL = 1e-6
+
+
+@dataclass(frozen=True, slots=True)
+class Hull:
+    """A convex polytope (3-D, non-degenerate) given by its vertices and faces.
+
+    Attributes:
+        vertices: Hull vertices [m], shape (V, 3).
+        faces: Triangles indexing ``vertices``, outward-oriented, shape (F, 3).
+        normals: Unit outward normals of the distinct face planes, shape (K, 3).
+        offsets: Plane offsets: ``x`` is inside iff ``normals @ x <= offsets``, shape (K,).
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    normals: np.ndarray
+    offsets: np.ndarray
+
+
+def convex_hull(points: np.ndarray) -> Hull:
+    """Return the convex hull of a point set.
+
+    Args:
+        points: Points [m], shape (N, 3), spanning a volume.
+
+    Raises:
+        ValueError: If the points are fewer than 4, not finite, or (nearly) coplanar.
+    """
+    pts = np.asarray(points, dtype=float).reshape(-1, 3)
+    if len(pts) < 4 or not np.isfinite(pts).all():
+        raise ValueError(f"need at least 4 finite points for a hull, got {len(pts)}")
+    try:
+        h = ConvexHull(pts)
+    except QhullError as exc:
+        raise ValueError("points span no volume (flat or degenerate)") from exc
+    index = np.full(len(pts), -1)
+    index[h.vertices] = np.arange(len(h.vertices))
+    vertices = pts[h.vertices]
+    faces = index[h.simplices]
+    # Qhull's simplices are not consistently oriented; its equations are outward.
+    n = np.cross(vertices[faces[:, 1]] - vertices[faces[:, 0]],
+                 vertices[faces[:, 2]] - vertices[faces[:, 0]])
+    flip = np.einsum("ij,ij->i", n, h.equations[:, :3]) < 0
+    faces[flip] = faces[flip][:, ::-1]
+    # Coplanar triangles share a plane: keep each plane once (rounded key).
+    eq = h.equations
+    _, keep = np.unique(np.round(eq, 9), axis=0, return_index=True)
+    eq = eq[np.sort(keep)]
+    return Hull(vertices, faces.astype(np.int64), eq[:, :3].copy(), -eq[:, 3])
+
+
+def bounding_capsule(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    """Return a capsule (segment ``p``–``q``, radius ``r``) containing all points.
+
+    The axis is the points' principal direction; the segment is shortened as far
+    as the end caps still cover every point. A sphere is the case ``p == q``.
+
+    Args:
+        points: Points [m], shape (N, 3).
+
+    Returns:
+        ``p`` (3,), ``q`` (3,) [m] and ``r`` [m], with ``dist(x, [p, q]) <= r`` for all x.
+    """
+    pts = np.asarray(points, dtype=float).reshape(-1, 3)
+    c = pts.mean(axis=0)
+    u = np.linalg.svd(pts - c, full_matrices=False)[2][0]
+    t = (pts - c) @ u
+    rho = np.linalg.norm((pts - c) - np.outer(t, u), axis=1)
+    r = float(rho.max())
+    slack = np.sqrt(np.maximum(r * r - rho * rho, 0.0))
+    lo, hi = float(np.min(t + slack)), float(np.max(t - slack))
+    if lo > hi:
+        lo = hi = 0.5 * (lo + hi)
+    p, q = c + lo * u, c + hi * u
+    # Guard against rounding: grow r to the true covering radius.
+    r = max(r, float(segment_point_distance(p, q, pts).max()))
+    return p, q, r * (1 + 1e-12) + 1e-12
+
+
+def segment_point_distance(p: np.ndarray, q: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Distance from points ``x`` (N, 3) to the segment ``p``–``q`` [m], shape (N,)."""
+    d = q - p
+    dd = float(d @ d)
+    t = np.zeros(len(x)) if dd == 0 else np.clip((x - p) @ d / dd, 0.0, 1.0)
+    return np.asarray(np.linalg.norm(x - (p + t[:, None] * d), axis=1))
+
+
+def segment_segment_distance(p1: np.ndarray, q1: np.ndarray,
+                             p2: np.ndarray, q2: np.ndarray) -> np.ndarray:
+    """Distance between segments ``p1``–``q1`` and ``p2``–``q2`` (broadcast over ``...``).
+
+    Args:
+        p1: Segment starts, shape (..., 3); q1, p2, q2 likewise. Zero-length segments allowed.
+
+    Returns:
+        Distances [m], shape (...).
+    """
+    d1, d2, r = q1 - p1, q2 - p2, p1 - p2
+    a = np.einsum("...i,...i", d1, d1)
+    e = np.einsum("...i,...i", d2, d2)
+    f = np.einsum("...i,...i", d2, r)
+    c = np.einsum("...i,...i", d1, r)
+    b = np.einsum("...i,...i", d1, d2)
+    a_s, e_s = np.where(a > 0, a, 1.0), np.where(e > 0, e, 1.0)
+    den = a * e - b * b
+    s = np.where(den > 1e-14 * a_s * e_s, np.clip((b * f - c * e) / np.where(den > 0, den, 1.0),
+                                                   0, 1), 0.0)
+    s = np.where(a > 0, s, 0.0)
+    t = np.where(e > 0, (b * s + f) / e_s, 0.0)
+    s = np.where(t < 0, np.clip(-c / a_s, 0, 1), np.where(t > 1, np.clip((b - c) / a_s, 0, 1), s))
+    s = np.where(a > 0, s, 0.0)
+    t = np.clip(t, 0, 1)
+    return np.asarray(np.linalg.norm(r + d1 * s[..., None] - d2 * t[..., None], axis=-1))
+
+
+def _nearest_on_simplex(w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Barycentric weights of the point of conv(w) nearest the origin (w: (k, 3), k ≤ 4)."""
+    best, best_lam = np.inf, np.zeros(len(w))
+    for size in range(1, len(w) + 1):
+        for subset in itertools.combinations(range(len(w)), size):
+            s = w[list(subset)]
+            d = s[1:] - s[0]
+            if size > 1:
+                g = d @ d.T
+                if abs(np.linalg.det(g)) < 1e-24 * max(float(np.trace(g)) ** (size - 1), 1e-300):
+                    continue
+                mu = np.linalg.solve(g, -d @ s[0])
+                lam = np.concatenate([[1 - mu.sum()], mu])
+            else:
+                lam = np.ones(1)
+            if lam.min() < -1e-12:
+                continue
+            x = lam @ s
+            n = float(x @ x)
+            if n < best:
+                best, best_lam = n, np.zeros(len(w))
+                best_lam[list(subset)] = lam
+    return best_lam, best_lam @ w
+
+
+def gjk_distance(a: np.ndarray, b: np.ndarray, tol: float = EXACT_TOL,
+                 max_iter: int = 200) -> tuple[float, np.ndarray, np.ndarray]:
+    """Distance between conv(a) and conv(b), certified by its duality gap.
+
+    Slow (pure Python, ~1 ms) but robust to the ties (parallel faces, aligned
+    edges) on which fcl's GJK stops early. Terminates when the upper bound
+    ``||pA - pB||`` and the slab lower bound differ by at most ``tol``.
+
+    Args:
+        a: Vertices of the first set [m], shape (N, 3).
+        b: Vertices of the second set [m], shape (M, 3).
+        tol: Accepted gap between upper and lower bound [m].
+        max_iter: Iteration limit.
+
+    Returns:
+        ``(d, pA, pB)``: distance [m] (0.0 if the hulls intersect) and witness points.
+    """
+    ia, ib = 0, 0
+    pa, pb = a[ia], b[ib]
+    sa, sb = [pa], [pb]
+    for _ in range(max_iter):
+        wa, wb = np.array(sa), np.array(sb)
+        lam, v = _nearest_on_simplex(wa - wb)
+        keep = lam > 0
+        sa, sb = list(wa[keep]), list(wb[keep])
+        pa, pb = lam[keep] @ wa[keep], lam[keep] @ wb[keep]
+        dist = float(np.linalg.norm(v))
+        if dist <= 1e-12 or len(sa) == 4:
+            return 0.0, pa, pb
+        ia, ib = int(np.argmax(a @ -v)), int(np.argmax(b @ v))
+        lower = float((a[ia] - b[ib]) @ v) / dist
+        if dist - lower <= tol:
+            return dist, pa, pb
+        sa.append(a[ia])
+        sb.append(b[ib])
+    raise RuntimeError("gjk_distance did not converge")  # pragma: no cover

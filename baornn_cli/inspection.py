@@ -1,0 +1,89 @@
+"""What ``baornn inspect`` shows: a robot model and scene at one configuration, as plain data."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from baornn_cli.collision import CollisionWorld
+from baornn_cli.errors import ConfigError
+from baornn_cli.robot import load_robot
+from baornn_cli.scene import load_scene
+
+
+def _finite(x: float) -> float | None:
+    # JSON has no infinity: an unlimited joint or an empty scene reports null.
+    return float(x) if np.isfinite(x) else None
+
+
+def inspect_model(
+    urdf: Path | None,
+    scene: Path | None,
+    ee_link: str | None = None,
+    package_paths: Sequence[Path] = (),
+    q: Sequence[float] | None = None,
+    geometry: bool = False,
+) -> dict[str, Any]:
+    """Describe a robot and scene at configuration ``q`` (JSON-able dict; keys in the README).
+
+    Args:
+        urdf: Robot URDF (None: the shipped iiwa14).
+        scene: Scene YAML (None: the shipped default scene).
+        ee_link: End-effector link (None: tip of the longest chain).
+        package_paths: Directories searched for ``package://`` meshes.
+        q: Joint positions [rad or m] (None: home).
+        geometry: Also return world-frame hull vertices of links and obstacles.
+    """
+    robot = load_robot(urdf, ee_link, package_paths)
+    world_scene = load_scene(scene)
+    world = CollisionWorld([link.points for link in robot.collision_links], world_scene)
+    m = len(robot.joints)
+    qv = robot.home.copy() if q is None else np.asarray(q, dtype=float)
+    if qv.shape != (m,):
+        raise ConfigError(
+            f"--q: has {qv.size} values, the robot has {m} joints "
+            f"({', '.join(j.name for j in robot.joints)})"
+        )
+    poses, x_ee = robot.fk(qv)
+    T_links = poses[robot.collision_frames]
+    d = world.link_distances(T_links) if world.n_links else np.zeros(0)
+    names = [link.name for link in robot.collision_links]
+    info: dict[str, Any] = {
+        "robot": robot.name,
+        "urdf": str(robot.urdf_path),
+        "joints": [
+            {
+                "name": j.name,
+                "type": j.type,
+                "lower": _finite(j.lower),
+                "upper": _finite(j.upper),
+                "velocity": _finite(j.velocity),
+            }
+            for j in robot.joints
+        ],
+        "links": names,
+        "link_counts": {
+            link.name: {"vertices": len(link.points), "hull_vertices": len(hull)}
+            for link, hull in zip(robot.collision_links, world.link_hulls, strict=True)
+        },
+        "ee_link": robot.ee_link,
+        "q": qv.tolist(),
+        "ee_position": x_ee.tolist(),
+        "link_poses": {n: poses[i].tolist() for i, n in enumerate(robot.frame_names)},
+        "link_distances": {n: _finite(v) for n, v in zip(names, d, strict=True)},
+        "min_distance": _finite(float(d.min())) if d.size else None,
+        "obstacles": [{"name": o.name, "pose": o.pose.tolist()} for o in world_scene.obstacles],
+    }
+    if geometry:
+        info["link_hulls"] = {
+            n: (hull @ T[:3, :3].T + T[:3, 3]).tolist()
+            for n, hull, T in zip(names, world.link_hulls, T_links, strict=True)
+        }
+        info["obstacle_hulls"] = {
+            o.name: h.tolist()
+            for o, h in zip(world_scene.obstacles, world.obstacle_hulls, strict=True)
+        }
+    return info

@@ -1,0 +1,257 @@
+"""The run loop: a trajectory, a controller and a sink, one call per control step.
+
+:func:`prepare` loads and validates everything a run needs before the first step (so bad
+input fails with exit code 2 and nothing written); :func:`simulate` runs the loop. The loop
+knows a sink (the recorder, or nothing), not a file format.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from baornn_cli.collision import CollisionWorld
+from baornn_cli.config import RunConfig
+from baornn_cli.controllers.base import Controller
+from baornn_cli.controllers.registry import make_controller
+from baornn_cli.errors import ConfigError, InfeasibleError
+from baornn_cli.objective import Objective, ObjectiveParams
+from baornn_cli.robot import Robot, load_robot
+from baornn_cli.runstats import RunStats
+from baornn_cli.scene import Scene, load_scene
+from baornn_cli.trajectory import Trajectory, check_reach, load_trajectory
+
+
+class StepSink(Protocol):
+    """Where the loop sends each step (the recorder implements this)."""
+
+    def frame_due(self, t: float) -> bool:
+        """Whether a visual frame (poses, closest points) is wanted at time ``t``."""
+        ...
+
+    def write_step(
+        self,
+        step: int,
+        t: float,
+        q: np.ndarray,
+        x_ref: np.ndarray,
+        x_ee: np.ndarray,
+        error: float,
+        min_distance: float,
+        link_distances: np.ndarray,
+        objective: float,
+        accepted: bool,
+        antenna_length: float,
+        step_size: float,
+        compute_us: float,
+        poses: np.ndarray | None = None,
+        closest: tuple[np.ndarray, np.ndarray] | None = None,
+    ) -> None:
+        """Record one control step (fields as in the ``/baornn/step`` message)."""
+        ...
+
+
+class NullSink:
+    """A sink that records nothing (benchmarks, quick checks)."""
+
+    def frame_due(self, t: float) -> bool:  # noqa: D102
+        return False
+
+    def write_step(self, *args: object, **fields: object) -> None:  # noqa: D102
+        pass
+
+
+@dataclass(frozen=True, slots=True)
+class Experiment:
+    """Everything a run needs, loaded and validated.
+
+    Attributes:
+        config: The resolved run configuration.
+        robot: Kinematic model.
+        scene: Obstacles.
+        world: Collision world of robot links and obstacles.
+        trajectory: Reference path.
+        q0: Start configuration, shape (m,).
+        times: Control-step times ``t_k = k * Ts`` [s], shape (K,).
+    """
+
+    config: RunConfig
+    robot: Robot
+    scene: Scene
+    world: CollisionWorld
+    trajectory: Trajectory
+    q0: np.ndarray
+    times: np.ndarray
+
+    def objective(self) -> Objective:
+        """A fresh objective bound to this experiment's robot, world and weights."""
+        p = self.config.params
+        return Objective(
+            self.robot,
+            self.world,
+            ObjectiveParams(p.Lambda, p.beta, p.dmin, p.dmin_constraint),
+        )
+
+
+def _start_configuration(config: RunConfig, robot: Robot) -> np.ndarray:
+    if config.q0 is None:
+        return robot.home.copy()
+    q0 = np.asarray(config.q0, dtype=float)
+    m = len(robot.joints)
+    if q0.shape != (m,):
+        raise ConfigError(
+            f"q0: has {q0.size} values, the robot has {m} joints "
+            f"({', '.join(j.name for j in robot.joints)})"
+        )
+    outside = (q0 < robot.lower) | (q0 > robot.upper)
+    if outside.any():
+        i = int(np.argmax(outside))
+        j = robot.joints[i]
+        raise ConfigError(
+            f"q0: {j.name} = {q0[i]:.6g} is outside its limits [{j.lower:.6g}, {j.upper:.6g}]"
+        )
+    return q0
+
+
+def prepare(config: RunConfig) -> Experiment:
+    """Load and validate the robot, scene, trajectory and start pose of a run.
+
+    Args:
+        config: The run configuration.
+
+    Raises:
+        InputError: Bad files or values (one line naming file and field).
+        InfeasibleError: The start pose collides or is closer than ``dmin``.
+    """
+    robot = load_robot(config.urdf, config.ee_link, config.package_paths)
+    scene = load_scene(config.scene)
+    world = CollisionWorld([link.points for link in robot.collision_links], scene)
+    trajectory = load_trajectory(config.traj)
+    check_reach(trajectory, robot.shoulder, robot.reach, trajectory.source or config.traj)
+    q0 = _start_configuration(config, robot)
+    duration = trajectory.duration if config.duration is None else config.duration
+    n_steps = math.floor(duration / config.ts + 1e-9) + 1
+    times = np.arange(n_steps) * config.ts
+    exp = Experiment(config, robot, scene, world, trajectory, q0, times)
+    _check_start(exp)
+    return exp
+
+
+def _check_start(exp: Experiment) -> None:
+    if not exp.world.n_links or not exp.scene.obstacles:
+        return
+    poses, _ = exp.robot.fk(exp.q0)
+    d = exp.world.link_distances(poses[exp.robot.collision_frames])
+    i = int(np.argmin(d))
+    link = exp.robot.collision_links[i].name
+    p = exp.config.params
+    if d[i] <= 0.0 and p.dmin_constraint:
+        raise InfeasibleError(
+            f"{exp.scene.path or 'scene'}: link '{link}' collides with an obstacle at the start "
+            "configuration (move the obstacle or set --q0)"
+        )
+    if p.dmin_constraint and d[i] <= p.dmin:
+        raise InfeasibleError(
+            f"{exp.scene.path or 'scene'}: link '{link}' is {d[i]:.4f} m from an obstacle at the "
+            f"start, closer than dmin = {p.dmin} m (allowed: > dmin; lower --dmin or set --q0)"
+        )
+
+
+@dataclass(frozen=True, slots=True)
+class RunResult:
+    """How a run ended.
+
+    Attributes:
+        status: "complete" or "interrupted".
+        steps: Control steps executed.
+        wall_s: Wall time of the loop [s].
+        stats: Streaming summary statistics.
+        q_final: Last configuration, shape (m,).
+    """
+
+    status: str
+    steps: int
+    wall_s: float
+    stats: RunStats
+    q_final: np.ndarray
+
+
+def simulate(
+    exp: Experiment,
+    sink: StepSink,
+    controller: Controller | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    should_stop: Callable[[], bool] = lambda: False,
+    progress_every: int = 1000,
+) -> RunResult:
+    """Run the controller along the trajectory, sending every step to ``sink``.
+
+    Args:
+        exp: The prepared experiment.
+        sink: Receives every control step (and frames when it asks for them).
+        controller: Controller to run; by default the one the config names.
+        progress: Called as ``progress(done, total)`` every ``progress_every`` steps.
+        should_stop: Polled every step; True ends the run as "interrupted".
+        progress_every: Steps between progress calls.
+    """
+    objective = exp.objective()
+    if controller is None:
+        controller = make_controller(exp, objective)
+    x_ref_all = exp.trajectory.sample(exp.times)
+    xdot_ref_all = exp.trajectory.velocity(exp.times)
+    q = exp.q0.copy()
+    stats = RunStats()
+    total = len(exp.times)
+    status = "complete"
+    perf = time.perf_counter_ns
+    frames = exp.robot.collision_frames
+    wall0 = time.perf_counter()
+    for k in range(total):
+        if should_stop():
+            status = "interrupted"
+            break
+        t = float(exp.times[k])
+        x_ref = x_ref_all[k]
+        c0 = perf()
+        out = controller.step(q, x_ref, xdot_ref_all[k])
+        compute_us = (perf() - c0) * 1e-3
+        q = out.q
+        state = objective.state(q)
+        d_links = objective.link_distances(state)
+        link = int(d_links.argmin()) if d_links.size else -1
+        d_min = float(d_links[link]) if link >= 0 else math.inf
+        err = objective.tracking(state, x_ref)
+        poses = closest = None
+        if sink.frame_due(t):
+            poses = state.poses
+            if link >= 0:
+                p_link, p_obs, _ = exp.world.closest_points(poses[frames], link)
+                closest = (p_link, p_obs)
+        sink.write_step(
+            step=k,
+            t=t,
+            q=q,
+            x_ref=x_ref,
+            x_ee=state.x_ee,
+            error=err,
+            min_distance=d_min,
+            link_distances=d_links,
+            objective=out.objective,
+            accepted=out.accepted,
+            antenna_length=out.antenna_length,
+            step_size=out.step_size,
+            compute_us=compute_us,
+            poses=poses,
+            closest=closest,
+        )
+        stats.add(t, err, d_min, link, out.accepted, compute_us)
+        if progress is not None and (k + 1) % progress_every == 0:
+            progress(k + 1, total)
+    if progress is not None:
+        progress(stats.steps, total)
+    return RunResult(status, stats.steps, time.perf_counter() - wall0, stats, q.copy())

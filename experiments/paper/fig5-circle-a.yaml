@@ -1,0 +1,10 @@
+# Fig. 5a-e: circle, Lambda = 0.005, d_min = 0.02 m: good avoidance.
+# Khan, Li, Luo (2020), Section IV. Run by hand:
+#   baornn run --config experiments/paper/fig5-circle-a.yaml --out results/paper/fig5-circle-a.mcap
+# (`make paper` runs every file here). Defaults: iiwa14, default scene, Ts = 1 ms,
+# c1 = 0.002, c2 = 2, beta = 1, start at home, the whole path (50 s).
+traj: circle
+lambda: 0.005
+dmin: 0.02
+dmin_constraint: true
+seed: 0

@@ -1,0 +1,200 @@
+"""Sweeps: grid expansion, resume, failures as rows, process pool vs Dask, summary, plot."""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+
+import polars as pl
+import pytest
+import yaml
+from polars.testing import assert_frame_equal
+
+from baornn_cli.errors import ConfigError
+from baornn_cli.sweep import run_sweep
+from baornn_cli.sweep_plot import plot_tradeoff
+from baornn_cli.sweep_spec import expand, load_sweep, parse_sweep, run_name
+from baornn_cli.sweep_table import TIMING_COLUMNS, results_table, summarize
+
+DURATION = 0.1  # s of sim time per run: ~100 steps
+
+
+def _sweep(tmp: Path, name: str, grid: dict, seeds: object = 2, **base: object) -> Path:
+    doc = {"name": name, "out": f"out-{name}", "base": {"traj": "circle",
+                                                        "duration": DURATION, **base},
+           "grid": grid, "seeds": seeds}
+    path = tmp / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(doc), encoding="utf-8")
+    return path
+
+
+def test_expansion_is_the_grid_product_times_seeds(tmp_path: Path) -> None:
+    """3 x 2 grid cells x 4 seeds give 24 runs with unique, filesystem-safe names, every seed
+    in every cell, outputs in the sweep's out directory (relative to the sweep file)."""
+    spec = parse_sweep({"out": "res", "grid": {"lambda": [0.0005, 0.002, 0.005],
+                                               "traj": ["circle", "rectangle"]},
+                        "seeds": 4, "base": {"dmin": 0.01}}, tmp_path / "s.yaml")
+    points = expand(spec)
+    assert len(points) == 24
+    names = [p.name for p in points]
+    assert len(set(names)) == 24
+    assert all(c.isalnum() or c in "._+-" for n in names for c in n)
+    assert [p.values["seed"] for p in points[:4]] == [0, 1, 2, 3]
+    assert {(p.values["lambda"], p.values["traj"]) for p in points} == {
+        (lam, t) for lam in (0.0005, 0.002, 0.005) for t in ("circle", "rectangle")}
+    assert all(p.out == tmp_path.resolve() / "res" / f"{p.name}.mcap" for p in points)
+    assert all(p.config is not None and p.config.out == p.out for p in points)
+    assert points[0].config is not None and points[0].config.params.dmin == 0.01
+    assert names[0] == "circle-baornn-lambda0.0005-dmin0.01-seed0"
+
+
+def test_run_names_are_stable_and_name_extra_grid_keys() -> None:
+    """A name depends only on the values: traj, controller, Lambda, d_min, other grid keys, seed."""
+    values = {"traj": "/x/paths/figure8.yaml", "controller": "baornn", "lambda": 0.005,
+              "dmin": 0.02, "beta": 2, "seed": 3}
+    assert run_name(values, ["lambda", "beta"]) == \
+        "figure8-baornn-lambda0.005-dmin0.02-beta2-seed3"
+    assert run_name(values, ["lambda", "beta"]) == run_name(dict(values), ("lambda", "beta"))
+
+
+def test_seeds_as_list_and_bad_sweep_files(tmp_path: Path) -> None:
+    """Seeds may be a list; unknown keys, seed in the grid and empty lists are one-line errors."""
+    spec = parse_sweep({"out": "o", "grid": {"traj": ["circle"]}, "seeds": [7, 11]},
+                       tmp_path / "s.yaml")
+    assert [p.values["seed"] for p in expand(spec)] == [7, 11]
+    for doc, field in [({"out": "o", "gird": {}}, "gird"),
+                       ({"out": "o", "grid": {"seed": [1, 2]}}, "grid.seed"),
+                       ({"out": "o", "grid": {"lambda": []}}, "grid.lambda"),
+                       ({"grid": {"lambda": [0.1]}}, "out"),
+                       ({"out": "o", "grid": {"lambda": [0.1]}}, "traj"),
+                       ({"out": "o", "base": {"traj": "circle"}, "seeds": 0}, "seeds")]:
+        with pytest.raises(ConfigError, match=field) as exc:
+            parse_sweep(doc, tmp_path / "s.yaml")
+        assert "\n" not in str(exc.value)
+
+
+def test_invalid_grid_cell_becomes_a_failed_point(tmp_path: Path) -> None:
+    """A grid value outside its range does not stop the expansion: its points carry the error."""
+    spec = parse_sweep({"out": "o", "base": {"traj": "circle"},
+                        "grid": {"lambda": [0.005, -1.0]}}, tmp_path / "s.yaml")
+    good, bad = expand(spec)
+    assert good.config is not None and good.error is None
+    assert bad.config is None and bad.error is not None and "lambda" in bad.error
+
+
+def test_resume_skips_complete_runs_and_redoes_broken_ones(tmp_path: Path) -> None:
+    """A second run of the same sweep reuses every complete MCAP (files untouched, same
+    table); a truncated file, or one recorded with another config, is run again."""
+    path = _sweep(tmp_path, "resume", {"lambda": [0.005]}, seeds=3)
+    first = run_sweep(path, workers=0)
+    assert (first.ran, first.resumed, first.failed) == (3, 0, 0)
+    files = sorted(first.spec.out.glob("*.mcap"))
+    mtimes = [f.stat().st_mtime_ns for f in files]
+    second = run_sweep(path, workers=0)
+    assert (second.ran, second.resumed) == (0, 3)
+    assert [f.stat().st_mtime_ns for f in files] == mtimes
+    assert_frame_equal(first.results, second.results)
+    # Tear one file (as a SIGKILLed run leaves it): only that run is redone.
+    data = files[1].read_bytes()
+    files[1].write_bytes(data[: len(data) // 2])
+    third = run_sweep(path, workers=0)
+    assert (third.ran, third.resumed) == (1, 2)
+    assert_frame_equal(first.results.drop(TIMING_COLUMNS), third.results.drop(TIMING_COLUMNS))
+    # Same names, other config (c2 is not in the name): every run is redone.
+    fourth = run_sweep(_sweep(tmp_path, "resume", {"lambda": [0.005]}, seeds=3, c2=1.5),
+                       workers=0)
+    assert (fourth.ran, fourth.resumed) == (3, 0)
+    assert set(fourth.results["c2"].to_list()) == {1.5}
+
+
+def test_failing_runs_are_recorded_and_the_rest_finish(tmp_path: Path) -> None:
+    """On the process pool, a bad value and an unreachable path give failed rows with their
+    one-line error; the valid run completes and the tables are written."""
+    far = tmp_path / "far.yaml"
+    far.write_text(yaml.safe_dump({"type": "waypoints", "times": [0.0, 1.0],
+                                   "points": [[0.0, 0.6, 0.5], [5.0, 0.6, 0.5]]}))
+    path = _sweep(tmp_path, "fail", {"traj": ["circle", "far.yaml"], "lambda": [0.005, -1.0]},
+                  seeds=1)
+    calls: list[tuple[int, int, str, str]] = []
+    res = run_sweep(path, workers=2, progress=lambda *a: calls.append(a))
+    rows = {r["run"]: r for r in res.results.iter_rows(named=True)}
+    assert len(rows) == 4 and res.failed == 3
+    ok = rows["circle-baornn-lambda0.005-dmin0.02-seed0"]
+    assert ok["status"] == "complete" and ok["error"] is None and ok["steps"] > 0
+    assert "lambda" in rows["circle-baornn-lambda-1-dmin0.02-seed0"]["error"]
+    unreachable = rows["far-baornn-lambda0.005-dmin0.02-seed0"]
+    assert unreachable["status"] == "failed" and "far.yaml" in unreachable["error"]
+    assert all("\n" not in (r["error"] or "") for r in rows.values())
+    assert sorted(c[0] for c in calls) == [1, 2, 3, 4] and all(c[1] == 4 for c in calls)
+    for name in ("results.parquet", "results.csv", "summary.parquet", "summary.csv"):
+        assert (res.spec.out / name).is_file()
+    assert_frame_equal(pl.read_parquet(res.spec.out / "results.parquet"), res.results)
+
+
+def test_dask_cluster_gives_the_process_pool_table(tmp_path: Path) -> None:
+    """The same sweep and seeds on a Dask LocalCluster (2 worker processes) and on the local
+    process pool give identical results and summary tables, except the timing columns."""
+    distributed = pytest.importorskip("distributed")
+    grid = {"lambda": [0.0005, 0.005]}
+    pool = run_sweep(_sweep(tmp_path, "pool", grid), workers=2)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster:
+        dask = run_sweep(_sweep(tmp_path, "dask", grid), scheduler=cluster.scheduler_address)
+    assert dask.executor.startswith("dask") and dask.ran == 4 and dask.failed == 0
+    assert len(list(dask.spec.out.glob("*.mcap"))) == 4
+    assert_frame_equal(pool.results.drop(TIMING_COLUMNS), dask.results.drop(TIMING_COLUMNS))
+    timing = [c for c in pool.summary.columns if c.startswith(TIMING_COLUMNS)]
+    assert_frame_equal(pool.summary.drop(timing), dask.summary.drop(timing))
+    # Different seeds really differ (the equality above is not vacuous).
+    q = pool.results["error_final_m"].to_list()
+    assert q[0] != q[1]
+
+
+def test_unreachable_scheduler_is_a_one_line_error(tmp_path: Path) -> None:
+    """A scheduler address nobody listens on gives a ConfigError naming --scheduler."""
+    pytest.importorskip("distributed")
+    path = _sweep(tmp_path, "nosched", {"lambda": [0.005]}, seeds=1)
+    with pytest.raises(ConfigError, match="--scheduler") as exc:
+        run_sweep(path, scheduler="tcp://127.0.0.1:9")
+    assert "\n" not in str(exc.value)
+
+
+def _synthetic_results(tmp_path: Path) -> pl.DataFrame:
+    spec = load_sweep(_sweep(tmp_path, "syn", {"lambda": [0.0005, 0.005]}, seeds=3))
+    rows = []
+    for p in expand(spec):
+        lam, seed = p.values["lambda"], p.values["seed"]
+        rows.append({"index": p.index, "run": p.name, "trajectory": "circle", "Lambda": lam,
+                     "d_min": 0.02, "seed": seed, "status": "complete",
+                     "min_distance_m": 0.03 + 4 * lam + 0.001 * seed,
+                     "settled_error_rms_m": 2e-4 + 0.1 * lam + 1e-5 * seed,
+                     "wall_s": 1.0})
+    rows[-1] = {**rows[-1], "status": "failed", "min_distance_m": None, "error": "boom"}
+    return results_table(rows, spec)
+
+
+def test_summary_mean_std_and_t_interval_over_seeds(tmp_path: Path) -> None:
+    """The summary's mean, sample std and 95 % t interval match a direct computation, over
+    complete runs only (a failed seed is counted but not averaged)."""
+    s = summarize(_synthetic_results(tmp_path))
+    assert s.height == 2
+    first = s.row(0, named=True)
+    x = [0.03 + 4 * 0.0005 + 0.001 * k for k in range(3)]
+    mean = sum(x) / 3
+    std = math.sqrt(sum((v - mean) ** 2 for v in x) / 2)
+    half = 4.302652729911275 * std / math.sqrt(3)  # t(0.975, 2)
+    assert first["n_runs"] == 3 and first["n_complete"] == 3
+    assert first["min_distance_m_mean"] == pytest.approx(mean)
+    assert first["min_distance_m_std"] == pytest.approx(std)
+    assert first["min_distance_m_ci95_low"] == pytest.approx(mean - half)
+    assert first["min_distance_m_ci95_high"] == pytest.approx(mean + half)
+    second = s.row(1, named=True)
+    assert (second["n_runs"], second["n_complete"], second["n_failed"]) == (3, 2, 1)
+
+
+def test_tradeoff_plot_is_written(tmp_path: Path) -> None:
+    """The trade-off figure is a non-trivial PNG with one panel per trajectory."""
+    out = plot_tradeoff(_synthetic_results(tmp_path), tmp_path / "fig" / "tradeoff.png")
+    assert out.is_file() and out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert os.path.getsize(out) > 20_000
