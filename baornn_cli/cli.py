@@ -283,6 +283,97 @@ def _summary_table(exp: Any, result: Any, path: Path) -> Table:
 
 
 @app.command()
+def report(
+    runs: Annotated[list[Path], typer.Argument(help="Run logs (.mcap).", dir_okay=False)],
+    fmt: Annotated[
+        str, typer.Option("--format", "-f", help="Output: table, markdown, csv or json.")
+    ] = "table",
+    output: Annotated[
+        Path | None, typer.Option("--output", "-o", help="Write to FILE instead of stdout.")
+    ] = None,
+    settle_tol: Annotated[
+        float, typer.Option("--settle-tol", help="Convergence band of the error [m].")
+    ] = 0.003,
+    group_by: Annotated[
+        str | None,
+        typer.Option(
+            "--group-by", help="Summarise over runs: 'config' (all but seed) or a column."
+        ),
+    ] = None,
+) -> None:
+    """Tracking-error and clearance tables of one or more run logs (reads only the logs)."""
+    from baornn_cli.report_render import render_report
+
+    if not math.isfinite(settle_tol) or settle_tol <= 0:
+        raise ConfigError(f"--settle-tol: {settle_tol} is out of range (allowed: finite > 0)")
+    text = render_report(runs, fmt, settle_tol, group_by)
+    if output is None:
+        if fmt == "table":
+            out_console.print(text, end="", highlight=False, markup=False, soft_wrap=True)
+        else:
+            sys.stdout.write(text if text.endswith("\n") else text + "\n")
+        return
+    output.parent.mkdir(parents=True, exist_ok=True)
+    output.write_text(text if text.endswith("\n") else text + "\n")
+    err_console.print(f"wrote {output}")
+
+
+@app.command()
+def plot(
+    runs: Annotated[
+        list[Path], typer.Argument(help="Run logs (.mcap); several are overlaid.", dir_okay=False)
+    ],
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", help="PNG file (default: next to the first log).")
+    ] = None,
+) -> None:
+    """The paper's Fig. 4/5 panels for a run; several runs overlay error and clearance."""
+    from baornn_cli.plots import plot_runs
+
+    path = plot_runs(runs, out)
+    err_console.print(f"wrote {path}")
+
+
+@app.command()
+def repair(
+    broken: Annotated[
+        Path,
+        typer.Argument(
+            help="A torn run log (e.g. from a killed run).", exists=True, dir_okay=False
+        ),
+    ],
+    out: Annotated[
+        Path, typer.Option("--out", "-o", help="Repaired log to write.", dir_okay=False)
+    ],
+    force: Annotated[
+        bool, typer.Option("--force", help="Overwrite an existing output file.")
+    ] = False,
+) -> None:
+    """Rewrite every complete record of a torn log into a valid, indexed MCAP file."""
+    from baornn_cli.recording import repair as repair_log
+
+    steps = repair_log(broken, out, overwrite=force)
+    err_console.print(f"recovered {steps} steps into {out}")
+
+
+@app.command()
+def layout(
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", help="Write the layout JSON to FILE.")
+    ] = None,
+) -> None:
+    """The Foxglove layout for run logs (import once: Layouts → Import from file)."""
+    from baornn_cli.layout import LAYOUT_FILE
+
+    text = LAYOUT_FILE.read_text()
+    if out is None:
+        sys.stdout.write(text)
+        return
+    out.write_text(text)
+    err_console.print(f"wrote {out}")
+
+
+@app.command()
 def inspect(
     urdf: UrdfOpt = None,
     scene: SceneOpt = None,
@@ -358,7 +449,7 @@ def main() -> None:
     import click
 
     try:
-        rc = app(standalone_mode=False)
+        rc = app(prog_name="baornn", standalone_mode=False)
     except BaornnError as exc:
         _fail(str(exc), exc.exit_code)
     except (KeyboardInterrupt, click.exceptions.Abort):

@@ -28,8 +28,14 @@ from collections.abc import Sequence
 import fcl
 import numpy as np
 
-from baornn_cli.convex import (EXACT_TOL, Hull, bounding_capsule, convex_hull, gjk_distance,
-                               segment_segment_distance)
+from baornn_cli.convex import (
+    EXACT_TOL,
+    Hull,
+    bounding_capsule,
+    convex_hull,
+    gjk_distance,
+    segment_segment_distance,
+)
 from baornn_cli.scene import Scene
 
 
@@ -139,15 +145,15 @@ class CollisionWorld:
         T = np.asarray(T_links_batch, dtype=float)
         single = T.ndim == 3
         T = T[None] if single else T
-        ends = np.einsum("nlij,lej->nlei", T[..., :3, :3], self._cap) + T[:, :, None, :3, 3]
+        ends = self._cap @ np.swapaxes(T[..., :3, :3], -1, -2) + T[:, :, None, :3, 3]
         out = np.full(T.shape[:2], np.inf)
         for core, hull, r in zip(self._obs_core, self._obs_hull, self._obs_radius, strict=True):
             if hull is None:
                 c0, c1 = core[0], core[-1]
                 lb = segment_segment_distance(ends[:, :, 0], ends[:, :, 1], c0, c1) - r
             else:
-                s = ends @ hull.normals.T - hull.offsets  # (N, L, 2, K)
-                lb = np.maximum(s.min(axis=2).max(axis=2), 0.0)
+                s = (ends.reshape(-1, 3) @ hull.normals.T).reshape(*ends.shape[:3], -1)
+                lb = np.maximum((s - hull.offsets).min(axis=2).max(axis=2), 0.0)  # (N, L)
             np.minimum(out, lb - self._cap_r, out=out)
         return out[0] if single else out
 
@@ -199,7 +205,7 @@ class CollisionWorld:
             li = links[i]
             if d[i] > 0 or not self._verified_contact(j, li, R[i], t[i], pa[i], pb[i]):
                 world = self.link_hulls[li] @ R[i].T + t[i]
-                g, a, b = gjk_distance(world, core)
+                g, a, b = gjk_distance(world, core, direction=u[i] if dn[i] > 0 else None)
                 if g > 0:
                     d[i], pa[i], pb[i] = g, a, b
                     continue

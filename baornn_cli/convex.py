@@ -108,7 +108,10 @@ def segment_segment_distance(p1: np.ndarray, q1: np.ndarray,
     """Distance between segments ``p1``–``q1`` and ``p2``–``q2`` (broadcast over ``...``).
 
     Args:
-        p1: Segment starts, shape (..., 3); q1, p2, q2 likewise. Zero-length segments allowed.
+        p1: Start of the first segments [m], shape (..., 3).
+        q1: End of the first segments [m], shape (..., 3).
+        p2: Start of the second segments [m], shape (..., 3).
+        q2: End of the second segments [m], shape (..., 3). Zero-length segments are allowed.
 
     Returns:
         Distances [m], shape (...).
@@ -121,13 +124,18 @@ def segment_segment_distance(p1: np.ndarray, q1: np.ndarray,
     b = np.einsum("...i,...i", d1, d2)
     a_s, e_s = np.where(a > 0, a, 1.0), np.where(e > 0, e, 1.0)
     den = a * e - b * b
-    s = np.where(den > 1e-14 * a_s * e_s, np.clip((b * f - c * e) / np.where(den > 0, den, 1.0),
-                                                   0, 1), 0.0)
-    s = np.where(a > 0, s, 0.0)
-    t = np.where(e > 0, (b * s + f) / e_s, 0.0)
+    # Ericson, Real-Time Collision Detection 5.1.9, branch-free over the batch.
+    s = np.where(den > 1e-14 * a_s * e_s,
+                 np.clip((b * f - c * e) / np.where(den > 0, den, 1.0), 0, 1), 0.0)
+    t = (b * s + f) / e_s
     s = np.where(t < 0, np.clip(-c / a_s, 0, 1), np.where(t > 1, np.clip((b - c) / a_s, 0, 1), s))
-    s = np.where(a > 0, s, 0.0)
     t = np.clip(t, 0, 1)
+    point2 = e <= 0  # second segment is a point: t = 0
+    s = np.where(point2, np.clip(-c / a_s, 0, 1), s)
+    t = np.where(point2, 0.0, t)
+    point1 = a <= 0  # first segment is a point: s = 0
+    s = np.where(point1, 0.0, s)
+    t = np.where(point1, np.where(point2, 0.0, np.clip(f / e_s, 0, 1)), t)
     return np.asarray(np.linalg.norm(r + d1 * s[..., None] - d2 * t[..., None], axis=-1))
 
 
@@ -156,8 +164,8 @@ def _nearest_on_simplex(w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return best_lam, best_lam @ w
 
 
-def gjk_distance(a: np.ndarray, b: np.ndarray, tol: float = EXACT_TOL,
-                 max_iter: int = 200) -> tuple[float, np.ndarray, np.ndarray]:
+def gjk_distance(a: np.ndarray, b: np.ndarray, tol: float = EXACT_TOL, max_iter: int = 200,
+                 direction: np.ndarray | None = None) -> tuple[float, np.ndarray, np.ndarray]:
     """Distance between conv(a) and conv(b), certified by its duality gap.
 
     Slow (pure Python, ~1 ms) but robust to the ties (parallel faces, aligned
@@ -169,11 +177,13 @@ def gjk_distance(a: np.ndarray, b: np.ndarray, tol: float = EXACT_TOL,
         b: Vertices of the second set [m], shape (M, 3).
         tol: Accepted gap between upper and lower bound [m].
         max_iter: Iteration limit.
+        direction: Optional guess of the direction from ``a`` to ``b`` (warm start).
 
     Returns:
         ``(d, pA, pB)``: distance [m] (0.0 if the hulls intersect) and witness points.
     """
-    ia, ib = 0, 0
+    ia, ib = (0, 0) if direction is None else (int(np.argmax(a @ direction)),
+                                               int(np.argmin(b @ direction)))
     pa, pb = a[ia], b[ib]
     sa, sb = [pa], [pb]
     for _ in range(max_iter):

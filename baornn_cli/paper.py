@@ -13,6 +13,7 @@ Run as ``python -m baornn_cli.paper REPORT.md RUN.mcap [RUN.mcap ...]`` (what
 
 from __future__ import annotations
 
+import itertools
 import math
 import sys
 from collections.abc import Sequence
@@ -79,7 +80,7 @@ def _larger_lambda_clearance(t: pl.DataFrame) -> Claim:
              .agg(pl.col("min_distance_m").mean(), pl.col("run").str.join(", "),
                   pl.col("d_min").first()).sort("Lambda"))
         rows = list(g.iter_rows(named=True))
-        for lo, hi in zip(rows, rows[1:], strict=False):
+        for lo, hi in itertools.pairwise(rows):
             up = hi["min_distance_m"] > lo["min_distance_m"]
             ok.append(up)
             ev.append(f"{traj}: Lambda {hi['Lambda']:g} ({hi['run']}, d_min {_mm(hi['d_min'])}) "
@@ -98,9 +99,11 @@ def _converges(t: pl.DataFrame) -> Claim:
         good = tc is not None and tc <= CONVERGE_WITHIN_S and rms is not None and \
             rms <= STEADY_RMS_MAX_M
         ok.append(good)
-        when = "never" if tc is None else f"at t = {tc:.2f} s"
-        ev.append(f"{r['run']}: converges (3 mm band) {when}; after that RMS {_mm(rms)}, "
-                  f"max {_mm(r['settled_error_max_m'])}")
+        if tc is None:
+            ev.append(f"{r['run']}: does not converge (the last step is outside the 3 mm band)")
+        else:
+            ev.append(f"{r['run']}: converges (3 mm band) at t = {tc:.2f} s; after that RMS "
+                      f"{_mm(rms)}, max {_mm(r['settled_error_max_m'])}")
     return Claim(
         f"The error converges from home and stays small (here: within {CONVERGE_WITHIN_S:g} s, "
         f"RMS after convergence ≤ {STEADY_RMS_MAX_M * 1e3:g} mm)", _verdict(ok), tuple(ev))
@@ -156,11 +159,12 @@ def paper_table(mcaps: Sequence[Path]) -> tuple[pl.DataFrame, pl.DataFrame]:
     """Read run logs; return their report table (plus ``dmin_constraint``) and link table."""
     from baornn_cli import report
     from baornn_cli.recording import read_run
+    from baornn_cli.runparams import run_config
 
     logs = [read_run(Path(p)) for p in mcaps]
     names = [Path(p).stem for p in mcaps]
     table = report.report_table(logs, names)
-    flags = [bool(report.run_config(g.meta).get("dmin_constraint", True)) for g in logs]
+    flags = [bool(run_config(g.meta).get("dmin_constraint", True)) for g in logs]
     table = table.with_columns(pl.Series("dmin_constraint", flags, dtype=pl.Boolean))
     return table, report.link_table(logs, names)
 

@@ -12,6 +12,7 @@ panels show the first run. matplotlib is imported inside the functions and only 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from itertools import pairwise
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -58,12 +59,12 @@ def envelope(t: np.ndarray, y: np.ndarray, bins: int = _MAX_BINS) -> tuple[np.nd
     if n <= 2 * bins:
         return t, y
     edges = np.linspace(0, n, bins + 1).astype(int)
-    i_lo = np.array([a + int(np.argmin(y[a:b])) for a, b in zip(edges[:-1], edges[1:],
-                                                                 strict=True)])
-    i_hi = np.array([a + int(np.argmax(y[a:b])) for a, b in zip(edges[:-1], edges[1:],
-                                                                 strict=True)])
-    first = i_lo <= i_hi
-    idx = np.where(first[:, None], np.c_[i_lo, i_hi], np.c_[i_hi, i_lo]).ravel()
+    bounds = list(pairwise(edges.tolist()))
+    i_lo = np.array([a + int(np.argmin(y[a:b])) for a, b in bounds])
+    i_hi = np.array([a + int(np.argmax(y[a:b])) for a, b in bounds])
+    first = (i_lo <= i_hi)[:, None]
+    idx = np.where(first, np.column_stack([i_lo, i_hi]), np.column_stack([i_hi, i_lo]))
+    idx = idx.ravel()
     return t[idx], y[idx]
 
 

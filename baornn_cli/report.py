@@ -24,12 +24,29 @@ from typing import Any, Protocol
 import numpy as np
 import polars as pl
 
-from baornn_cli.runparams import PARAM_COLUMNS, joint_limits, run_params
+from baornn_cli.runparams import PARAM_COLUMNS, joint_limits, run_config, run_params
 
-__all__ = ["DEFAULT_SETTLE_TOL", "GROUP_CONFIG", "PARAM_COLUMNS", "RunLogLike",
-           "distance_metrics", "episodes", "group_runs", "joint_limit_metrics", "link_table",
-           "list_width", "report_table", "run_metrics", "run_row", "settle_index",
-           "step_period", "tracking_metrics"]
+__all__ = [
+    "DEFAULT_SETTLE_TOL",
+    "GROUP_CONFIG",
+    "PARAM_COLUMNS",
+    "RunLogLike",
+    "distance_metrics",
+    "episodes",
+    "group_runs",
+    "joint_limit_metrics",
+    "joint_limits",
+    "link_table",
+    "list_width",
+    "report_table",
+    "run_config",
+    "run_metrics",
+    "run_params",
+    "run_row",
+    "settle_index",
+    "step_period",
+    "tracking_metrics",
+]
 
 DEFAULT_SETTLE_TOL = 0.003
 """Default convergence band [m] (the band ``baornn run``'s acceptance uses)."""

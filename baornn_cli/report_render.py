@@ -27,20 +27,21 @@ JSON_KEYS: dict[str, tuple[Any, str, str, str]] = {
     "run": (pl.String, "", "run", "run name: the MCAP file name without extension"),
     "trajectory": (pl.String, "", "run", "trajectory of the run (config `traj`)"),
     "controller": (pl.String, "", "run", "controller name (config `controller`)"),
-    "Lambda": (pl.Float64, "", "run", "obstacle-penalty weight Lambda (config `params.Lambda`)"),
-    "d_min": (pl.Float64, "m", "run", "distance constraint d_min (config `params.dmin`)"),
+    "Lambda": (pl.Float64, "", "run", "obstacle-penalty weight Lambda (config `lambda`)"),
+    "d_min": (pl.Float64, "m", "run", "distance constraint d_min (config `dmin`)"),
     "c1": (pl.Float64, "", "run", "antenna gain c1"),
     "c2": (pl.Float64, "", "run", "step-size ratio c2"),
     "Ts": (pl.Float64, "s", "run", "control period"),
     "seed": (pl.Int64, "", "run", "random seed"),
     "status": (pl.String, "", "run",
-               "file status: complete | interrupted | failed | truncated"),
+               "file status: complete, interrupted, failed or truncated "
+               "(torn file or no result record)"),
     "steps": (pl.Int64, "", "run", "number of /baornn/step messages read"),
     "duration_s": (pl.Float64, "s", "run", "sim time of the last step"),
     "accepted_fraction": (pl.Float64, "", "run", "fraction of steps whose candidate was accepted"),
     "compute_us_median": (pl.Float64, "µs", "run", "median wall time of a control step"),
     "compute_us_p99": (pl.Float64, "µs", "run", "99th percentile of the control-step wall time"),
-    "error_rms_m": (pl.Float64, "m", "tracking", "RMS of error = ||x_ref - x_ee|| over all steps"),
+    "error_rms_m": (pl.Float64, "m", "tracking", "RMS of error = ‖x_ref − x_ee‖ over all steps"),
     "error_mean_m": (pl.Float64, "m", "tracking", "mean error over all steps"),
     "error_median_m": (pl.Float64, "m", "tracking", "median error over all steps"),
     "error_max_m": (pl.Float64, "m", "tracking", "maximum error over all steps"),
@@ -266,3 +267,12 @@ def _unique_names(paths: Sequence[Path]) -> list[str]:
     """Return file stems, disambiguated with the parent directory when they repeat."""
     stems = [p.stem for p in paths]
     return [f"{p.parent.name}/{p.stem}" if stems.count(p.stem) > 1 else p.stem for p in paths]
+
+
+def json_keys_markdown() -> str:
+    """Return the JSON report keys as a markdown table (key, type, unit, meaning) for docs."""
+    lines = ["| key | type | unit | meaning |", "|---|---|---|---|"]
+    for key, (dtype, unit, _section, text) in JSON_KEYS.items():
+        kind = {pl.String: "string", pl.Int64: "integer", pl.Float64: "number"}.get(dtype, "?")
+        lines.append(f"| `{key}` | {kind} | {unit} | {text} |")
+    return "\n".join(lines) + "\n"

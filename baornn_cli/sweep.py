@@ -64,6 +64,9 @@ from baornn_cli.sweep_table import (
     write_tables,
 )
 
+CONNECT_TIMEOUT = "20s"
+"""How long to wait for the Dask scheduler before giving up."""
+
 Progress = Callable[[int, int, str, str], None]
 """``progress(done, total, run_name, outcome)``; outcome: ``"complete"`` (ran),
 ``"resumed"`` (complete file reused), ``"failed"`` or another file status."""
@@ -211,7 +214,7 @@ def _dask(points: Sequence[SweepPoint], extra: Sequence[str], address: str,
             "(allowed: after pip install \"dask[distributed]\")"
         ) from None
     try:
-        client = Client(address, timeout="20s")
+        client = Client(address, timeout=CONNECT_TIMEOUT)
     except (OSError, TimeoutError) as exc:
         raise ConfigError(
             f"--scheduler: cannot connect to {address}: {exc} "

@@ -96,8 +96,8 @@ def plot_tradeoff(
         if len(means) > 1:
             ax.plot(*zip(*means, strict=True), color="0.5", lw=0.8, ls="--", zorder=0)
         _decorate(ax, sub, error, clearance, traj)
-    fig.suptitle("Clearance vs tracking error over Λ: dots = runs (seeds), "
-                 "large markers = mean ± 95 % CI (t)", fontsize=11)
+    fig.suptitle("Clearance vs tracking error over Λ\n"
+                 "dots: runs (seeds); large markers: mean ± 95 % CI (t)", fontsize=11)
     out_png = Path(out_png)
     out_png.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out_png)
@@ -119,8 +119,12 @@ def _decorate(ax: Any, sub: pl.DataFrame, error: str, clearance: str, traj: str)
         ax.plot([], [], color="tab:red", lw=0.8, ls=":",
                 label="d_min = " + ", ".join(f"{d * 1e3:g}" for d in dmins) + " mm")
     ax.axhline(0.0, color="k", lw=0.6)
-    if sub[error].min() > 0:  # type: ignore[operator]
+    x = sub[error].drop_nulls().to_numpy().astype(float)
+    if x.size and x.min() > 0 and x.max() / x.min() > 20:  # errors spanning decades
+        from matplotlib.ticker import ScalarFormatter
+
         ax.set_xscale("log")
+        ax.xaxis.set_major_formatter(ScalarFormatter())
     ax.set(xlabel=_LABELS.get(error, f"{error} [mm]"),
            ylabel=_LABELS.get(clearance, f"{clearance} [mm]"), title=f"trajectory: {traj}")
     ax.grid(alpha=0.3, which="both")

@@ -23,8 +23,8 @@ from typing import Any
 
 import polars as pl
 
-from baornn_cli.report import PARAM_COLUMNS, run_params
 from baornn_cli.report_render import JSON_KEYS
+from baornn_cli.runparams import PARAM_COLUMNS, run_params
 from baornn_cli.sweep_spec import SweepPoint, SweepSpec, name_part
 
 TIMING_COLUMNS = ("wall_s", "compute_us_median", "compute_us_p99")
@@ -156,7 +156,8 @@ def summarize(results: pl.DataFrame) -> pl.DataFrame:
     cols: list[pl.Series] = []
     for m in metrics:
         mean, std, n = grouped[f"{m}_mean"], grouped[f"{m}_std"], grouped[f"_{m}_n"]
-        lo, hi = [], []
+        lo: list[float | None] = []
+        hi: list[float | None] = []
         for mu, s, k in zip(mean.to_list(), std.to_list(), n.to_list(), strict=True):
             if k is None or k < 2 or mu is None or s is None:
                 lo.append(None)

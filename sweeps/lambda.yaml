@@ -2,9 +2,9 @@
 # 2 paths x 5 Lambda x 5 seeds = 50 runs. d_min = 0.002 m so that the small Lambda
 # values can finish (as the paper had to lower it for Fig. 4f/5f).
 #   baornn sweep sweeps/lambda.yaml --workers 2 --plot
-# Output: sweeps/results/lambda/ (one MCAP per run, results.*, summary.*, tradeoff.png).
+# Output: results/sweeps/lambda/ (one MCAP per run, results.*, summary.*, tradeoff.png).
 name: lambda
-out: results/lambda
+out: ../results/sweeps/lambda
 base:
   dmin: 0.002
 grid:

@@ -108,13 +108,19 @@ def random_points(rng, n):
 # ----------------------------------------------------------- analytic cases
 def test_convex_vs_box_bug_case_is_exact():
     """The case fcl gets wrong for Convex vs Box (2.449) gives 2.0 here: boxes are 8 corners."""
-    world = CollisionWorld([CUBE], Scene((obstacle("box", CUBE + [3, 0, 0]),)))
+    world = CollisionWorld([CUBE], Scene((obstacle("box", CUBE + np.array([3, 0, 0])),)))
     assert world.link_distances(pose()[None])[0] == pytest.approx(2.0, abs=1e-9)
 
 
-def test_axis_aligned_ties_match_analytic_box_and_sphere_distances():
+def test_axis_aligned_ties_match_analytic_box_and_sphere_distances(monkeypatch):
     """Unit-cube link vs box and sphere on a grid of aligned offsets (fcl's GJK stops early there,
-    e.g. 1.658 for a point 2 m from a face centre) equals the analytic AABB formulas."""
+    e.g. 1.658 for a point 2 m from a face centre) equals the analytic AABB formulas; the
+    certificate catches those cases and the numpy GJK fallback is exercised."""
+    import baornn_cli.collision as collision
+
+    calls = []
+    real = collision.gjk_distance
+    monkeypatch.setattr(collision, "gjk_distance", lambda *a, **k: calls.append(1) or real(*a, **k))
     box = CollisionWorld([CUBE], Scene((obstacle("box", CUBE * [1, 2, 0.5]),)))
     ball = CollisionWorld([CUBE], Scene((obstacle("sphere", [0, 0, 0], 0.25),)))
     Q = Rotation.from_euler("xyz", [0.3, -0.7, 1.1]).as_matrix()
@@ -132,6 +138,7 @@ def test_axis_aligned_ties_match_analytic_box_and_sphere_distances():
             got = ball.link_distances(pose(Q, Q @ off)[None])[0]
             p = CUBE @ Q.T + Q @ off
             assert got == pytest.approx(brute_distance(p, np.zeros((1, 3))) - 0.25, abs=TOL)
+    assert calls, "no fcl answer needed the fallback: the tie cases did not test it"
 
 
 def test_capsule_matches_analytic_segment_box_distance():
@@ -172,9 +179,25 @@ def test_random_hulls_and_poses_match_brute_force(kind):
         if d > 0:
             assert np.linalg.norm(p_link - p_obs) == pytest.approx(d, abs=TOL)
         assert brute_distance(p, p_link[None]) < TOL or intersects(p, p_link[None])
-        assert brute_distance(core, p_obs[None]) <= radius + TOL
+        core_dist = (np.linalg.norm(p_obs - core[0]) if kind == "sphere" else
+                     _pt_seg(p_obs, core[0], core[1]) if kind == "capsule" else
+                     0.0 if intersects(core, p_obs[None]) else brute_distance(core, p_obs[None]))
+        if d > 0:
+            assert core_dist == pytest.approx(radius, abs=TOL)
         checked += 1
     assert checked > 20
+
+
+def test_segment_distance_helper_handles_points_and_segments():
+    """convex.segment_segment_distance (used by the bounds) matches the reference, points too."""
+    from baornn_cli.convex import segment_segment_distance
+
+    rng = np.random.default_rng(5)
+    p1, q1, p2, q2 = rng.normal(size=(4, 200, 3))
+    assert np.allclose(segment_segment_distance(p1, q1, p2, q2), _seg_seg(p1, q1, p2, q2))
+    assert np.allclose(segment_segment_distance(p1, q1, p2, p2), _pt_seg(p2, p1, q1))
+    assert np.allclose(segment_segment_distance(p2, p2, p1, q1), _pt_seg(p2, p1, q1))
+    assert np.allclose(segment_segment_distance(p1, p1, p2, p2), np.linalg.norm(p1 - p2, axis=1))
 
 
 def test_penetration_is_never_positive_and_boxes_give_their_depth():
@@ -196,14 +219,15 @@ def test_penetration_is_never_positive_and_boxes_give_their_depth():
 
 def test_touching_boxes_give_zero():
     """Face contact is distance 0 (within the certificate tolerance), not positive."""
-    world = CollisionWorld([CUBE], Scene((obstacle("box", CUBE + [1, 0.2, 0.1]),)))
+    world = CollisionWorld([CUBE], Scene((obstacle("box", CUBE + np.array([1, 0.2, 0.1])),)))
     assert abs(world.link_distances(pose()[None])[0]) <= 1e-6
 
 
 # ------------------------------------------------------- bounds and min_distance
 def _random_world(rng):
-    links = [random_points(rng, int(rng.integers(8, 40))) + [0, 0, 0.1 * i] for i in range(5)]
-    obs = (obstacle("mesh", random_points(rng, 30) + [0.3, 0.2, 0.3]),
+    links = [random_points(rng, int(rng.integers(8, 40))) + np.array([0, 0, 0.1 * i])
+             for i in range(5)]
+    obs = (obstacle("mesh", random_points(rng, 30) + np.array([0.3, 0.2, 0.3])),
            obstacle("sphere", [[-0.3, 0.1, 0.2]], 0.05),
            obstacle("capsule", [[0.1, -0.3, 0.0], [0.1, -0.3, 0.4]], 0.04))
     return CollisionWorld(links, Scene(obs))

@@ -61,7 +61,7 @@ def _check_all_frames(robot: Robot, seed: int) -> None:
     rng = np.random.default_rng(seed)
     for _ in range(5):
         q = _random_q(robot, rng)
-        P, x_ee = robot.fk(q)
+        P, _ = robot.fk(q)
         for frame in range(len(robot.frame_names)):
             offset = rng.normal(scale=0.2, size=3)
             p_world = P[frame, :3, :3] @ offset + P[frame, :3, 3]

@@ -117,3 +117,15 @@ def test_no_tf_falls_back_to_end_effector(runs: tuple[list[Path], dict], tmp_pat
     out = tmp_path / "no-tf.png"
     fig2.savefig(out)
     assert out.stat().st_size > 10_000
+
+
+def test_envelope_keeps_extremes() -> None:
+    """Decimating a long series keeps its one-step minimum and maximum and time order."""
+    t = np.arange(100_000) * 1e-3
+    y = np.sin(t)
+    y[12_345], y[77_777] = -5.0, 7.0
+    te, ye = plots.envelope(t, y, bins=1000)
+    assert len(te) == 2000 and np.all(np.diff(te) >= 0)
+    assert ye.min() == -5.0 and ye.max() == 7.0
+    short = np.arange(10.0)
+    assert plots.envelope(short, short)[1] is short

@@ -151,9 +151,12 @@ def test_dask_cluster_gives_the_process_pool_table(tmp_path: Path) -> None:
     assert q[0] != q[1]
 
 
-def test_unreachable_scheduler_is_a_one_line_error(tmp_path: Path) -> None:
+def test_unreachable_scheduler_is_a_one_line_error(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     """A scheduler address nobody listens on gives a ConfigError naming --scheduler."""
     pytest.importorskip("distributed")
+    monkeypatch.setattr("baornn_cli.sweep.CONNECT_TIMEOUT", "1s")
     path = _sweep(tmp_path, "nosched", {"lambda": [0.005]}, seeds=1)
     with pytest.raises(ConfigError, match="--scheduler") as exc:
         run_sweep(path, scheduler="tcp://127.0.0.1:9")
@@ -198,3 +201,17 @@ def test_tradeoff_plot_is_written(tmp_path: Path) -> None:
     out = plot_tradeoff(_synthetic_results(tmp_path), tmp_path / "fig" / "tradeoff.png")
     assert out.is_file() and out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert os.path.getsize(out) > 20_000
+
+
+def test_shipped_sweeps_expand() -> None:
+    """sweeps/lambda.yaml is the full-length Lambda sweep over both paper paths with 5 seeds;
+    sweeps/tiny.yaml is a few short runs."""
+    root = Path(__file__).resolve().parents[1] / "sweeps"
+    points = expand(load_sweep(root / "lambda.yaml"))
+    assert {p.values["traj"] for p in points} == {"rectangle", "circle"}
+    assert {p.values["seed"] for p in points} == {0, 1, 2, 3, 4}
+    assert len({p.values["lambda"] for p in points}) >= 3
+    assert all(p.config is not None and p.config.duration is None for p in points)
+    tiny = expand(load_sweep(root / "tiny.yaml"))
+    assert 1 < len(tiny) <= 8
+    assert all(p.config is not None and (p.config.duration or 99) <= 1.0 for p in tiny)

@@ -6,8 +6,10 @@
 
 with no obstacle avoidance. ``J⁺`` is the Moore–Penrose inverse; singular values at or below
 ``sigma_cutoff`` count as zero, so the exactly singular home pose of the iiwa (arm straight
-up, rank 1) moves along the one direction it can. ``qdot`` is scaled uniformly into the URDF
-velocity limits (direction kept), and positions are clamped into the joint limits.
+up, rank 1) moves along the one direction it can. Joint limits by clamping (Baerlocher and
+Boulic 2004): a joint that would overshoot is stopped on its limit and the task re-solved
+with the remaining joints. ``qdot`` is then scaled uniformly into the URDF velocity limits
+(direction kept).
 
 ``jmpi-nullspace`` adds Maciejewski and Klein's (1985) obstacle-avoidance term for the
 closest link, restricted to the normal direction. With ``J_n = nᵀ J_o`` the distance rate
@@ -115,24 +117,47 @@ class Jmpi:
         p = pseudoinverse(J, self.gains.sigma_cutoff)
         return p.pinv, p.null
 
-    def _avoid(self, state: State, qdot: np.ndarray, null: np.ndarray) -> np.ndarray:
+    def _distance_row(self, state: State) -> tuple[float, np.ndarray] | None:
+        """Avoidance activation and distance-rate row ``J_n`` at ``state``; None: no avoidance."""
+        return None
+
+    def _avoid(
+        self, qdot: np.ndarray, null: np.ndarray, row: tuple[float, np.ndarray] | None
+    ) -> np.ndarray:
         return qdot
 
     def step(self, q: np.ndarray, x_ref: np.ndarray, xdot_ref: np.ndarray) -> StepOutput:
         """Integrate one resolved-rate step towards ``x_ref``.
+
+        Joint limits by clamping (Baerlocher and Boulic): a joint whose step would leave its
+        range is fixed at the velocity that stops it on the limit, its column removed from the
+        task, and the rest re-solved, until no active joint overshoots.
 
         Args:
             q: Current joint positions, shape (m,).
             x_ref: Reference position of this step [m], shape (3,).
             xdot_ref: Reference velocity of this step [m/s], shape (3,).
         """
-        obj = self.objective
+        obj, ts = self.objective, self.ts
         state = obj.state(q)
         J, v, err = task_velocity(obj, state, x_ref, xdot_ref, self.gains.K)
-        pinv, null = self._pinv(J)
-        qdot = self._avoid(state, pinv @ v, null)
+        lower, upper = obj.lower, obj.upper
+        active = np.ones(len(q), dtype=bool)
+        fixed = np.zeros(len(q))
+        row = self._distance_row(state)
+        while True:
+            Ja = J * active
+            pinv, null = self._pinv(Ja)
+            null *= active[:, None] & active[None, :]
+            qdot = self._avoid(fixed + pinv @ (v - J @ fixed), null, row)
+            q_next = q + ts * qdot
+            over = active & ((q_next > upper) | (q_next < lower))
+            if not over.any():
+                break
+            fixed[over] = (np.clip(q_next[over], lower[over], upper[over]) - q[over]) / ts
+            active &= ~over
         qdot = scale_to_limits(qdot, obj.robot.velocity)
-        return integrate(obj, q, qdot, self.ts, err)
+        return integrate(obj, q, qdot, ts, err)
 
 
 class JmpiNullspace(Jmpi):
@@ -164,27 +189,33 @@ class JmpiNullspace(Jmpi):
         s = min(max((self.ns.d_influence - d) / self._span, 0.0), 1.0)
         return s * s * (3.0 - 2.0 * s)
 
-    def _avoid(self, state: State, qdot: np.ndarray, null: np.ndarray) -> np.ndarray:
+    def _distance_row(self, state: State) -> tuple[float, np.ndarray] | None:
         obj = self.objective
         d_links = obj.link_distances(state)
         if d_links.size == 0:
-            return qdot
+            return None
         link = int(np.argmin(d_links))
         a = self.activation(float(d_links[link]))
         if a == 0.0:
-            return qdot
+            return None
         w = witness(obj, state, link)
-        if w is None:
+        return None if w is None else (a, w.normal @ w.jacobian)
+
+    def _avoid(
+        self, qdot: np.ndarray, null: np.ndarray, row: tuple[float, np.ndarray] | None
+    ) -> np.ndarray:
+        if row is None:
             return qdot
-        Jn = w.normal @ w.jacobian
+        a, Jn = row
         JnN = Jn @ null
-        rate = float(Jn @ qdot)
-        deficit = self.ns.v_escape - rate
+        deficit = self.ns.v_escape - float(Jn @ qdot)
         norm2 = float(JnN @ JnN)
         if deficit <= 0.0 or norm2 == 0.0:
             return qdot
         # (J_n N)⁺ as damped least squares, same adaptive rule as for J: bounded as N J_nᵀ → 0.
         g = self.ns
         sigma = math.sqrt(norm2)
-        lam2 = g.damping * g.damping * (1.0 - (sigma / g.epsilon) ** 2) if sigma < g.epsilon else 0.0
+        lam2 = 0.0
+        if sigma < g.epsilon:
+            lam2 = g.damping * g.damping * (1.0 - (sigma / g.epsilon) ** 2)
         return qdot + a * JnN * (deficit / (norm2 + lam2))

@@ -16,13 +16,14 @@ a link may approach no faster than its distance to ``d_s`` allows, and is pushed
 gives each link's minimum over all obstacles. ``qdot = 0`` satisfies every bound and every
 damper with ``d_i ≥ d_s``; if the solver reports no solution the arm holds still that step.
 
-Solver: qpsolvers with the ``daqp`` backend (dense active-set, exact). Measured on this
-problem (m = 7, 14 bounds, 0–3 dampers; 2000 steps of the circle near the obstacle, median
-per solve on this 2-core machine, qpsolvers 4.13): daqp 41 µs, proxsuite 82 µs,
-osqp 270 µs (and osqp, a first-order ADMM method, stops at its 1e-3/1e-4 tolerances, which
-shows up as velocity noise at the 1 mm level). Calling daqp through qpsolvers costs about
-25 µs of conversion over daqp's own API; we keep qpsolvers for a maintained, swappable
-interface.
+Solver: qpsolvers with the ``daqp`` backend (dense dual active-set, exact). Measured on
+this problem (m = 7, 7 two-sided bounds, 4 dampers: 1000 QPs recorded along the default circle
+next to the obstacle, each solved through ``qpsolvers.solve_qp`` on this 2-core machine,
+qpsolvers 4.13): daqp median 14 µs (p99 23 µs); proxsuite (``proxqp``, dense) 57 µs (p99 94),
+solutions within 3e-5 of daqp; osqp 512 µs (p99 4.8 ms) with sparse inputs (qpsolvers sets the
+ADMM problem up on every call, and warns on dense input), and its 1e-3-tolerance solutions
+differ from daqp's by up to 3e-3 rad/s. daqp is the fastest by 4x and exact, so it is the
+default; the ``solver`` argument takes any other qpsolvers backend.
 
 Logged fields: ``objective`` is the tracking error ``||e||`` [m] at the start of the step,
 ``antenna_length`` is 0, ``step_size`` is ``||q_{k+1} - q_k||``, ``accepted`` whether ``q``
@@ -68,7 +69,7 @@ class QpGains:
     limit_gain: float = 0.5
     xi: float = 1.0
     d_influence: float = 0.15
-    margin: float = 0.0
+    margin: float = 0.001
 
     def __post_init__(self) -> None:
         check_ranges(self, {

@@ -7,8 +7,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from baornn_cli.controllers.base import Controller
 from baornn_cli.controllers.baornn import Baornn, BaornnGains
+from baornn_cli.controllers.base import Controller
 from baornn_cli.controllers.gains import build_gains, gain_names
 from baornn_cli.controllers.jmpi import Jmpi, JmpiGains, JmpiNullspace, NullspaceGains
 from baornn_cli.controllers.qp import Qp, QpGains

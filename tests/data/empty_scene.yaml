@@ -1,0 +1,2 @@
+# An empty scene: no obstacles.
+[]

@@ -1,0 +1,158 @@
+"""Baseline controllers (jmpi, jmpi-nullspace, qp) on the paper's circle and the default scene."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from baornn_cli.config import RunConfig
+from baornn_cli.controllers.gains import gain_names
+from baornn_cli.controllers.qp import QpGains
+from baornn_cli.controllers.registry import (
+    CONTROLLER_NAMES,
+    GAIN_NAMES,
+    build_controller,
+    check_gains,
+)
+from baornn_cli.controllers.velocity import witness
+from baornn_cli.errors import ConfigError
+from baornn_cli.simulate import Experiment, prepare, simulate
+
+BASELINES = ("jmpi", "jmpi-nullspace", "qp")
+FAR_SCENE = """obstacles:
+  - name: far
+    box: {size: [0.2, 0.2, 0.2]}
+    position: [0.0, -1.5, 0.3]
+"""
+
+
+class MemorySink:
+    """Keeps the numeric fields of every step."""
+
+    def __init__(self) -> None:
+        self.t: list[float] = []
+        self.error: list[float] = []
+        self.min_distance: list[float] = []
+        self.q: list[np.ndarray] = []
+        self.step_size: list[float] = []
+
+    def frame_due(self, t: float) -> bool:
+        return False
+
+    def write_step(self, **f: object) -> None:
+        self.t.append(f["t"])  # type: ignore[arg-type]
+        self.error.append(f["error"])  # type: ignore[arg-type]
+        self.min_distance.append(f["min_distance"])  # type: ignore[arg-type]
+        self.q.append(np.array(f["q"]))
+        self.step_size.append(f["step_size"])  # type: ignore[arg-type]
+
+
+def _run(exp: Experiment, name: str, gains: dict[str, float] | None = None) -> MemorySink:
+    sink = MemorySink()
+    result = simulate(exp, sink, build_controller(name, exp, exp.objective(), gains or {}))
+    assert result.status == "complete"
+    return sink
+
+
+def _within_limits(exp: Experiment, sink: MemorySink) -> bool:
+    Q = np.array(sink.q)
+    lower, upper = exp.robot.lower, exp.robot.upper
+    return bool(((lower <= Q) & (upper >= Q)).all())
+
+
+@pytest.fixture(scope="module")
+def far_circle(tmp_path_factory: pytest.TempPathFactory) -> Experiment:
+    scene = tmp_path_factory.mktemp("scene") / "far.yaml"
+    scene.write_text(FAR_SCENE)
+    return prepare(RunConfig(traj="circle", scene=scene, ts=0.002, duration=4.0))
+
+
+@pytest.mark.parametrize("name", BASELINES)
+def test_tracks_circle_without_obstacle(far_circle: Experiment, name: str) -> None:
+    """From home, each baseline tracks the circle to ≤ 1 mm RMS after 3 s, inside the limits."""
+    sink = _run(far_circle, name)
+    t, e = np.array(sink.t), np.array(sink.error)
+    assert e[0] > 0.5  # it really starts far away (home, arm straight up)
+    settled = e[t >= 3.0]
+    assert np.sqrt(np.mean(settled**2)) <= 1e-3
+    assert settled.max() <= 2e-3
+    assert _within_limits(far_circle, sink)
+    assert min(sink.min_distance) > 0.15  # the obstacle really is out of the way
+
+
+@pytest.fixture(scope="module")
+def default_circle() -> Experiment:
+    return prepare(RunConfig(traj="circle", ts=0.01, duration=30.0))
+
+
+def test_jmpi_collides_with_the_default_obstacle(default_circle: Experiment) -> None:
+    """Without avoidance (the paper's "traditional" method) a link hits the obstacle by 23 s."""
+    sink = _run(default_circle, "jmpi")
+    d, t = np.array(sink.min_distance), np.array(sink.t)
+    assert d[t <= 23.0].min() <= 0.0
+    assert np.array(sink.error)[t >= 3.0].max() < 1e-3  # it collides while tracking well
+
+
+@pytest.mark.parametrize("name", ["jmpi-nullspace", "qp"])
+def test_avoiding_baselines_keep_dmin(default_circle: Experiment, name: str) -> None:
+    """Through the stretch where jmpi collides, min_distance stays ≥ dmin and tracking holds."""
+    sink = _run(default_circle, name)
+    d, t = np.array(sink.min_distance), np.array(sink.t)
+    assert d.min() >= default_circle.config.params.dmin
+    assert np.array(sink.error)[t >= 3.0].max() < 2e-3
+    assert _within_limits(default_circle, sink)
+
+
+def test_damper_normal_gives_the_distance_rate(default_circle: Experiment) -> None:
+    """The witness normal and Jacobian predict the distance change of a small joint step."""
+    exp = default_circle
+    obj = exp.objective()
+    rng = np.random.default_rng(0)
+    q = exp.q0 + np.array([0.3, 0.6, 0.4, -0.9, 0.1, 0.6, 0.0])  # a link near the obstacle
+    state = obj.state(q)
+    link = int(np.argmin(obj.link_distances(state)))
+    w = witness(obj, state, link)
+    assert w is not None and w.distance > 0
+    for _ in range(5):
+        dq = rng.normal(size=7) * 1e-5
+        d_next = obj.link_distances(obj.state(q + dq))[link]
+        np.testing.assert_allclose(d_next - w.distance, w.normal @ w.jacobian @ dq, atol=2e-8)
+
+
+def test_gains_unknown_name_lists_the_allowed_ones(default_circle: Experiment) -> None:
+    """An unknown gain name is a one-line ConfigError naming the controller's gains."""
+    with pytest.raises(ConfigError, match=r"gains: Kp: unknown gain for controller 'qp' "
+                       r"\(allowed: K, rho, limit_gain, xi, d_influence, margin\)"):
+        build_controller("qp", default_circle, default_circle.objective(), {"Kp": 1.0})
+    with pytest.raises(ConfigError, match="allowed: none"):
+        check_gains("baornn", {"K": 1.0})
+
+
+def test_gains_out_of_range_and_overrides(default_circle: Experiment) -> None:
+    """Gains override their defaults by name; out-of-range values are rejected."""
+    c = build_controller("qp", default_circle, default_circle.objective(), {"xi": 0.5})
+    assert c.gains == QpGains(xi=0.5)  # type: ignore[attr-defined]
+    with pytest.raises(ConfigError, match=r"gains: limit_gain: 2.0 out of range"):
+        build_controller("qp", default_circle, default_circle.objective(), {"limit_gain": 2})
+
+
+def test_registry_names() -> None:
+    """Every registered controller has a gains entry; baselines name their gains dataclass."""
+    assert CONTROLLER_NAMES == ("baornn", "jmpi", "jmpi-nullspace", "qp")
+    assert set(GAIN_NAMES) == set(CONTROLLER_NAMES)
+    assert GAIN_NAMES["qp"] == gain_names(QpGains)
+
+
+def test_every_controller_builds_with_its_name(default_circle: Experiment) -> None:
+    """build_controller returns a controller whose name is the one asked for."""
+    for name in CONTROLLER_NAMES:
+        c = build_controller(name, default_circle, default_circle.objective(), {})
+        assert c.name == name
+
+
+def test_unknown_controller_is_a_config_error(tmp_path: Path, default_circle: Experiment) -> None:
+    """An unknown controller name is a ConfigError listing the allowed names."""
+    with pytest.raises(ConfigError, match="allowed: baornn, jmpi, jmpi-nullspace, qp"):
+        build_controller("pid", default_circle, default_circle.objective(), {})

@@ -1,0 +1,204 @@
+"""End to end: the real `baornn` command in a subprocess, as users type it."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from mcap.reader import make_reader
+from mcap_protobuf.decoder import DecoderFactory
+
+from baornn_cli.robot import load_robot
+from baornn_cli.runlog import read_run
+
+BAORNN = [sys.executable, "-m", "baornn_cli"]
+
+
+def baornn(*args: str, cwd: Path | None = None, timeout: float = 120) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [*BAORNN, *args], capture_output=True, text=True, cwd=cwd, timeout=timeout, check=False
+    )
+
+
+def one_line_error(proc: subprocess.CompletedProcess, code: int = 2) -> str:
+    """The process failed with `code` and printed exactly one line, no traceback."""
+    assert proc.returncode == code, (proc.returncode, proc.stdout, proc.stderr)
+    lines = [line for line in proc.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1, proc.stderr
+    assert "Traceback" not in proc.stderr
+    return lines[0]
+
+
+def test_help_lists_commands():
+    """`baornn --help` names every command; `--version` prints the version."""
+    proc = baornn("--help")
+    assert proc.returncode == 0
+    for cmd in ("run", "report", "plot", "inspect", "repair", "sweep"):
+        assert cmd in proc.stdout
+    assert baornn("--version").stdout.startswith("baornn ")
+
+
+@pytest.fixture(scope="module")
+def short_run(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("run") / "circle.mcap"
+    proc = baornn("run", "--traj", "circle", "--lambda", "0.005", "--duration", "0.3",
+                  "--seed", "3", "--out", str(out))
+    assert proc.returncode == 0, proc.stderr
+    assert "steady-state RMS error" in proc.stdout
+    return out
+
+
+def test_run_log_is_consistent_with_the_robot(short_run: Path):
+    """Every decoded /baornn/step: x_ee = f(q), error = ||x_ref - x_ee||, min = min(links)."""
+    from baornn_cli.collision import CollisionWorld
+    from baornn_cli.scene import load_scene
+
+    robot = load_robot()
+    world = CollisionWorld([link.points for link in robot.collision_links], load_scene())
+    rows = []
+    with short_run.open("rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        for _, channel, message, proto in reader.iter_decoded_messages(topics=["/baornn/step"]):
+            rows.append((message.log_time, proto))
+    assert len(rows) == 301
+    t0 = rows[0][0]
+    for k, (log_time, m) in enumerate(rows[::20]):
+        q = np.array(m.q)
+        poses, x_ee = robot.fk(q)
+        np.testing.assert_allclose(m.x_ee, x_ee, atol=1e-12)
+        assert m.error == pytest.approx(np.linalg.norm(np.array(m.x_ref) - x_ee), abs=1e-12)
+        d = world.link_distances(poses[robot.collision_frames])
+        np.testing.assert_allclose(m.link_distances, d, atol=1e-9)
+        assert m.min_distance == pytest.approx(min(m.link_distances), abs=1e-15)
+        assert log_time - t0 == round(k * 20 * 1e-3 * 1e9)
+        assert np.all(q >= robot.lower) and np.all(q <= robot.upper)
+
+
+def test_existing_output_needs_force(short_run: Path):
+    """A second run onto the same file fails (exit 2, one line) and leaves the file intact."""
+    before = short_run.read_bytes()
+    line = one_line_error(baornn("run", "--traj", "circle", "--duration", "0.05",
+                                 "--out", str(short_run), "--quiet"))
+    assert str(short_run) in line and "--force" in line
+    assert short_run.read_bytes() == before
+
+
+def test_report_json_and_plot(short_run: Path, tmp_path: Path):
+    """`report --format json` parses and names the run; `plot` writes a PNG."""
+    proc = baornn("report", str(short_run), "--format", "json")
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(proc.stdout)
+    assert data["runs"][0]["steps"] == 301 and data["runs"][0]["status"] == "complete"
+    png = tmp_path / "p.png"
+    proc = baornn("plot", str(short_run), "-o", str(png))
+    assert proc.returncode == 0, proc.stderr
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def _write(tmp_path: Path, name: str, text: str) -> Path:
+    p = tmp_path / name
+    p.write_text(text)
+    return p
+
+
+@pytest.mark.parametrize(
+    ("make_args", "needle"),
+    [
+        (lambda tp: ["run", "--traj", "nosuchpath"], "nosuchpath"),
+        (lambda tp: ["run", "--traj", str(_write(tp, "t.yaml", "type: circle\nradius: -1\n"))],
+         "t.yaml"),
+        (lambda tp: ["run", "--traj", str(_write(tp, "far.csv", "t,x,y,z\n0,0,0,3\n1,0,0,3\n"))],
+         "far.csv"),
+        (lambda tp: ["run", "--traj", "circle", "--lambda", "-1"], "lambda"),
+        (lambda tp: ["run", "--traj", "circle", "--q0", "1,2"], "q0"),
+        (lambda tp: ["run", "--traj", "circle", "--controller", "pid"], "controller"),
+        (lambda tp: ["run", "--traj", "circle", "--urdf", str(_write(tp, "r.urdf", "<robot"))],
+         "r.urdf"),
+        (lambda tp: ["run", "--traj", "circle", "--scene",
+                     str(_write(tp, "s.yaml", "- box: {size: [1, 1]}\n"))], "s.yaml"),
+        (lambda tp: ["run", "--traj", "circle", "--scene",
+                     str(_write(tp, "hit.yaml", "- sphere: {radius: 0.2}\n  position: [0, 0, 0.8]\n"))],
+         "hit.yaml"),
+        (lambda tp: ["run", "--traj", "circle", "--dmin", "0.5"], "dmin"),
+        (lambda tp: ["report", str(_write(tp, "x.mcap", "not an mcap"))], "x.mcap"),
+        (lambda tp: ["inspect", "--q", "0,0"], "--q"),
+    ],
+)
+def test_bad_input_is_one_line_exit_2(tmp_path: Path, make_args, needle: str):
+    """Each bad file or value: exit 2, one stderr line naming the file or field, no traceback."""
+    line = one_line_error(baornn(*make_args(tmp_path), cwd=tmp_path))
+    assert needle in line
+    assert not list(tmp_path.glob("runs/*.mcap"))
+
+
+def test_inspect_json_keys():
+    """`inspect --json` has the documented keys; home flange at z = 1.306 m; distances match."""
+    proc = baornn("inspect", "--json", "--geometry")
+    assert proc.returncode == 0, proc.stderr
+    info = json.loads(proc.stdout)
+    for key in ("joints", "links", "ee_link", "q", "ee_position", "link_poses",
+                "link_distances", "min_distance", "obstacles", "link_hulls", "obstacle_hulls"):
+        assert key in info
+    assert info["ee_position"] == pytest.approx([0, 0, 1.306], abs=1e-12)
+    assert info["min_distance"] == pytest.approx(min(info["link_distances"].values()))
+    assert len(info["joints"]) == 7 and info["joints"][1]["upper"] == pytest.approx(np.radians(120))
+
+
+def test_inspect_third_party_urdf_with_package_paths():
+    """A URDF with package:// OBJ meshes loads via --package-path, in an empty scene."""
+    data = Path(__file__).parent / "data"
+    urdf = data / "mypkg" / "urdf" / "arm.urdf"
+    empty = data / "empty_scene.yaml"
+    proc = baornn("inspect", "--urdf", str(urdf), "--scene", str(empty), "--json",
+                  "--package-path", str(data))
+    assert proc.returncode == 0, proc.stderr
+    info = json.loads(proc.stdout)
+    assert info["links"] and info["obstacles"] == [] and info["min_distance"] is None
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_signal_mid_run_gives_valid_interrupted_log(tmp_path: Path, sig: int):
+    """Ctrl-C or SIGTERM mid-run: exit 130 and a valid indexed log with status interrupted."""
+    out = tmp_path / "int.mcap"
+    proc = subprocess.Popen([*BAORNN, "run", "--traj", "circle", "--out", str(out), "--quiet"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while (not out.exists() or out.stat().st_size < 20_000) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.3)
+    proc.send_signal(sig)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err
+    log = read_run(out)
+    assert log.status == "interrupted"
+    assert 0 < len(log.steps) < 50_001
+    with out.open("rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary is not None and summary.statistics.message_count > 0
+
+
+def test_sigkill_then_repair(tmp_path: Path):
+    """A SIGKILLed run loses at most about 1 s of steps; `repair` makes an indexed log of the rest."""
+    out = tmp_path / "killed.mcap"
+    proc = subprocess.Popen([*BAORNN, "run", "--traj", "circle", "--out", str(out), "--quiet"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 60
+    while not out.exists() and time.monotonic() < deadline:
+        time.sleep(0.02)
+    time.sleep(2.5)
+    proc.kill()
+    proc.wait(timeout=30)
+    fixed = tmp_path / "fixed.mcap"
+    proc2 = baornn("repair", str(out), "--out", str(fixed))
+    assert proc2.returncode == 0, proc2.stderr
+    log = read_run(fixed)
+    assert log.status == "truncated"
+    assert len(log.steps) > 0
+    assert baornn("report", str(out)).returncode == 0  # the torn file reads too
