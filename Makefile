@@ -5,7 +5,10 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
 
 .DEFAULT_GOAL := help
-.PHONY: help install demo test lint bench paper compare clean
+.PHONY: help install demo test lint bench clean
+
+include paper.mk
+include compare.mk
 
 help:  ## Show this help
 	@awk 'BEGIN {FS = ":.*## "} /^[a-zA-Z_-]+:.*## / {printf "  \033[36m%-10s\033[0m %s\n", $$1, $$2}' $(MAKEFILE_LIST)
@@ -18,8 +21,10 @@ $(STAMP): pyproject.toml
 
 install: $(STAMP)  ## Create .venv and install baornn with its dev tools
 
-demo: $(STAMP)  ## Run a short default experiment (circle, 10 s) and print its summary
-	$(BIN)/baornn inspect
+demo: $(STAMP)  ## Run a short default experiment (circle, first 10 s), print its summary, plot it
+	$(BIN)/baornn run --traj circle --lambda 0.005 --duration 10 --out runs/demo-circle.mcap --force
+	$(BIN)/baornn plot runs/demo-circle.mcap -o runs/demo-circle.png
+	@echo "Replay runs/demo-circle.mcap in Foxglove with the layout from 'baornn layout -o baornn-layout.json'."
 
 test: $(STAMP)  ## Run the test suite (lint included)
 	$(BIN)/ruff check baornn_cli tests scripts
@@ -30,6 +35,9 @@ lint: $(STAMP)  ## ruff + mypy
 	$(BIN)/ruff check baornn_cli tests scripts
 	$(BIN)/ruff format --check baornn_cli tests scripts
 	$(BIN)/mypy
+
+bench: $(STAMP)  ## Control-loop benchmark: BAORNN step time (median, p99), breakdown, vs a plain loop
+	$(BIN)/python scripts/bench.py
 
 clean:  ## Remove the venv and build outputs
 	rm -rf $(VENV) build dist *.egg-info .pytest_cache .mypy_cache .ruff_cache

@@ -29,6 +29,7 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
+    rich_markup_mode=None,
     context_settings={"help_option_names": ["-h", "--help"]},
 )
 out_console = Console()
@@ -54,7 +55,11 @@ EeOpt = Annotated[
 ]
 PkgOpt = Annotated[
     list[Path] | None,
-    typer.Option("--package-path", help="Directory searched for package:// meshes (repeatable)."),
+    typer.Option(
+        "--package-path",
+        metavar="DIR",
+        help="Directory searched for package:// meshes (repeatable).",
+    ),
 ]
 
 
@@ -79,20 +84,27 @@ def run(
         ),
     ] = None,
     lambda_: Annotated[
-        float | None, typer.Option("--lambda", help="Penalty weight Lambda (0: no avoidance).")
+        float | None,
+        typer.Option("--lambda", help="Penalty weight Lambda (0: no avoidance). Default 0.005."),
     ] = None,
     dmin: Annotated[
-        float | None, typer.Option("--dmin", help="Minimum distance d_min [m].")
+        float | None,
+        typer.Option("--dmin", help="Minimum link-obstacle distance d_min [m]. Default 0.02."),
     ] = None,
-    beta: Annotated[float | None, typer.Option("--beta", help="Penalty exponent beta.")] = None,
+    beta: Annotated[
+        float | None, typer.Option("--beta", help="Penalty exponent beta. Default 1.")
+    ] = None,
     c1: Annotated[
-        float | None, typer.Option("--c1", help="Antenna gain c1 (lambda_k = c1 sqrt(g_k)).")
+        float | None,
+        typer.Option("--c1", help="Antenna gain c1: lambda_k = c1 sqrt(g_k). Default 0.002."),
     ] = None,
     c2: Annotated[
-        float | None, typer.Option("--c2", help="Step ratio c2 (delta_k = c2 lambda_k).")
+        float | None, typer.Option("--c2", help="Step ratio c2: delta_k = c2 lambda_k. Default 2.")
     ] = None,
-    ts: Annotated[float | None, typer.Option("--ts", help="Sampling time Ts [s].")] = None,
-    seed: Annotated[int | None, typer.Option("--seed", help="Random seed.")] = None,
+    ts: Annotated[
+        float | None, typer.Option("--ts", help="Sampling time Ts [s]. Default 0.001.")
+    ] = None,
+    seed: Annotated[int | None, typer.Option("--seed", help="Random seed. Default 0.")] = None,
     urdf: UrdfOpt = None,
     ee_link: EeOpt = None,
     scene: SceneOpt = None,
@@ -105,7 +117,11 @@ def run(
     ] = None,
     gain: Annotated[
         list[str] | None,
-        typer.Option("--gain", help="Controller gain NAME=VALUE (baselines; repeatable)."),
+        typer.Option(
+            "--gain",
+            metavar="NAME=VALUE",
+            help="Controller gain NAME=VALUE (baselines; repeatable).",
+        ),
     ] = None,
     dmin_constraint: Annotated[
         bool | None,
@@ -119,7 +135,8 @@ def run(
         str | None, typer.Option("--q0", help="Start joint positions, comma-separated [rad].")
     ] = None,
     duration: Annotated[
-        float | None, typer.Option("--duration", help="Run only the first S seconds of the path.")
+        float | None,
+        typer.Option("--duration", help="Run only the first S seconds of the path [s]."),
     ] = None,
     iterations: Annotated[
         int | None, typer.Option("--iterations", help="Search iterations per control step.")
@@ -354,6 +371,104 @@ def repair(
 
     steps = repair_log(broken, out, overwrite=force)
     err_console.print(f"recovered {steps} steps into {out}")
+
+
+@app.command()
+def sweep(
+    sweep_file: Annotated[
+        Path,
+        typer.Argument(help="Sweep YAML (base, grid, seeds, out).", exists=True, dir_okay=False),
+    ],
+    workers: Annotated[
+        int | None,
+        typer.Option(
+            "--workers",
+            "-w",
+            help="Local worker processes (default: number of cores; 0: in-process).",
+        ),
+    ] = None,
+    scheduler: Annotated[
+        str | None,
+        typer.Option(
+            "--scheduler", help="Dask scheduler address tcp://HOST:PORT (runs on that cluster)."
+        ),
+    ] = None,
+    plot: Annotated[bool, typer.Option("--plot", help="Also draw <out>/tradeoff.png.")] = False,
+    rerun: Annotated[
+        bool, typer.Option("--rerun", help="Ignore complete MCAPs; run every point again.")
+    ] = False,
+    quiet: Annotated[
+        bool, typer.Option("--quiet", "-q", help="No progress bar or summary.")
+    ] = False,
+) -> None:
+    """Run a parameter grid (x seeds) on a process pool or a Dask cluster; write results tables."""
+    import polars as pl
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    from baornn_cli.sweep import run_sweep
+    from baornn_cli.sweep_plot import plot_tradeoff
+
+    if quiet:
+        result = run_sweep(sweep_file, workers, scheduler, None, resume=not rerun)
+    else:
+        with Progress(
+            TextColumn("[bold]sweep"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TextColumn("{task.fields[last]}"),
+            TimeElapsedColumn(),
+            TextColumn("ETA"),
+            TimeRemainingColumn(),
+            console=err_console,
+        ) as bar:
+            task = bar.add_task("sweep", total=None, last="")
+
+            def progress(done: int, total: int, name: str, outcome: str) -> None:
+                bar.update(task, completed=done, total=total, last=f"{outcome}: {name}")
+
+            result = run_sweep(sweep_file, workers, scheduler, progress, resume=not rerun)
+    if plot:
+        plot_tradeoff(result.results, result.spec.out / "tradeoff.png")
+    if not quiet:
+        out_console.print(
+            f"{len(result.results)} runs ({result.ran} run, {result.resumed} reused, "
+            f"{result.failed} failed) in {result.wall_s:.1f} s on {result.executor}; "
+            f"tables in {result.spec.out}"
+        )
+    if result.failed:
+        for r in result.results.filter(pl.col("status") == "failed").iter_rows(named=True):
+            err_console.print(f"failed: {r['run']}: {r['error']}", markup=False, highlight=False)
+
+
+@app.command("paper-report", hidden=True)
+def paper_report_cmd(
+    out: Annotated[Path, typer.Argument(help="REPORT.md to write.", dir_okay=False)],
+    runs: Annotated[list[Path], typer.Argument(help="The paper runs' logs.", dir_okay=False)],
+) -> None:
+    """Write the paper-reproduction report (used by `make paper`)."""
+    from baornn_cli.paper import paper_report
+
+    paper_report(runs, out)
+    err_console.print(f"wrote {out}")
+
+
+@app.command("compare-report", hidden=True)
+def compare_report_cmd(
+    out: Annotated[Path, typer.Argument(help="COMPARE.md to write.", dir_okay=False)],
+    runs: Annotated[list[Path], typer.Argument(help="The comparison runs' logs.", dir_okay=False)],
+) -> None:
+    """Write the controller-comparison table (used by `make compare`)."""
+    from baornn_cli.compare import write_comparison
+
+    write_comparison(runs, out)
+    err_console.print(f"wrote {out}")
 
 
 @app.command()

@@ -23,7 +23,9 @@ radius for spheres and capsules). Never positive for intersecting hulls.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import fcl
 import numpy as np
@@ -37,6 +39,9 @@ from baornn_cli.convex import (
     segment_segment_distance,
 )
 from baornn_cli.scene import Scene
+
+#: Margin for floating-point rounding in bounds [m] (far above their ~1e-15 m error).
+BOUND_EPS = 1e-9
 
 
 def _fcl_convex(vertices: np.ndarray, faces: np.ndarray | None) -> fcl.CollisionObject:
@@ -63,6 +68,25 @@ def _segment_hits(hull: Hull, p: np.ndarray, q: np.ndarray, tol: float = 1e-9) -
             t = a / (a - b)
             lo, hi = (max(lo, t), hi) if a > tol else (lo, min(hi, t))
     return lo <= hi + 1e-12
+
+
+@dataclass(frozen=True, slots=True)
+class Witnesses:
+    """Exact distances of (link, pose) pairs with what certified them, world frame.
+
+    Attributes:
+        d: Distances [m], shape (k,).
+        p_link: Witness points on the links [m], shape (k, 3).
+        p_obs: Witness points on the obstacle [m], shape (k, 3).
+        normal: Unit normal of the certificate's slab, shape (k, 3).
+        obs_min: The obstacle's support ``min u.x`` along ``normal`` [m], shape (k,).
+    """
+
+    d: np.ndarray
+    p_link: np.ndarray
+    p_obs: np.ndarray
+    normal: np.ndarray
+    obs_min: np.ndarray
 
 
 class CollisionWorld:
@@ -102,10 +126,12 @@ class CollisionWorld:
         vmax = max((len(v) for v in self.link_hulls), default=1)
         self._padded = np.array([np.vstack([v, np.repeat(v[:1], vmax - len(v), axis=0)])
                                  for v in self.link_hulls]).reshape(-1, vmax, 3)
+        self._padded_t = np.ascontiguousarray(self._padded.transpose(0, 2, 1))  # (L, 3, V)
 
         self._obs_core: list[np.ndarray] = []
         self._obs_hull: list[Hull | None] = []
         self._obs_radius: list[float] = []
+        self._obs_core_t: list[np.ndarray] = []  # (3, V) for batched supports
         self._obs_objs = []
         self.obstacle_hulls: list[np.ndarray] = []
         for o in scene.obstacles:
@@ -123,8 +149,13 @@ class CollisionWorld:
                 self._obs_objs.append(_fcl_convex(core, hull.faces))
                 self.obstacle_hulls.append(core)
             self._obs_core.append(core)
+            self._obs_core_t.append(np.ascontiguousarray(core.T))
             self._obs_hull.append(hull)
             self._obs_radius.append(float(o.radius))
+        #: Largest distance of a hull vertex from its link frame's origin [m], shape (L,):
+        #: a pose change (dR, dt) moves every point of link i by <= |dt| + |dR|_2 r_i.
+        self.link_radius = np.array([float(np.sqrt((v * v).sum(axis=1)).max())
+                                     for v in self.link_hulls])
         self._req = fcl.DistanceRequest(enable_nearest_points=True, enable_signed_distance=True)
 
     # ---------------------------------------------------------------- bounds
@@ -161,51 +192,109 @@ class CollisionWorld:
     def _exact(self, T_links: np.ndarray, links: np.ndarray
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Exact distance of each link in ``links`` to its nearest obstacle, with witnesses."""
-        k = len(links)
-        best = np.full(k, np.inf)
-        best_a, best_b = np.full((k, 3), np.nan), np.full((k, 3), np.nan)
-        R, t = T_links[links, :3, :3], T_links[links, :3, 3]
-        for i, li in enumerate(links):
-            self._link_objs[li].setRotation(R[i])
-            self._link_objs[li].setTranslation(t[i])
+        return self._exact_pairs(T_links[links, :3, :3], T_links[links, :3, 3], links)[:3]
+
+    def _exact_pairs(self, R: np.ndarray, t: np.ndarray, links: np.ndarray
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Exact distance of link ``links[i]`` at pose ``(R[i], t[i])`` to its nearest obstacle.
+
+        The value of each pair is a deterministic function of that pair alone (the
+        same pose gives the same bits whatever else is in the batch): fcl's GJK keeps
+        no state between queries, the certificate's arithmetic is per pair (scalar,
+        or numpy products stacked per pair), and its fallback sees only that pair.
+        The optimised control path relies on this to reproduce the plain one.
+
+        Args:
+            R: Link rotations, shape (k, 3, 3).
+            t: Link translations [m], shape (k, 3).
+            links: Link index of each pair, shape (k,); repeats allowed.
+
+        Returns:
+            ``(d (k,), p_link (k, 3), p_obstacle (k, 3), u (k, 3), obs_min (k,))`` [m],
+            world frame; ``u`` is the certificate's slab normal and ``obs_min`` the
+            obstacle's support ``min u.x`` (for the nearest obstacle).
+        """
         objs = [self._link_objs[li] for li in links]
+        req, distance, result = self._req, fcl.distance, fcl.DistanceResult
+        best = best_a = best_b = best_u = best_om = np.zeros(0)
         for j, oobj in enumerate(self._obs_objs):
-            dl, wit = [], []
-            for obj in objs:
-                res = fcl.DistanceResult()  # a reused result keeps the old minimum
-                dl.append(fcl.distance(obj, oobj, self._req, res))
-                wit.append(res.nearest_points)
-            d, w = np.array(dl), np.array(wit).reshape(k, 2, 3)
-            pa, pb = w[:, 0], w[:, 1]
-            d, pa, pb = self._certify(j, links, R, t, d, pa, pb)
+            dl: list[float] = []
+            wl: list[np.ndarray] = []
+            for obj, Ri, ti in zip(objs, R, t, strict=True):
+                obj.setRotation(Ri)
+                obj.setTranslation(ti)
+                res = result()  # a reused result keeps the old minimum
+                dl.append(distance(obj, oobj, req, res))
+                wl.extend(res.nearest_points)
+            w = np.array(wl).reshape(-1, 2, 3)
+            d, pa, pb, u, om = self._certify(j, links, R, t, dl, w)
             r = self._obs_radius[j]
             if r > 0:  # move the obstacle witness from the core to the surface
                 gap = pa - pb
                 norm = np.linalg.norm(gap, axis=1, keepdims=True)
                 pb = np.where(d[:, None] > 0, pb + gap * (r / np.where(norm > 0, norm, 1.0)), pb)
                 d = d - r
+            if j == 0:
+                best, best_a, best_b, best_u, best_om = d, pa, pb, u, om
+                continue
             better = d < best
             best[better], best_a[better], best_b[better] = d[better], pa[better], pb[better]
-        return best, best_a, best_b
+            best_u[better], best_om[better] = u[better], om[better]
+        return best, best_a, best_b, best_u, best_om
 
     def _certify(self, j: int, links: np.ndarray, R: np.ndarray, t: np.ndarray,
-                 d: np.ndarray, pa: np.ndarray, pb: np.ndarray
-                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Accept fcl's core distances that a separating slab proves; redo the others."""
-        core = self._obs_core[j]
-        n = pb - pa
-        dn = np.linalg.norm(n, axis=1)
-        u = n / np.where(dn > 0, dn, 1.0)[:, None]
-        m = np.einsum("kij,ki->kj", R, u)  # the slab normal in each link's frame
-        link_max = (self._padded[links] @ m[:, :, None]).max(axis=(1, 2)) + \
-            np.einsum("ki,ki->k", t, u)
-        lower = (core @ u.T).min(axis=0) - link_max
-        ok = (d > 0) & (np.abs(dn - d) <= EXACT_TOL) & (d - lower <= EXACT_TOL)
-        for i in np.flatnonzero(~ok):
+                 d_fcl: list[float], w: np.ndarray
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Accept fcl's core distances that a separating slab proves; redo the others.
+
+        For fcl's witnesses ``pa`` (link) and ``pb`` (obstacle core), ``u = (pb - pa)/|pb - pa|``:
+        the slab between the link's and the obstacle's support planes normal to ``u`` has
+        width ``lower <= true distance <= |pb - pa|``. fcl's ``d`` is accepted when
+        ``d > 0``, ``| |pb - pa| - d | <= EXACT_TOL`` and ``d - lower <= EXACT_TOL``.
+
+        Args:
+            j: Obstacle index.
+            links: Link of each pair, shape (k,).
+            R: Link rotations, shape (k, 3, 3).
+            t: Link translations [m], shape (k, 3).
+            d_fcl: fcl's distances [m], k values.
+            w: fcl's witnesses ``(pa, pb)`` [m], shape (k, 2, 3).
+
+        Returns:
+            ``(d (k,), pa (k, 3), pb (k, 3))``, certified (or recomputed) [m], and the
+            slab's ``u`` (k, 3) and ``min u.x`` over the obstacle (k,) [m].
+        """
+        tol, sqrt = EXACT_TOL, math.sqrt
+        n = (w[:, 1] - w[:, 0]).tolist()
+        tl = t.tolist()
+        Rl = R.reshape(-1, 9).tolist()
+        dn, u, m, tu = [], [], [], []
+        for (x, y, z), (r0, r1, r2, r3, r4, r5, r6, r7, r8), (t0, t1, t2) in zip(
+                n, Rl, tl, strict=True):
+            norm = sqrt(x * x + y * y + z * z)
+            s = 1.0 / norm if norm > 0 else 0.0
+            ux, uy, uz = x * s, y * s, z * s
+            dn.append(norm)
+            u.append((ux, uy, uz))
+            m.append((r0 * ux + r3 * uy + r6 * uz, r1 * ux + r4 * uy + r7 * uz,
+                      r2 * ux + r5 * uy + r8 * uz))  # R^T u: the normal in the link frame
+            tu.append(t0 * ux + t1 * uy + t2 * uz)
+        # Supports, stacked per pair: (k, V, 3) @ (k, 3, 1) and (k, 1, 3) @ (3, V_obstacle).
+        ua = np.array(u)
+        link_max = (self._padded[links] @ np.array(m)[:, :, None]).max(axis=1)[:, 0].tolist()
+        om_a = (ua[:, None, :] @ self._obs_core_t[j]).min(axis=2)[:, 0]
+        obs_min = om_a.tolist()
+        bad = [i for i, (di, ni, lm, om, ti) in enumerate(
+                   zip(d_fcl, dn, link_max, obs_min, tu, strict=True))
+               if not (di > 0 and abs(ni - di) <= tol and di - (om - (lm + ti)) <= tol)]
+        d = np.array(d_fcl)
+        pa, pb = w[:, 0].copy(), w[:, 1].copy()
+        for i in bad:
             li = links[i]
             if d[i] > 0 or not self._verified_contact(j, li, R[i], t[i], pa[i], pb[i]):
                 world = self.link_hulls[li] @ R[i].T + t[i]
-                g, a, b = gjk_distance(world, core, direction=u[i] if dn[i] > 0 else None)
+                g, a, b = gjk_distance(world, self._obs_core[j],
+                                       direction=np.array(u[i]) if dn[i] > 0 else None)
                 if g > 0:
                     d[i], pa[i], pb[i] = g, a, b
                     continue
@@ -213,7 +302,7 @@ class CollisionWorld:
                     d[i], pa[i], pb[i] = 0.0, a, b
                     continue
             d[i] = min(d[i], 0.0)
-        return d, pa, pb
+        return d, pa, pb, ua, om_a
 
     def _verified_contact(self, j: int, li: int, R: np.ndarray, t: np.ndarray,
                           pa: np.ndarray, pb: np.ndarray) -> bool:
@@ -240,6 +329,44 @@ class CollisionWorld:
             return np.full(self.n_links, np.inf)
         return self._exact(np.asarray(T_links, float), np.arange(self.n_links))[0]
 
+    def pair_distances(self, R: np.ndarray, t: np.ndarray, links: np.ndarray) -> np.ndarray:
+        """Exact distance of link ``links[i]`` posed at ``(R[i], t[i])`` to its nearest obstacle.
+
+        Each value equals, bit for bit, what :meth:`link_distances` gives that link at
+        that pose (whatever the other pairs are), so callers may query any subset.
+
+        Args:
+            R: World rotations of the links, shape (k, 3, 3).
+            t: World positions of the link frames [m], shape (k, 3).
+            links: Link index of each pair, shape (k,) int; repeats allowed.
+
+        Returns:
+            Distances [m], shape (k,); +inf if there are no obstacles.
+        """
+        links = np.asarray(links, dtype=np.intp)
+        if not self._obs_objs or not len(links):
+            return np.full(len(links), np.inf)
+        return self._exact_pairs(R, t, links)[0]
+
+    def pair_witnesses(self, R: np.ndarray, t: np.ndarray, links: np.ndarray) -> Witnesses:
+        """:meth:`pair_distances` with witness points and certificate slabs, world frame."""
+        links = np.asarray(links, dtype=np.intp)
+        if not self._obs_objs or not len(links):
+            nan = np.full((len(links), 3), np.nan)
+            inf = np.full(len(links), np.inf)
+            return Witnesses(inf, nan, nan, nan, inf.copy())
+        return Witnesses(*self._exact_pairs(R, t, links))
+
+    @property
+    def single_plain_obstacle(self) -> bool:
+        """Whether the scene is one obstacle without radius (witness bounds then apply)."""
+        return len(self._obs_objs) == 1 and self._obs_radius[0] == 0
+
+    @property
+    def padded_link_hulls_t(self) -> np.ndarray:
+        """Link hull vertices, link frame, padded to a common count V, shape (L, 3, V) [m]."""
+        return self._padded_t
+
     def min_distance(self, T_links: np.ndarray) -> tuple[float, int]:
         """Exact minimum link–obstacle distance and its link, skipping links that cannot win.
 
@@ -258,7 +385,10 @@ class CollisionWorld:
         lb = self.lower_bounds(T)
         first = int(np.argmin(lb))
         d0 = float(self._exact(T, np.array([first]))[0][0])
-        rest = np.flatnonzero((lb < d0) | (lb <= 0))
+        # A computed distance is within EXACT_TOL of the true one, so a link is skipped
+        # only if its bound minus that tolerance (and rounding) still exceeds d0: the
+        # result is then exactly min(link_distances(T)), bit for bit.
+        rest = np.flatnonzero((lb - (EXACT_TOL + BOUND_EPS) <= d0) | (lb <= 0))
         rest = rest[rest != first]
         if not len(rest):
             return d0, first

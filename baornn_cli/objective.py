@@ -5,6 +5,13 @@
 Distances depend only on the configuration (obstacles are static), so the geometric part of an
 evaluation is computed once per distinct ``q`` and kept in a small cache; re-evaluating ``g`` for
 an unchanged ``q`` against a moved reference costs only the tracking term.
+
+**Optimised path** (:meth:`Objective.near_states`, used by BAORNN when ``optimised``): near a
+state whose exact per-link distances are known, every link's distance at a nearby pose lies in
+a rigorous interval (:func:`distance_intervals`); only links whose interval can hold the minimum
+are queried exactly, with the same per-pair function (:meth:`CollisionWorld.pair_distances`) as
+the unoptimised path. The minimum distance — the only distance that enters ``g`` and the
+constraint — is therefore the same number, bit for bit, and so is every control decision.
 """
 
 from __future__ import annotations
@@ -14,7 +21,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from baornn_cli.collision import CollisionWorld
+from baornn_cli.collision import CollisionWorld, Witnesses
+from baornn_cli.nearby import distance_intervals, penalty_bounds, tighten, witness_bounds
 from baornn_cli.robot import Robot
 
 
@@ -48,6 +56,13 @@ class State:
         penalty: ``Lambda / min_distance**beta`` (inf in contact with Lambda > 0).
         feasible: Whether the distance constraint holds.
         link_distances: Exact per-link distances [m], filled on demand.
+        exact: False for a *bounded* state of the optimised path: ``min_distance``,
+            ``penalty`` and ``feasible`` are then not set yet; ``d_bounds`` encloses them
+            (:meth:`Objective.refine` makes it exact).
+        d_bounds: ``(lo (L,), hi (L,))`` enclosing each link's exact distance [m].
+        d_range: ``(min lo, min hi)``: encloses the exact minimum distance [m].
+        witnesses: Witnesses and certificate slabs of the exact per-link distances,
+            when known (the base of nearby bounds).
     """
 
     q: np.ndarray
@@ -58,6 +73,10 @@ class State:
     penalty: float
     feasible: bool
     link_distances: np.ndarray | None = field(default=None)
+    exact: bool = True
+    d_bounds: tuple[np.ndarray, np.ndarray] | None = None
+    d_range: tuple[float, float] = (-math.inf, math.inf)
+    witnesses: Witnesses | None = None
 
 
 class Objective:
@@ -65,20 +84,29 @@ class Objective:
 
     _CACHE_SIZE = 8
 
-    def __init__(self, robot: Robot, world: CollisionWorld, params: ObjectiveParams) -> None:
+    def __init__(
+        self, robot: Robot, world: CollisionWorld, params: ObjectiveParams, optimised: bool = True
+    ) -> None:
         """Bind the objective to a robot, a world and weights.
 
         Args:
             robot: Kinematic model (fast FK).
             world: Collision world whose links follow ``robot.collision_links``.
             params: Weights and constraint.
+            optimised: Whether controllers may use :meth:`near_states` (same results,
+                fewer exact distance queries); False runs the plain path everywhere.
         """
         self.robot = robot
         self.world = world
         self.params = params
+        self.optimised = optimised and bool(world.n_links) and bool(world.obstacle_hulls)
         self._frames = np.asarray(robot.collision_frames, dtype=np.intp)
+        self._links = np.arange(len(self._frames))
         self._needs_distance = params.Lambda > 0.0 or params.dmin_constraint
         self._cache: dict[bytes, State] = {}
+        self._prefetched: dict[bytes, int] = {}
+        self._prefetch_poses = np.zeros((0, 0, 4, 4))
+        self._prefetch_x = np.zeros((0, 3))
 
     @property
     def lower(self) -> np.ndarray:
@@ -118,6 +146,8 @@ class Objective:
         key = q.tobytes()
         hit = self._cache.get(key)
         if hit is not None:
+            if not hit.exact:
+                self.refine([hit])
             return hit
         poses, x_ee = self.robot.fk(q)
         return self._remember(key, self._geometry(q.copy(), poses, x_ee))
@@ -129,13 +159,171 @@ class Objective:
             Q: Joint positions, shape (N, m).
         """
         out: list[State | None] = [self._cache.get(q.tobytes()) for q in Q]
+        self.refine([s for s in out if s is not None])
         missing = [i for i, s in enumerate(out) if s is None]
         if missing:
-            poses, x_ee = self.robot.fk_batch(Q[missing])
+            poses, x_ee = self._poses(Q, missing)
             for j, i in enumerate(missing):
                 q = Q[i].copy()
                 out[i] = self._remember(q.tobytes(), self._geometry(q, poses[j], x_ee[j]))
         return out  # type: ignore[return-value]
+
+    def near_states(
+        self, base: State, Q: np.ndarray, full: bool = False, bounded: bool = False
+    ) -> list[State]:
+        """Return the states of configurations near ``base``, querying few exact distances.
+
+        Exact results equal :meth:`states` bit for bit (same ``min_distance``, feasibility
+        and penalty): each link's exact distance lies in a rigorous interval
+        (:mod:`baornn_cli.nearby`), and a link is skipped only when its interval lies
+        above another link's, so the minimum over the queried links is the minimum over
+        all links, computed by the same per-pair function.
+
+        Args:
+            base: An exact state near ``Q`` (its all-link distances and witnesses are
+                computed here if not known yet).
+            Q: Joint positions near ``base.q``, shape (N, m).
+            full: Compute every link's exact distance and witnesses (``link_distances``),
+                for a state that will be logged and become the next base.
+            bounded: Return states with bounds only (``exact`` False) where not cached;
+                :meth:`feasibility`, :meth:`value_bounds` and :meth:`refine` use them.
+        """
+        if not self._needs_distance and not full:
+            return self.states(Q)
+        out: list[State | None] = [self._cache.get(q.tobytes()) for q in Q]
+        missing = [i for i, s in enumerate(out) if s is None]
+        if full:
+            self.refine([s for s in out if s is not None], full=True)
+        if not missing:
+            return out  # type: ignore[return-value]
+        poses, x_ee = self._poses(Q, missing)
+        T = poses[:, self._frames]  # (n, L, 4, 4)
+        bounds = None if full else self._bounds(base, T)
+        if bounds is not None:
+            lo, hi = bounds
+            ranges = zip(lo.min(axis=1).tolist(), hi.min(axis=1).tolist(), strict=True)
+        for j, i in enumerate(missing):
+            q = Q[i].copy()
+            state = State(q, poses[j], x_ee[j], math.nan, -1, math.nan, False, exact=False)
+            if bounds is not None:
+                state.d_bounds = (lo[j], hi[j])
+                state.d_range = next(ranges)
+            out[i] = self._remember(q.tobytes(), state)
+        if not bounded:
+            self.refine([out[i] for i in missing], full=full)  # type: ignore[misc]
+        return out  # type: ignore[return-value]
+
+    def _bounds(self, base: State, T: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Intervals of every link's exact distance at link poses T (n, L, 4, 4) near base.
+
+        The witness bounds (:func:`~baornn_cli.nearby.witness_bounds`) where the scene allows
+        them, else the displacement intervals (:func:`distance_intervals`).
+        """
+        self._complete(base)
+        Tb = base.poses[self._frames]
+        assert base.witnesses is not None and base.link_distances is not None
+        true = witness_bounds(self.world, Tb, base.witnesses, T)
+        lo, hi = (
+            distance_intervals(base.link_distances, Tb, T, self.world.link_radius)
+            if true is None
+            else (np.full(T.shape[:2], -np.inf), np.full(T.shape[:2], np.inf))
+        )
+        return tighten(lo, hi, true)
+
+    def _complete(self, state: State) -> None:
+        """Give a state its all-link distances and witnesses (one query, once)."""
+        if not state.exact or state.witnesses is None:
+            self.refine([state], full=True)
+
+    def refine(self, states: list[State], full: bool = False) -> None:
+        """Make bounded states exact, with one batched exact query of the links that can win.
+
+        Args:
+            states: States from :meth:`near_states` (exact ones are left as they are,
+                unless ``full`` asks for their all-link distances).
+            full: Also compute all links' distances and witnesses.
+        """
+        todo = [s for s in states if not s.exact or (full and s.witnesses is None)]
+        if not todo:
+            return
+        if full:
+            for s in todo:  # usually one: the accepted candidate
+                T = s.poses[self._frames]
+                w = self.world.pair_witnesses(T[:, :3, :3], T[:, :3, 3], self._links)
+                link = int(np.argmin(w.d))
+                self._set_distance(s, float(w.d[link]), link)
+                s.link_distances, s.witnesses = w.d, w
+            return
+        L = len(self._frames)
+        sel = np.ones((len(todo), L), dtype=bool)
+        for k, s in enumerate(todo):
+            if s.d_bounds is not None:  # links whose interval starts above the smallest
+                lo, hi = s.d_bounds  # upper end cannot be the minimum
+                sel[k] = lo <= hi.min()
+        ci, li = np.nonzero(sel)
+        T = np.stack([s.poses for s in todo])[ci, self._frames[li]]
+        d = np.full((len(todo), L), np.inf)
+        d[ci, li] = self.world.pair_distances(T[:, :3, :3], T[:, :3, 3], li)
+        for k, s in enumerate(todo):
+            link = int(np.argmin(d[k]))
+            self._set_distance(s, float(d[k, link]), link)
+
+    def _set_distance(self, s: State, d: float, link: int) -> None:
+        """Fill an exact minimum distance into ``s`` (the same arithmetic as :meth:`_geometry`)."""
+        p = self.params
+        if not self._needs_distance:
+            d, link = math.nan, -1
+        if p.Lambda > 0.0:
+            s.penalty = float(p.Lambda / d**p.beta if d > 0.0 else math.inf)
+        else:
+            s.penalty = 0.0
+        s.feasible = bool(not p.dmin_constraint or d > p.dmin)
+        s.min_distance, s.closest_link, s.exact = float(d), int(link), True
+
+    def feasibility(self, s: State) -> bool | None:
+        """Whether ``s`` satisfies the distance constraint; None if its bounds cannot tell."""
+        if s.exact:
+            return s.feasible
+        p = self.params
+        if not p.dmin_constraint:
+            return True
+        lo, hi = s.d_range
+        if lo > p.dmin:
+            return True
+        return False if hi <= p.dmin else None
+
+    def value_bounds(self, s: State, x_ref: np.ndarray) -> tuple[float, float]:
+        """Bounds of :meth:`value` (both equal to it for an exact state)."""
+        if s.exact:
+            g = self.value(s, x_ref)
+            return g, g
+        e = self.tracking(s, x_ref)
+        p = self.params
+        if p.Lambda <= 0.0:
+            return e, e
+        p_lo, p_hi = penalty_bounds(*s.d_range, p.Lambda, p.beta)
+        return e + p_lo, e + p_hi
+
+    def prefetch(self, Q: np.ndarray) -> None:
+        """Compute the poses of configurations that may be evaluated soon, in one batch.
+
+        :meth:`near_states` then takes their poses from here. ``fk_batch`` rows equal
+        ``fk`` bit for bit (tested), so prefetching changes no result.
+
+        Args:
+            Q: Joint positions, shape (N, m).
+        """
+        poses, x_ee = self.robot.fk_batch(Q)
+        self._prefetched = {q.tobytes(): i for i, q in enumerate(Q)}
+        self._prefetch_poses, self._prefetch_x = poses, x_ee
+
+    def _poses(self, Q: np.ndarray, rows: list[int]) -> tuple[np.ndarray, np.ndarray]:
+        """Poses (n, F, 4, 4) and x_ee (n, 3) of ``Q[rows]``, from :meth:`prefetch` if there."""
+        got = self._prefetched
+        idx = [got.get(Q[i].tobytes(), -1) for i in rows]
+        if -1 in idx:
+            return self.robot.fk_batch(Q[rows])
+        return self._prefetch_poses[idx], self._prefetch_x[idx]
 
     @staticmethod
     def tracking(state: State, x_ref: np.ndarray) -> float:

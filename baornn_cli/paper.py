@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import itertools
 import math
-import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -62,33 +61,48 @@ def _lambda0_collides(t: pl.DataFrame) -> Claim:
     for r in runs.iter_rows(named=True):
         hit = (r["collision_steps"] or 0) > 0
         ok.append(hit)
-        ev.append(f"{r['run']} ({r['trajectory']}): {'collides' if hit else 'no collision'}, "
-                  f"{r['collision_steps']} steps in {r['collision_episodes']} episodes, "
-                  f"min distance {_mm(r['min_distance_m'])}")
+        ev.append(
+            f"{r['run']} ({r['trajectory']}): {'collides' if hit else 'no collision'}, "
+            f"{r['collision_steps']} steps in {r['collision_episodes']} episode(s), "
+            f"min distance {_mm(r['min_distance_m'])}"
+        )
     paths = sorted(set(runs["trajectory"].to_list()))
     if runs.height and len(paths) < 2:
         ev.append(f"only {', '.join(paths)} was run with Lambda = 0 (the paper: both paths)")
-    return Claim("Lambda = 0 (avoidance off) collides on both paths (Fig. 3)", _verdict(ok),
-                 tuple(ev))
+    return Claim(
+        "Lambda = 0 (avoidance off) collides on both paths (Fig. 3)", _verdict(ok), tuple(ev)
+    )
 
 
 def _larger_lambda_clearance(t: pl.DataFrame) -> Claim:
     runs = t.filter((pl.col("Lambda") > 0) & pl.col("dmin_constraint"))
     ev, ok = [], []
     for traj in sorted(set(runs["trajectory"].to_list())):
-        g = (runs.filter(pl.col("trajectory") == traj).group_by("Lambda")
-             .agg(pl.col("min_distance_m").mean(), pl.col("run").str.join(", "),
-                  pl.col("d_min").first()).sort("Lambda"))
+        g = (
+            runs.filter(pl.col("trajectory") == traj)
+            .group_by("Lambda")
+            .agg(
+                pl.col("min_distance_m").mean(),
+                pl.col("run").str.join(", "),
+                pl.col("d_min").first(),
+            )
+            .sort("Lambda")
+        )
         rows = list(g.iter_rows(named=True))
         for lo, hi in itertools.pairwise(rows):
             up = hi["min_distance_m"] > lo["min_distance_m"]
             ok.append(up)
-            ev.append(f"{traj}: Lambda {hi['Lambda']:g} ({hi['run']}, d_min {_mm(hi['d_min'])}) "
-                      f"→ min distance {_mm(hi['min_distance_m'])} "
-                      f"{'>' if up else '≤'} {_mm(lo['min_distance_m'])} at Lambda "
-                      f"{lo['Lambda']:g} ({lo['run']}, d_min {_mm(lo['d_min'])})")
-    return Claim("Larger Lambda gives a larger minimum distance (Fig. 4a vs 4f, 5a vs 5f)",
-                 _verdict(ok), tuple(ev))
+            ev.append(
+                f"{traj}: Lambda {hi['Lambda']:g} ({hi['run']}, d_min {_mm(hi['d_min'])}) "
+                f"→ min distance {_mm(hi['min_distance_m'])} "
+                f"{'>' if up else '≤'} {_mm(lo['min_distance_m'])} at Lambda "
+                f"{lo['Lambda']:g} ({lo['run']}, d_min {_mm(lo['d_min'])})"
+            )
+    return Claim(
+        "Larger Lambda gives a larger minimum distance (Fig. 4a vs 4f, 5a vs 5f)",
+        _verdict(ok),
+        tuple(ev),
+    )
 
 
 def _converges(t: pl.DataFrame) -> Claim:
@@ -96,17 +110,26 @@ def _converges(t: pl.DataFrame) -> Claim:
     ev, ok = [], []
     for r in runs.iter_rows(named=True):
         tc, rms = r["t_converge_s"], r["settled_error_rms_m"]
-        good = tc is not None and tc <= CONVERGE_WITHIN_S and rms is not None and \
-            rms <= STEADY_RMS_MAX_M
+        good = (
+            tc is not None
+            and tc <= CONVERGE_WITHIN_S
+            and rms is not None
+            and rms <= STEADY_RMS_MAX_M
+        )
         ok.append(good)
         if tc is None:
             ev.append(f"{r['run']}: does not converge (the last step is outside the 3 mm band)")
         else:
-            ev.append(f"{r['run']}: converges (3 mm band) at t = {tc:.2f} s; after that RMS "
-                      f"{_mm(rms)}, max {_mm(r['settled_error_max_m'])}")
+            ev.append(
+                f"{r['run']}: converges (3 mm band) at t = {tc:.2f} s; after that RMS "
+                f"{_mm(rms)}, max {_mm(r['settled_error_max_m'])}"
+            )
     return Claim(
         f"The error converges from home and stays small (here: within {CONVERGE_WITHIN_S:g} s, "
-        f"RMS after convergence ≤ {STEADY_RMS_MAX_M * 1e3:g} mm)", _verdict(ok), tuple(ev))
+        f"RMS after convergence ≤ {STEADY_RMS_MAX_M * 1e3:g} mm)",
+        _verdict(ok),
+        tuple(ev),
+    )
 
 
 def _constraints(t: pl.DataFrame) -> Claim:
@@ -114,20 +137,24 @@ def _constraints(t: pl.DataFrame) -> Claim:
     for r in t.iter_rows(named=True):
         margin = r["joint_limit_margin"]
         limits_ok = margin is None or margin >= 0
-        parts = [f"joint-limit margin {margin:.4f} rad ({r['joint_limit_joint']})"
-                 if margin is not None else "no joint limits recorded"]
+        parts = [
+            f"joint-limit margin {margin:.4f} rad ({r['joint_limit_joint']})"
+            if margin is not None
+            else "no joint limits recorded"
+        ]
         good = limits_ok
         if r["dmin_constraint"]:
             below = r["steps_below_dmin"] or 0
             good = good and below == 0
-            parts.append(f"{below} steps below d_min = {_mm(r['d_min'])} "
-                         f"(min distance {_mm(r['min_distance_m'])})")
+            parts.append(
+                f"{below} steps below d_min = {_mm(r['d_min'])} "
+                f"(min distance {_mm(r['min_distance_m'])})"
+            )
         else:
             parts.append("d_min constraint off")
         ok.append(good)
         ev.append(f"{r['run']}: " + ", ".join(parts))
-    return Claim("Joint limits, and d_min when active, are never violated", _verdict(ok),
-                 tuple(ev))
+    return Claim("Joint limits, and d_min when active, are never violated", _verdict(ok), tuple(ev))
 
 
 def check_claims(table: pl.DataFrame) -> list[Claim]:
@@ -140,8 +167,12 @@ def check_claims(table: pl.DataFrame) -> list[Claim]:
             ``settled_error_rms_m``, ``settled_error_max_m``, ``steps_below_dmin``,
             ``joint_limit_margin``, ``joint_limit_joint``.
     """
-    return [_lambda0_collides(table), _larger_lambda_clearance(table), _converges(table),
-            _constraints(table)]
+    return [
+        _lambda0_collides(table),
+        _larger_lambda_clearance(table),
+        _converges(table),
+        _constraints(table),
+    ]
 
 
 def render_claims(claims: Sequence[Claim]) -> str:
@@ -150,8 +181,10 @@ def render_claims(claims: Sequence[Claim]) -> str:
     for c in claims:
         lines.append(f"- **{c.claim}**: {c.verdict}.")
         lines += [f"  - {e}" for e in c.evidence]
-    lines.append("- **g is monotone for a fixed reference (Theorem 1)**: not tested by these "
-                 "runs (the references move); checked by the test suite on a fixed reference.")
+    lines.append(
+        "- **g is monotone for a fixed reference (Theorem 1)**: not tested by these "
+        "runs (the references move); checked by the test suite on a fixed reference."
+    )
     return "\n".join(lines)
 
 
@@ -179,43 +212,24 @@ def paper_report(mcaps: Sequence[Path], out_md: Path) -> list[Claim]:
 
     table, links = paper_table(mcaps)
     claims = check_claims(table)
-    statuses = ", ".join(f"{r} ({s})" for r, s in zip(table["run"], table["status"],
-                                                        strict=True))
-    text = "\n".join([
-        "# Reproduction of Khan, Li, Luo (2020), Section IV",
-        "",
-        f"Runs ({len(mcaps)}): {statuses}. Configs: `experiments/paper/<run>.yaml`; "
-        "figures: `<run>.png`, `fig4-overlay.png`, `fig5-overlay.png`.",
-        "",
-        "## Claims of the paper",
-        "",
-        render_claims(claims),
-        "",
-        "## Report tables (`baornn report --format markdown`)",
-        "",
-        render_tables(table.drop("dmin_constraint"), links, "markdown", 0.003),
-    ])
+    statuses = ", ".join(f"{r} ({s})" for r, s in zip(table["run"], table["status"], strict=True))
+    text = "\n".join(
+        [
+            "# Reproduction of Khan, Li, Luo (2020), Section IV",
+            "",
+            f"Runs ({len(mcaps)}): {statuses}. Configs: `experiments/paper/<run>.yaml`; "
+            "figures: `<run>.png`, `fig4-overlay.png`, `fig5-overlay.png`.",
+            "",
+            "## Claims of the paper",
+            "",
+            render_claims(claims),
+            "",
+            "## Report tables (`baornn report --format markdown`)",
+            "",
+            render_tables(table.drop("dmin_constraint"), links, "markdown", 0.003),
+        ]
+    )
     out_md = Path(out_md)
     out_md.parent.mkdir(parents=True, exist_ok=True)
     out_md.write_text(text, encoding="utf-8")
     return claims
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """``python -m baornn_cli.paper OUT.md RUN.mcap ...``: write the report; exit 2 on bad input."""
-    from baornn_cli.errors import BaornnError
-
-    args = list(sys.argv[1:] if argv is None else argv)
-    if len(args) < 2:
-        sys.stderr.write("usage: python -m baornn_cli.paper OUT.md RUN.mcap [RUN.mcap ...]\n")
-        return 2
-    try:
-        paper_report([Path(a) for a in args[1:]], Path(args[0]))
-    except BaornnError as exc:
-        sys.stderr.write(f"error: {exc}\n")
-        return exc.exit_code
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -18,13 +18,16 @@ import numpy as np
 from baornn_cli.collision import CollisionWorld
 from baornn_cli.config import RunConfig
 from baornn_cli.controllers.base import Controller
-from baornn_cli.controllers.registry import make_controller
+from baornn_cli.controllers.registry import check_gains, make_controller
 from baornn_cli.errors import ConfigError, InfeasibleError
 from baornn_cli.objective import Objective, ObjectiveParams
 from baornn_cli.robot import Robot, load_robot
 from baornn_cli.runstats import RunStats
 from baornn_cli.scene import Scene, load_scene
 from baornn_cli.trajectory import Trajectory, check_reach, load_trajectory
+
+#: Control steps whose reference is sampled at once (bounded memory on long runs).
+REFERENCE_CHUNK = 4096
 
 
 class StepSink(Protocol):
@@ -88,13 +91,18 @@ class Experiment:
     q0: np.ndarray
     times: np.ndarray
 
-    def objective(self) -> Objective:
-        """A fresh objective bound to this experiment's robot, world and weights."""
+    def objective(self, optimised: bool = True) -> Objective:
+        """A fresh objective bound to this experiment's robot, world and weights.
+
+        Args:
+            optimised: Allow the fast path (identical results; see :mod:`baornn_cli.objective`).
+        """
         p = self.config.params
         return Objective(
             self.robot,
             self.world,
             ObjectiveParams(p.Lambda, p.beta, p.dmin, p.dmin_constraint),
+            optimised=optimised,
         )
 
 
@@ -128,6 +136,7 @@ def prepare(config: RunConfig) -> Experiment:
         InputError: Bad files or values (one line naming file and field).
         InfeasibleError: The start pose collides or is closer than ``dmin``.
     """
+    check_gains(config.controller, config.gains)
     robot = load_robot(config.urdf, config.ee_link, config.package_paths)
     scene = load_scene(config.scene)
     world = CollisionWorld([link.points for link in robot.collision_links], scene)
@@ -188,6 +197,7 @@ def simulate(
     progress: Callable[[int, int], None] | None = None,
     should_stop: Callable[[], bool] = lambda: False,
     progress_every: int = 1000,
+    optimised: bool = True,
 ) -> RunResult:
     """Run the controller along the trajectory, sending every step to ``sink``.
 
@@ -198,12 +208,13 @@ def simulate(
         progress: Called as ``progress(done, total)`` every ``progress_every`` steps.
         should_stop: Polled every step; True ends the run as "interrupted".
         progress_every: Steps between progress calls.
+        optimised: Run the optimised path (bit-identical ``q``; False = the plain path,
+            for tests and benchmarks). Ignored when ``controller`` is given.
     """
-    objective = exp.objective()
+    objective = exp.objective(optimised)
     if controller is None:
         controller = make_controller(exp, objective)
-    x_ref_all = exp.trajectory.sample(exp.times)
-    xdot_ref_all = exp.trajectory.velocity(exp.times)
+    x_ref_all = xdot_ref_all = np.zeros((0, 3))
     q = exp.q0.copy()
     stats = RunStats()
     total = len(exp.times)
@@ -215,10 +226,14 @@ def simulate(
         if should_stop():
             status = "interrupted"
             break
+        if k % REFERENCE_CHUNK == 0:  # sampled in chunks: memory does not grow with steps
+            chunk = exp.times[k : k + REFERENCE_CHUNK]
+            x_ref_all = exp.trajectory.sample(chunk)
+            xdot_ref_all = exp.trajectory.velocity(chunk)
         t = float(exp.times[k])
-        x_ref = x_ref_all[k]
+        x_ref = x_ref_all[k % REFERENCE_CHUNK]
         c0 = perf()
-        out = controller.step(q, x_ref, xdot_ref_all[k])
+        out = controller.step(q, x_ref, xdot_ref_all[k % REFERENCE_CHUNK])
         compute_us = (perf() - c0) * 1e-3
         q = out.q
         state = objective.state(q)

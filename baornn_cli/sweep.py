@@ -24,7 +24,7 @@ whichever executor runs them, except :data:`~baornn_cli.sweep_table.TIMING_COLUM
   everything in the calling process (debugging).
 - Dask distributed (``scheduler="tcp://HOST:PORT"``): the points are submitted to an
   existing cluster with ``distributed.Client(scheduler)``. Each Dask worker runs
-  ``baornn_cli.sweep.execute_point``, so every worker needs baornn installed (same
+  ``baornn_cli.sweep_worker.execute_point``, so every worker needs baornn installed (same
   version) and the sweep's ``out`` directory at the same path on a shared filesystem:
   **workers write the MCAPs there, and return each run's results row to the client**,
   which writes the tables. Input files (URDF, scene, trajectory files) are read by the
@@ -40,7 +40,6 @@ whichever executor runs them, except :data:`~baornn_cli.sweep_table.TIMING_COLUM
 
 from __future__ import annotations
 
-import json
 import multiprocessing
 import os
 import time
@@ -53,16 +52,12 @@ from typing import Any
 
 import polars as pl
 
-from baornn_cli.errors import BaornnError, ConfigError, RunLogError
+from baornn_cli.errors import ConfigError
 from baornn_cli.sweep_spec import SweepPoint, SweepSpec, expand, load_sweep
-from baornn_cli.sweep_table import (
-    extra_keys,
-    metric_row,
-    param_row,
-    results_table,
-    summarize,
-    write_tables,
-)
+from baornn_cli.sweep_table import extra_keys, results_table, summarize, write_tables
+from baornn_cli.sweep_worker import execute_point, failed_row
+
+__all__ = ["CONNECT_TIMEOUT", "Progress", "SweepResult", "execute_point", "run_points", "run_sweep"]
 
 CONNECT_TIMEOUT = "20s"
 """How long to wait for the Dask scheduler before giving up."""
@@ -99,91 +94,9 @@ class SweepResult:
     wall_s: float
 
 
-def _jsonable(d: dict[str, Any]) -> Any:
-    return json.loads(json.dumps(d))
-
-
-def complete_log(point: SweepPoint) -> Any | None:
-    """Return the run log of ``point`` if its MCAP is complete and has the same config."""
-    if point.config is None or not point.out.is_file():
-        return None
-    from baornn_cli.recording import read_run
-
-    try:
-        log = read_run(point.out)
-    except (RunLogError, OSError):
-        return None
-    if log.status != "complete":
-        return None
-    want = _jsonable(point.config.to_dict())
-    have = log.meta.get("config")
-    if not isinstance(have, dict):
-        return None
-    if {k: v for k, v in have.items() if k != "out"} != {k: v for k, v in want.items()
-                                                         if k != "out"}:
-        return None
-    return log
-
-
-def _row_from_log(point: SweepPoint, log: Any, extra: Sequence[str]) -> dict[str, Any]:
-    from baornn_cli.report import run_row
-
-    result = log.result or {}
-    wall = result.get("wall_s")
-    row = {"index": point.index, **param_row(point, extra),
-           **metric_row(run_row(log, point.name), float(wall) if wall is not None else None)}
-    row["mcap"] = point.out.name
-    row["error"] = result.get("error") if log.status != "complete" else None
-    return row
-
-
-def failed_row(point: SweepPoint, error: str, extra: Sequence[str]) -> dict[str, Any]:
-    """Return the results row of a run that failed with ``error`` (one line)."""
-    return {"index": point.index, **param_row(point, extra), "status": "failed",
-            "error": " ".join(error.split()), "mcap": None}
-
-
-def execute_point(
-    point: SweepPoint, extra: Sequence[str], resume: bool = True
-) -> tuple[dict[str, Any], str]:
-    """Run one sweep point (or reuse its complete MCAP) and return its row and outcome.
-
-    This is what every worker (local process or Dask) runs; it never raises for a
-    failed run: the row says ``status = "failed"`` and why.
-
-    Args:
-        point: The run.
-        extra: Extra grid keys (results columns besides the report parameters).
-        resume: Reuse a complete MCAP recorded with the same config.
-
-    Returns:
-        (row, outcome), outcome ``"resumed"``, ``"failed"`` or the file status.
-    """
-    if point.config is None:
-        return failed_row(point, point.error or "invalid run config", extra), "failed"
-    log = complete_log(point) if resume else None
-    if log is not None:
-        return _row_from_log(point, log, extra), "resumed"
-    try:
-        from baornn_cli.recording import read_run
-        from baornn_cli.runner import record_run
-        from baornn_cli.simulate import prepare
-
-        exp = prepare(point.config)
-        point.out.unlink(missing_ok=True)  # a stale or incomplete log of this point: redo it
-        record_run(exp, point.out, force=True,
-                   command_line=["baornn", "sweep", "--run", point.name])
-        log = read_run(point.out)
-    except BaornnError as exc:
-        return failed_row(point, str(exc), extra), "failed"
-    except Exception as exc:
-        return failed_row(point, f"{type(exc).__name__}: {exc}", extra), "failed"
-    row = _row_from_log(point, log, extra)
-    return row, str(row["status"])
-
-
-def _local(points: Sequence[SweepPoint], extra: Sequence[str], workers: int,
-           resume: bool) -> Iterator[tuple[SweepPoint, tuple[dict[str, Any], str]]]:
+def _local(
+    points: Sequence[SweepPoint], extra: Sequence[str], workers: int, resume: bool
+) -> Iterator[tuple[SweepPoint, tuple[dict[str, Any], str]]]:
     if workers == 0:
         for p in points:
             yield p, execute_point(p, extra, resume)
@@ -192,7 +105,8 @@ def _local(points: Sequence[SweepPoint], extra: Sequence[str], workers: int,
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
     try:
         futures: dict[Future[Any], SweepPoint] = {
-            pool.submit(execute_point, p, extra, resume): p for p in points}
+            pool.submit(execute_point, p, extra, resume): p for p in points
+        }
         for fut in as_completed(futures):
             p = futures[fut]
             try:
@@ -203,15 +117,16 @@ def _local(points: Sequence[SweepPoint], extra: Sequence[str], workers: int,
         pool.shutdown(wait=True, cancel_futures=True)
 
 
-def _dask(points: Sequence[SweepPoint], extra: Sequence[str], address: str,
-          resume: bool) -> Iterator[tuple[SweepPoint, tuple[dict[str, Any], str]]]:
+def _dask(
+    points: Sequence[SweepPoint], extra: Sequence[str], address: str, resume: bool
+) -> Iterator[tuple[SweepPoint, tuple[dict[str, Any], str]]]:
     try:
         from distributed import Client
         from distributed import as_completed as dask_completed
     except ImportError:
         raise ConfigError(
             f"--scheduler: {address}: needs Dask distributed "
-            "(allowed: after pip install \"dask[distributed]\")"
+            '(allowed: after pip install "dask[distributed]")'
         ) from None
     try:
         client = Client(address, timeout=CONNECT_TIMEOUT)
@@ -222,8 +137,14 @@ def _dask(points: Sequence[SweepPoint], extra: Sequence[str], address: str,
         ) from None
     tag = uuid.uuid4().hex[:8]
     try:
-        futures = client.map(execute_point, list(points), extra=list(extra), resume=resume,
-                             key=[f"baornn-{p.name}-{tag}" for p in points], pure=False)
+        futures = client.map(
+            execute_point,
+            list(points),
+            extra=list(extra),
+            resume=resume,
+            key=[f"baornn-{p.name}-{tag}" for p in points],
+            pure=False,
+        )
         by_key = {f.key: p for f, p in zip(futures, points, strict=True)}
         for fut in dask_completed(futures):
             p = by_key[fut.key]
@@ -269,8 +190,17 @@ def run_points(
     results = results_table(rows, spec)
     summary = summarize(results)
     paths = write_tables(results, summary, spec.out)
-    return SweepResult(spec, results, summary, paths, counts["ran"], counts["resumed"],
-                       counts["failed"], executor, time.perf_counter() - start)
+    return SweepResult(
+        spec,
+        results,
+        summary,
+        paths,
+        counts["ran"],
+        counts["resumed"],
+        counts["failed"],
+        executor,
+        time.perf_counter() - start,
+    )
 
 
 def run_sweep(

@@ -20,14 +20,16 @@ from baornn_cli.sweep_table import t_quantile
 
 DEFAULT_ERROR = "settled_error_rms_m"
 """Default x metric: RMS tracking error after convergence [m]."""
-FALLBACK_ERROR = "error_rms_m"
-"""x metric used when no run has a settled part: RMS error over the whole run [m]."""
+FALLBACK_ERROR = "error_median_m"
+"""x metric used when some complete run never settles: median error over the whole run [m]
+(robust to the convergence transient from home, defined for every run)."""
 DEFAULT_CLEARANCE = "min_distance_m"
 """Default y metric: the run's smallest link–obstacle distance [m]."""
 
 _LABELS = {
     "settled_error_rms_m": "RMS tracking error after convergence [mm]",
     "error_rms_m": "RMS tracking error, whole run [mm]",
+    "error_median_m": "median tracking error, whole run [mm]",
     "error_max_m": "max tracking error [mm]",
     "min_distance_m": "minimum link–obstacle distance [mm]",
 }
@@ -56,8 +58,8 @@ def plot_tradeoff(
         results: The sweep's results table (``results.parquet``); needs ``trajectory``,
             ``Lambda``, ``status`` and the two metric columns.
         out_png: Output file.
-        error: x metric (a length column [m], plotted in mm); falls back to
-            ``error_rms_m`` if no complete run has a value.
+        error: x metric (a length column [m], plotted in mm). The default falls back to
+            ``error_median_m`` if some complete run never settles (so no run is dropped).
         clearance: y metric (a length column [m], plotted in mm).
 
     Returns:
@@ -69,8 +71,8 @@ def plot_tradeoff(
     from matplotlib.figure import Figure
 
     ok = results.filter(pl.col("status") == "complete")
-    if error == DEFAULT_ERROR and ok[error].drop_nulls().len() == 0:
-        error = FALLBACK_ERROR
+    if error == DEFAULT_ERROR and ok[error].null_count() > 0:
+        error = FALLBACK_ERROR  # some run has no settled part: plot every run on one metric
     ok = ok.filter(pl.col(error).is_not_null() & pl.col(clearance).is_not_null())
     if ok.height == 0:
         raise ValueError(f"no complete run with {error} and {clearance} to plot")
@@ -90,14 +92,27 @@ def plot_tradeoff(
             y = g[clearance].to_numpy().astype(float) * 1e3
             ax.scatter(x, y, s=14, color=color, alpha=0.45, linewidths=0)
             (mx, hx), (my, hy) = _interval(x), _interval(y)
-            ax.errorbar(mx, my, xerr=hx, yerr=hy, fmt="o", ms=8, color=color, capsize=3,
-                        mec="k", mew=0.6, label=f"Λ = {lam:g} (n = {g.height})")
+            ax.errorbar(
+                mx,
+                my,
+                xerr=hx,
+                yerr=hy,
+                fmt="o",
+                ms=8,
+                color=color,
+                capsize=3,
+                mec="k",
+                mew=0.6,
+                label=f"Λ = {lam:g} (n = {g.height})",
+            )
             means.append((mx, my))
         if len(means) > 1:
             ax.plot(*zip(*means, strict=True), color="0.5", lw=0.8, ls="--", zorder=0)
         _decorate(ax, sub, error, clearance, traj)
-    fig.suptitle("Clearance vs tracking error over Λ\n"
-                 "dots: runs (seeds); large markers: mean ± 95 % CI (t)", fontsize=11)
+    fig.suptitle(
+        "Clearance vs tracking error over Λ\ndots: runs (seeds); large markers: mean ± 95 % CI (t)",
+        fontsize=11,
+    )
     out_png = Path(out_png)
     out_png.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out_png)
@@ -116,8 +131,14 @@ def _decorate(ax: Any, sub: pl.DataFrame, error: str, clearance: str, traj: str)
     for d in dmins:
         ax.axhline(d * 1e3, color="tab:red", lw=0.8, ls=":")
     if dmins:
-        ax.plot([], [], color="tab:red", lw=0.8, ls=":",
-                label="d_min = " + ", ".join(f"{d * 1e3:g}" for d in dmins) + " mm")
+        ax.plot(
+            [],
+            [],
+            color="tab:red",
+            lw=0.8,
+            ls=":",
+            label="d_min = " + ", ".join(f"{d * 1e3:g}" for d in dmins) + " mm",
+        )
     ax.axhline(0.0, color="k", lw=0.6)
     x = sub[error].drop_nulls().to_numpy().astype(float)
     if x.size and x.min() > 0 and x.max() / x.min() > 20:  # errors spanning decades
@@ -125,7 +146,10 @@ def _decorate(ax: Any, sub: pl.DataFrame, error: str, clearance: str, traj: str)
 
         ax.set_xscale("log")
         ax.xaxis.set_major_formatter(ScalarFormatter())
-    ax.set(xlabel=_LABELS.get(error, f"{error} [mm]"),
-           ylabel=_LABELS.get(clearance, f"{clearance} [mm]"), title=f"trajectory: {traj}")
+    ax.set(
+        xlabel=_LABELS.get(error, f"{error} [mm]"),
+        ylabel=_LABELS.get(clearance, f"{clearance} [mm]"),
+        title=f"trajectory: {traj}",
+    )
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=8, loc="best")

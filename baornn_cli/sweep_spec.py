@@ -91,8 +91,10 @@ def _seeds(value: Any, where: str, default: int) -> tuple[int, ...]:
         if value < 1:
             raise ConfigError(f"{where}: {value} (allowed: a count ≥ 1 or a list of seeds ≥ 0)")
         return tuple(range(value))
-    if isinstance(value, list) and value and all(
-        isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in value
+    if (
+        isinstance(value, list)
+        and value
+        and all(isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in value)
     ):
         if len(set(value)) != len(value):
             raise ConfigError(f"{where}: repeated seeds {value} (allowed: distinct seeds)")
@@ -135,15 +137,19 @@ def parse_sweep(data: Any, path: Path) -> SweepSpec:
             raise ConfigError(f"{src}: grid.{key}: expected a non-empty list of values")
         grid[key] = tuple(values)
     if "traj" not in base and "traj" not in grid:
-        raise ConfigError(f"{src}: base.traj: missing (required in base or grid: a built-in "
-                          "trajectory name or a trajectory file)")
+        raise ConfigError(
+            f"{src}: base.traj: missing (required in base or grid: a built-in "
+            "trajectory name or a trajectory file)"
+        )
     base_seed = base.pop("seed", 0)
-    seeds = _seeds(doc.get("seeds"), f"{src}: seeds", base_seed if isinstance(base_seed, int)
-                   else 0)
+    seeds = _seeds(
+        doc.get("seeds"), f"{src}: seeds", base_seed if isinstance(base_seed, int) else 0
+    )
     name = doc.get("name") or path.stem
     out = Path(str(doc["out"])).expanduser()
-    return SweepSpec(str(name), path, out if out.is_absolute() else path.parent / out,
-                     base, grid, seeds)
+    return SweepSpec(
+        str(name), path, out if out.is_absolute() else path.parent / out, base, grid, seeds
+    )
 
 
 def load_sweep(path: Path) -> SweepSpec:
@@ -173,8 +179,12 @@ def run_name(values: Mapping[str, Any], grid_keys: Sequence[str]) -> str:
             ``dmin``, every grid key, and ``seed``).
         grid_keys: The sweep's grid keys, in order.
     """
-    parts = [name_part(values["traj"]), name_part(values["controller"]),
-             f"lambda{name_part(values['lambda'])}", f"dmin{name_part(values['dmin'])}"]
+    parts = [
+        name_part(values["traj"]),
+        name_part(values["controller"]),
+        f"lambda{name_part(values['lambda'])}",
+        f"dmin{name_part(values['dmin'])}",
+    ]
     for key in grid_keys:
         if key not in _NAME_ALWAYS:
             parts.append(f"{key.replace('_', '')}{name_part(values[key])}")

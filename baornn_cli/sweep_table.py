@@ -30,8 +30,16 @@ from baornn_cli.sweep_spec import SweepPoint, SweepSpec, name_part
 TIMING_COLUMNS = ("wall_s", "compute_us_median", "compute_us_p99")
 """Columns that measure wall time: the only ones that differ between reruns of a sweep."""
 
-_RUN_KEY_OF_PARAM = {"trajectory": "traj", "controller": "controller", "Lambda": "lambda",
-                     "d_min": "dmin", "c1": "c1", "c2": "c2", "Ts": "ts", "seed": "seed"}
+_RUN_KEY_OF_PARAM = {
+    "trajectory": "traj",
+    "controller": "controller",
+    "Lambda": "lambda",
+    "d_min": "dmin",
+    "c1": "c1",
+    "c2": "c2",
+    "Ts": "ts",
+    "seed": "seed",
+}
 _TAIL = {"wall_s": pl.Float64, "error": pl.String, "mcap": pl.String}
 
 
@@ -126,8 +134,9 @@ def group_columns(results: pl.DataFrame) -> list[str]:
 def metric_columns(results: pl.DataFrame) -> list[str]:
     """Numeric metric columns (everything numeric after the parameters)."""
     start = results.columns.index("status")
-    return [c for c in results.columns[start:]
-            if results.schema[c].is_numeric() and c != "settle_tol_m"]
+    return [
+        c for c in results.columns[start:] if results.schema[c].is_numeric() and c != "settle_tol_m"
+    ]
 
 
 def t_quantile(p: float, dof: int) -> float:
@@ -149,8 +158,7 @@ def summarize(results: pl.DataFrame) -> pl.DataFrame:
     ]
     for m in metrics:
         x = pl.col(m).cast(pl.Float64).filter(ok)
-        aggs += [x.mean().alias(f"{m}_mean"), x.std().alias(f"{m}_std"),
-                 x.count().alias(f"_{m}_n")]
+        aggs += [x.mean().alias(f"{m}_mean"), x.std().alias(f"{m}_std"), x.count().alias(f"_{m}_n")]
     grouped = results.group_by(keys, maintain_order=True).agg(aggs)
     out = grouped.select([*keys, "n_runs", "n_complete", "n_failed"])
     cols: list[pl.Series] = []
@@ -166,16 +174,24 @@ def summarize(results: pl.DataFrame) -> pl.DataFrame:
             half = t_quantile(0.975, k - 1) * s / math.sqrt(k)
             lo.append(mu - half)
             hi.append(mu + half)
-        cols += [mean, std, pl.Series(f"{m}_ci95_low", lo, dtype=pl.Float64),
-                 pl.Series(f"{m}_ci95_high", hi, dtype=pl.Float64)]
+        cols += [
+            mean,
+            std,
+            pl.Series(f"{m}_ci95_low", lo, dtype=pl.Float64),
+            pl.Series(f"{m}_ci95_high", hi, dtype=pl.Float64),
+        ]
     return out.with_columns(cols)
 
 
 def write_tables(results: pl.DataFrame, summary: pl.DataFrame, out: Path) -> dict[str, Path]:
     """Write ``results`` and ``summary`` as parquet and CSV into ``out``; return the paths."""
     out.mkdir(parents=True, exist_ok=True)
-    paths = {"results_parquet": out / "results.parquet", "results_csv": out / "results.csv",
-             "summary_parquet": out / "summary.parquet", "summary_csv": out / "summary.csv"}
+    paths = {
+        "results_parquet": out / "results.parquet",
+        "results_csv": out / "results.csv",
+        "summary_parquet": out / "summary.parquet",
+        "summary_csv": out / "summary.csv",
+    }
     for key, frame in (("results", results), ("summary", summary)):
         frame.write_parquet(paths[f"{key}_parquet"])
         frame.write_csv(paths[f"{key}_csv"])

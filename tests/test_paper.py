@@ -11,28 +11,52 @@ from baornn_cli.paper import NOT_REPRODUCED, NOT_TESTED, REPRODUCED, check_claim
 
 
 def _row(run: str, traj: str, lam: float, dmin: float, constraint: bool, **kw: Any) -> dict:
-    row = {"run": run, "trajectory": traj, "Lambda": lam, "d_min": dmin,
-           "dmin_constraint": constraint, "collision_steps": 0, "collision_episodes": 0,
-           "min_distance_m": 0.03, "t_converge_s": 4.0, "settled_error_rms_m": 3e-4,
-           "settled_error_max_m": 2e-3, "steps_below_dmin": 0, "joint_limit_margin": 0.1,
-           "joint_limit_joint": "joint_2"}
+    row = {
+        "run": run,
+        "trajectory": traj,
+        "Lambda": lam,
+        "d_min": dmin,
+        "dmin_constraint": constraint,
+        "collision_steps": 0,
+        "collision_episodes": 0,
+        "min_distance_m": 0.03,
+        "t_converge_s": 4.0,
+        "settled_error_rms_m": 3e-4,
+        "settled_error_max_m": 2e-3,
+        "steps_below_dmin": 0,
+        "joint_limit_margin": 0.1,
+        "joint_limit_joint": "joint_2",
+    }
     row.update(kw)
     return row
 
 
 def _paper_like(**overrides: dict) -> pl.DataFrame:
     rows = {
-        "fig3-rectangle": _row("fig3-rectangle", "rectangle", 0.0, 0.02, False,
-                               collision_steps=900, collision_episodes=2,
-                               min_distance_m=-0.01),
-        "fig3-circle": _row("fig3-circle", "circle", 0.0, 0.02, False, collision_steps=50,
-                            collision_episodes=1, min_distance_m=-0.002),
+        "fig3-rectangle": _row(
+            "fig3-rectangle",
+            "rectangle",
+            0.0,
+            0.02,
+            False,
+            collision_steps=900,
+            collision_episodes=2,
+            min_distance_m=-0.01,
+        ),
+        "fig3-circle": _row(
+            "fig3-circle",
+            "circle",
+            0.0,
+            0.02,
+            False,
+            collision_steps=50,
+            collision_episodes=1,
+            min_distance_m=-0.002,
+        ),
         "fig4-rect-a": _row("fig4-rect-a", "rectangle", 0.002, 0.02, True, min_distance_m=0.04),
-        "fig4-rect-f": _row("fig4-rect-f", "rectangle", 0.0002, 0.002, True,
-                            min_distance_m=0.01),
+        "fig4-rect-f": _row("fig4-rect-f", "rectangle", 0.0002, 0.002, True, min_distance_m=0.01),
         "fig5-circle-a": _row("fig5-circle-a", "circle", 0.005, 0.02, True, min_distance_m=0.05),
-        "fig5-circle-f": _row("fig5-circle-f", "circle", 0.0005, 0.002, True,
-                              min_distance_m=0.02),
+        "fig5-circle-f": _row("fig5-circle-f", "circle", 0.0005, 0.002, True, min_distance_m=0.02),
     }
     for run, kw in overrides.items():
         rows[run] = {**rows[run], **kw}

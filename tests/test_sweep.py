@@ -21,9 +21,13 @@ DURATION = 0.1  # s of sim time per run: ~100 steps
 
 
 def _sweep(tmp: Path, name: str, grid: dict, seeds: object = 2, **base: object) -> Path:
-    doc = {"name": name, "out": f"out-{name}", "base": {"traj": "circle",
-                                                        "duration": DURATION, **base},
-           "grid": grid, "seeds": seeds}
+    doc = {
+        "name": name,
+        "out": f"out-{name}",
+        "base": {"traj": "circle", "duration": DURATION, **base},
+        "grid": grid,
+        "seeds": seeds,
+    }
     path = tmp / f"{name}.yaml"
     path.write_text(yaml.safe_dump(doc), encoding="utf-8")
     return path
@@ -32,9 +36,15 @@ def _sweep(tmp: Path, name: str, grid: dict, seeds: object = 2, **base: object) 
 def test_expansion_is_the_grid_product_times_seeds(tmp_path: Path) -> None:
     """3 x 2 grid cells x 4 seeds give 24 runs with unique, filesystem-safe names, every seed
     in every cell, outputs in the sweep's out directory (relative to the sweep file)."""
-    spec = parse_sweep({"out": "res", "grid": {"lambda": [0.0005, 0.002, 0.005],
-                                               "traj": ["circle", "rectangle"]},
-                        "seeds": 4, "base": {"dmin": 0.01}}, tmp_path / "s.yaml")
+    spec = parse_sweep(
+        {
+            "out": "res",
+            "grid": {"lambda": [0.0005, 0.002, 0.005], "traj": ["circle", "rectangle"]},
+            "seeds": 4,
+            "base": {"dmin": 0.01},
+        },
+        tmp_path / "s.yaml",
+    )
     points = expand(spec)
     assert len(points) == 24
     names = [p.name for p in points]
@@ -42,7 +52,8 @@ def test_expansion_is_the_grid_product_times_seeds(tmp_path: Path) -> None:
     assert all(c.isalnum() or c in "._+-" for n in names for c in n)
     assert [p.values["seed"] for p in points[:4]] == [0, 1, 2, 3]
     assert {(p.values["lambda"], p.values["traj"]) for p in points} == {
-        (lam, t) for lam in (0.0005, 0.002, 0.005) for t in ("circle", "rectangle")}
+        (lam, t) for lam in (0.0005, 0.002, 0.005) for t in ("circle", "rectangle")
+    }
     assert all(p.out == tmp_path.resolve() / "res" / f"{p.name}.mcap" for p in points)
     assert all(p.config is not None and p.config.out == p.out for p in points)
     assert points[0].config is not None and points[0].config.params.dmin == 0.01
@@ -51,24 +62,32 @@ def test_expansion_is_the_grid_product_times_seeds(tmp_path: Path) -> None:
 
 def test_run_names_are_stable_and_name_extra_grid_keys() -> None:
     """A name depends only on the values: traj, controller, Lambda, d_min, other grid keys, seed."""
-    values = {"traj": "/x/paths/figure8.yaml", "controller": "baornn", "lambda": 0.005,
-              "dmin": 0.02, "beta": 2, "seed": 3}
-    assert run_name(values, ["lambda", "beta"]) == \
-        "figure8-baornn-lambda0.005-dmin0.02-beta2-seed3"
+    values = {
+        "traj": "/x/paths/figure8.yaml",
+        "controller": "baornn",
+        "lambda": 0.005,
+        "dmin": 0.02,
+        "beta": 2,
+        "seed": 3,
+    }
+    assert run_name(values, ["lambda", "beta"]) == "figure8-baornn-lambda0.005-dmin0.02-beta2-seed3"
     assert run_name(values, ["lambda", "beta"]) == run_name(dict(values), ("lambda", "beta"))
 
 
 def test_seeds_as_list_and_bad_sweep_files(tmp_path: Path) -> None:
     """Seeds may be a list; unknown keys, seed in the grid and empty lists are one-line errors."""
-    spec = parse_sweep({"out": "o", "grid": {"traj": ["circle"]}, "seeds": [7, 11]},
-                       tmp_path / "s.yaml")
+    spec = parse_sweep(
+        {"out": "o", "grid": {"traj": ["circle"]}, "seeds": [7, 11]}, tmp_path / "s.yaml"
+    )
     assert [p.values["seed"] for p in expand(spec)] == [7, 11]
-    for doc, field in [({"out": "o", "gird": {}}, "gird"),
-                       ({"out": "o", "grid": {"seed": [1, 2]}}, "grid.seed"),
-                       ({"out": "o", "grid": {"lambda": []}}, "grid.lambda"),
-                       ({"grid": {"lambda": [0.1]}}, "out"),
-                       ({"out": "o", "grid": {"lambda": [0.1]}}, "traj"),
-                       ({"out": "o", "base": {"traj": "circle"}, "seeds": 0}, "seeds")]:
+    for doc, field in [
+        ({"out": "o", "gird": {}}, "gird"),
+        ({"out": "o", "grid": {"seed": [1, 2]}}, "grid.seed"),
+        ({"out": "o", "grid": {"lambda": []}}, "grid.lambda"),
+        ({"grid": {"lambda": [0.1]}}, "out"),
+        ({"out": "o", "grid": {"lambda": [0.1]}}, "traj"),
+        ({"out": "o", "base": {"traj": "circle"}, "seeds": 0}, "seeds"),
+    ]:
         with pytest.raises(ConfigError, match=field) as exc:
             parse_sweep(doc, tmp_path / "s.yaml")
         assert "\n" not in str(exc.value)
@@ -76,8 +95,10 @@ def test_seeds_as_list_and_bad_sweep_files(tmp_path: Path) -> None:
 
 def test_invalid_grid_cell_becomes_a_failed_point(tmp_path: Path) -> None:
     """A grid value outside its range does not stop the expansion: its points carry the error."""
-    spec = parse_sweep({"out": "o", "base": {"traj": "circle"},
-                        "grid": {"lambda": [0.005, -1.0]}}, tmp_path / "s.yaml")
+    spec = parse_sweep(
+        {"out": "o", "base": {"traj": "circle"}, "grid": {"lambda": [0.005, -1.0]}},
+        tmp_path / "s.yaml",
+    )
     good, bad = expand(spec)
     assert good.config is not None and good.error is None
     assert bad.config is None and bad.error is not None and "lambda" in bad.error
@@ -102,8 +123,7 @@ def test_resume_skips_complete_runs_and_redoes_broken_ones(tmp_path: Path) -> No
     assert (third.ran, third.resumed) == (1, 2)
     assert_frame_equal(first.results.drop(TIMING_COLUMNS), third.results.drop(TIMING_COLUMNS))
     # Same names, other config (c2 is not in the name): every run is redone.
-    fourth = run_sweep(_sweep(tmp_path, "resume", {"lambda": [0.005]}, seeds=3, c2=1.5),
-                       workers=0)
+    fourth = run_sweep(_sweep(tmp_path, "resume", {"lambda": [0.005]}, seeds=3, c2=1.5), workers=0)
     assert (fourth.ran, fourth.resumed) == (3, 0)
     assert set(fourth.results["c2"].to_list()) == {1.5}
 
@@ -112,10 +132,14 @@ def test_failing_runs_are_recorded_and_the_rest_finish(tmp_path: Path) -> None:
     """On the process pool, a bad value and an unreachable path give failed rows with their
     one-line error; the valid run completes and the tables are written."""
     far = tmp_path / "far.yaml"
-    far.write_text(yaml.safe_dump({"type": "waypoints", "times": [0.0, 1.0],
-                                   "points": [[0.0, 0.6, 0.5], [5.0, 0.6, 0.5]]}))
-    path = _sweep(tmp_path, "fail", {"traj": ["circle", "far.yaml"], "lambda": [0.005, -1.0]},
-                  seeds=1)
+    far.write_text(
+        yaml.safe_dump(
+            {"type": "waypoints", "times": [0.0, 1.0], "points": [[0.0, 0.6, 0.5], [5.0, 0.6, 0.5]]}
+        )
+    )
+    path = _sweep(
+        tmp_path, "fail", {"traj": ["circle", "far.yaml"], "lambda": [0.005, -1.0]}, seeds=1
+    )
     calls: list[tuple[int, int, str, str]] = []
     res = run_sweep(path, workers=2, progress=lambda *a: calls.append(a))
     rows = {r["run"]: r for r in res.results.iter_rows(named=True)}
@@ -138,8 +162,9 @@ def test_dask_cluster_gives_the_process_pool_table(tmp_path: Path) -> None:
     distributed = pytest.importorskip("distributed")
     grid = {"lambda": [0.0005, 0.005]}
     pool = run_sweep(_sweep(tmp_path, "pool", grid), workers=2)
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster:
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:
         dask = run_sweep(_sweep(tmp_path, "dask", grid), scheduler=cluster.scheduler_address)
     assert dask.executor.startswith("dask") and dask.ran == 4 and dask.failed == 0
     assert len(list(dask.spec.out.glob("*.mcap"))) == 4
@@ -168,11 +193,20 @@ def _synthetic_results(tmp_path: Path) -> pl.DataFrame:
     rows = []
     for p in expand(spec):
         lam, seed = p.values["lambda"], p.values["seed"]
-        rows.append({"index": p.index, "run": p.name, "trajectory": "circle", "Lambda": lam,
-                     "d_min": 0.02, "seed": seed, "status": "complete",
-                     "min_distance_m": 0.03 + 4 * lam + 0.001 * seed,
-                     "settled_error_rms_m": 2e-4 + 0.1 * lam + 1e-5 * seed,
-                     "wall_s": 1.0})
+        rows.append(
+            {
+                "index": p.index,
+                "run": p.name,
+                "trajectory": "circle",
+                "Lambda": lam,
+                "d_min": 0.02,
+                "seed": seed,
+                "status": "complete",
+                "min_distance_m": 0.03 + 4 * lam + 0.001 * seed,
+                "settled_error_rms_m": 2e-4 + 0.1 * lam + 1e-5 * seed,
+                "wall_s": 1.0,
+            }
+        )
     rows[-1] = {**rows[-1], "status": "failed", "min_distance_m": None, "error": "boom"}
     return results_table(rows, spec)
 

@@ -64,13 +64,19 @@ class Baornn:
         self._lower = objective.lower
         self._upper = objective.upper
         self._m = len(self._lower)
+        # The optimised objective evaluates configurations near the current state with
+        # few exact distance queries; results are identical (see Objective.near_states).
+        self._near = bool(getattr(objective, "optimised", False))
 
     def _project(self, q_k: np.ndarray, state_k: State, q: np.ndarray) -> State:
         """P_Omega (eq. 16): clip to the joint limits; an infeasible point collapses to q_k."""
         s = self.objective.state(np.clip(q, self._lower, self._upper))
         return s if s.feasible else state_k
 
-    def _iterate(self, state: State, x_ref: np.ndarray) -> tuple[State, bool, float, float, float]:
+    def _antennae(
+        self, state: State, x_ref: np.ndarray
+    ) -> tuple[float, float, float, np.ndarray, np.ndarray]:
+        """``g_k``, ``lambda_k``, ``delta_k`` (eqs. 22, 23), direction ``b``, antennae (2, m)."""
         obj = self.objective
         g_k = obj.value(state, x_ref)
         size = obj.tracking(state, x_ref) if self.gains.antenna_from_tracking else g_k
@@ -80,6 +86,15 @@ class Baornn:
         b /= math.sqrt(float(b @ b))
         q_k = state.q
         antennae = np.clip(np.stack((q_k + lam * b, q_k - lam * b)), self._lower, self._upper)
+        return g_k, lam, delta, b, antennae
+
+    def _iterate(self, state: State, x_ref: np.ndarray) -> tuple[State, bool, float, float, float]:
+        """One search iteration, plainly: every evaluation exact (the reference path)."""
+        if self._near:
+            return self._iterate_near(state, x_ref)
+        obj = self.objective
+        g_k, lam, delta, b, antennae = self._antennae(state, x_ref)
+        q_k = state.q
         s_l, s_r = obj.states(antennae)
         g_l = obj.value(s_l, x_ref) if s_l.feasible else g_k
         g_r = obj.value(s_r, x_ref) if s_r.feasible else g_k
@@ -91,6 +106,85 @@ class Baornn:
         if cand is not state and g_c < g_k:
             return cand, True, g_c, lam, delta
         return state, False, g_k, lam, delta
+
+    def _iterate_near(
+        self, state: State, x_ref: np.ndarray
+    ) -> tuple[State, bool, float, float, float]:
+        """:meth:`_iterate` with decisions from rigorous bounds: the same result, bit for bit.
+
+        Every comparison of the plain path is decided from bounds that enclose the exact
+        values (:meth:`Objective.value_bounds`, :meth:`Objective.feasibility`) and made
+        exact only where the bounds overlap; every number that is returned or feeds the
+        next step (``g_k``, the accepted state and its objective) is exact.
+        """
+        obj = self.objective
+        g_k, lam, delta, b, antennae = self._antennae(state, x_ref)
+        q_k = state.q
+        # Poses of the antennae and of both possible candidates (direction +-1, the same
+        # expression as the plain path) in one batched FK.
+        cands = np.clip(
+            np.stack((q_k - delta * 1.0 * b, q_k - delta * -1.0 * b)), self._lower, self._upper
+        )
+        Q = np.vstack((antennae, cands))
+        obj.prefetch(Q)
+        s_l, s_r, _, _ = obj.near_states(state, Q, bounded=True)  # one batch of bounds
+        direction = self._direction(s_l, s_r, g_k, x_ref)
+        if direction == 0.0 or lam == 0.0:
+            return state, False, g_k, lam, delta
+        if math.isnan(direction):  # both antennae at inf: the plain path's candidate
+            cand = self._project(q_k, state, q_k - delta * direction * b)
+            g_c = obj.value(cand, x_ref)
+            if cand is not state and g_c < g_k:
+                return cand, True, g_c, lam, delta
+            return state, False, g_k, lam, delta
+        cand = obj.near_states(state, cands[0 if direction > 0 else 1][None], bounded=True)[0]
+        if cand is state or not self._feasible(cand) or not self._improves(cand, g_k, x_ref):
+            return state, False, g_k, lam, delta
+        obj.refine([cand], full=True)  # accepted: logged, and the next base
+        return cand, True, obj.value(cand, x_ref), lam, delta
+
+    def _feasible(self, s: State) -> bool:
+        """``s.feasible`` of the plain path, from bounds if they decide."""
+        f = self.objective.feasibility(s)
+        if f is None:
+            self.objective.refine([s])
+            return s.feasible
+        return f
+
+    def _improves(self, s: State, g_k: float, x_ref: np.ndarray) -> bool:
+        """``value(s) < g_k`` of the plain path, from bounds if they decide."""
+        lo, hi = self.objective.value_bounds(s, x_ref)
+        if lo == hi:  # exact
+            return lo < g_k
+        if lo >= g_k:
+            return False
+        if hi < g_k:
+            return True
+        self.objective.refine([s])
+        return self.objective.value(s, x_ref) < g_k
+
+    def _direction(self, s_l: State, s_r: State, g_k: float, x_ref: np.ndarray) -> float:
+        """``sign(g_l - g_r)`` of the plain path, decided from bounds where they suffice.
+
+        ``g`` of an antenna is its objective if feasible, else ``g_k`` (a point). When
+        the bounds of ``g_l`` and ``g_r`` are disjoint, the sign of the exact difference
+        is that of the bounds (floating-point ``a - b > 0`` iff ``a > b``); otherwise the
+        antennae are made exact and the plain expression is evaluated.
+        """
+        obj = self.objective
+        while True:
+            undecided = [s for s in (s_l, s_r) if obj.feasibility(s) is None]
+            if undecided:
+                obj.refine(undecided)
+            lo_l, hi_l = obj.value_bounds(s_l, x_ref) if obj.feasibility(s_l) else (g_k, g_k)
+            lo_r, hi_r = obj.value_bounds(s_r, x_ref) if obj.feasibility(s_r) else (g_k, g_k)
+            if lo_l == hi_l and lo_r == hi_r:  # exact values: the plain expression
+                return float(np.sign(lo_l - lo_r))
+            if lo_l > hi_r:
+                return 1.0
+            if hi_l < lo_r:
+                return -1.0
+            obj.refine([s_l, s_r])
 
     def step(self, q: np.ndarray, x_ref: np.ndarray, xdot_ref: np.ndarray) -> StepOutput:
         """Run ``iterations`` search iterations against the reference of this step.

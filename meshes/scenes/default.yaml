@@ -7,6 +7,6 @@
 obstacles:
   - name: rock
     mesh: obstacle.stl
-    position: [0.05, 0.32, 0.55]
+    position: [0.10, 0.32, 0.50]
     rpy: [0.3, -0.2, 0.5]
     scale: 1.0
