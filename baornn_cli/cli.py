@@ -301,7 +301,9 @@ def _summary_table(exp: Any, result: Any, path: Path) -> Table:
 
 @app.command()
 def report(
-    runs: Annotated[list[Path], typer.Argument(help="Run logs (.mcap).", dir_okay=False)],
+    runs: Annotated[
+        list[Path], typer.Argument(help="Run logs (.mcap).", exists=True, dir_okay=False)
+    ],
     fmt: Annotated[
         str, typer.Option("--format", "-f", help="Output: table, markdown, csv or json.")
     ] = "table",
@@ -338,7 +340,8 @@ def report(
 @app.command()
 def plot(
     runs: Annotated[
-        list[Path], typer.Argument(help="Run logs (.mcap); several are overlaid.", dir_okay=False)
+        list[Path],
+        typer.Argument(help="Run logs (.mcap); several are overlaid.", exists=True, dir_okay=False),
     ],
     out: Annotated[
         Path | None, typer.Option("--out", "-o", help="PNG file (default: next to the first log).")
@@ -561,17 +564,22 @@ def _fail(message: str, code: int) -> None:
 
 def main() -> None:
     """Console entry point: run the app, turning errors into one line and an exit code."""
-    import click
+    from typer.exceptions import TyperException
 
     try:
         rc = app(prog_name="baornn", standalone_mode=False)
     except BaornnError as exc:
         _fail(str(exc), exc.exit_code)
-    except (KeyboardInterrupt, click.exceptions.Abort):
+    except (KeyboardInterrupt, typer.Abort):
         _fail("interrupted", EXIT_INTERRUPTED)
-    except click.ClickException as exc:
-        exc.show()
-        sys.exit(exc.exit_code)
+    except TyperException as exc:  # usage errors: bad option, missing file, wrong type
+        if type(exc).__name__ == "NoArgsIsHelpError":  # bare `baornn`: the help, not an error
+            sys.stdout.write(exc.format_message() + "\n")  # type: ignore[attr-defined]
+            sys.exit(0)
+        ctx = getattr(exc, "ctx", None)
+        hint = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
+        message = exc.format_message() if hasattr(exc, "format_message") else str(exc)
+        _fail(message.replace("\n", " ") + hint, getattr(exc, "exit_code", 2))
     except Exception as exc:  # a bug: still one line for the user
         if os.environ.get("BAORNN_DEBUG"):
             raise

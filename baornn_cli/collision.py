@@ -13,7 +13,13 @@ answer is *certified*: its witness points give an upper bound, the slab between
 the two support planes normal to their difference a lower bound; the answer is
 accepted when the bounds agree to :data:`EXACT_TOL` (1 µm), and otherwise
 recomputed by a slow but robust GJK in numpy. Distances are therefore exact to
-1 µm whenever they are positive.
+1 µm whenever they are positive — including every ``link_distances`` value in a run
+log, which comes from this same function (:meth:`CollisionWorld.pair_witnesses`).
+
+**Determinism**: the value of a (link, pose) pair is a function of that pair alone,
+bit for bit, whichever other pairs share the query (the certificate's arithmetic is per
+pair; tested). The optimised control path queries only the links that can matter and
+relies on this to reproduce the plain path exactly.
 
 **Penetration convention**: a distance ``<= 0`` means contact. Its negative
 value is minus the penetration depth as estimated by fcl's EPA (approximate,

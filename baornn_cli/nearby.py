@@ -89,29 +89,24 @@ def witness_bounds(
     return lo, hi
 
 
-def tighten(
-    lo: np.ndarray, hi: np.ndarray, true_bounds: tuple[np.ndarray, np.ndarray] | None
-) -> tuple[np.ndarray, np.ndarray]:
-    """Intersect computed-distance intervals with bounds on the true distance.
+def computed_bounds(lo_true: np.ndarray, hi_true: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Turn bounds on true distances into bounds on the computed (certified) distances.
 
-    A computed positive distance is within ``EXACT_TOL`` of the true one; a true lower
-    bound ``<= 0`` allows contact (computed values then uncertified), so it adds nothing.
+    A computed positive distance is within ``EXACT_TOL`` of the true one. Where the true
+    lower bound is ``<= 0`` the link may touch, and computed values there are uncertified
+    penetration estimates: the lower end is -inf.
 
     Args:
-        lo: Lower ends [m], shape (N, L).
-        hi: Upper ends [m], shape (N, L).
-        true_bounds: ``(lo_true, hi_true)`` [m] of the same shape, or None.
+        lo_true: Lower bounds of the true distances [m], any shape.
+        hi_true: Upper bounds [m], same shape.
 
     Returns:
-        The intersected ``(lo, hi)``.
+        ``(lo, hi)`` [m] enclosing the computed distances.
     """
-    if true_bounds is None:
-        return lo, hi
-    t_lo, t_hi = true_bounds
     slack = EXACT_TOL + BOUND_EPS
-    t_lo = t_lo - slack
-    t_lo[~(t_lo > 0.0)] = -np.inf
-    return np.maximum(lo, t_lo), np.minimum(hi, t_hi + slack)
+    lo = lo_true - slack
+    lo[~(lo > 0.0)] = -np.inf
+    return lo, hi_true + slack
 
 
 def penalty_bounds(d_lo: float, d_hi: float, Lambda: float, beta: float) -> tuple[float, float]:

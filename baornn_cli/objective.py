@@ -6,12 +6,19 @@ Distances depend only on the configuration (obstacles are static), so the geomet
 evaluation is computed once per distinct ``q`` and kept in a small cache; re-evaluating ``g`` for
 an unchanged ``q`` against a moved reference costs only the tracking term.
 
-**Optimised path** (:meth:`Objective.near_states`, used by BAORNN when ``optimised``): near a
-state whose exact per-link distances are known, every link's distance at a nearby pose lies in
-a rigorous interval (:func:`distance_intervals`); only links whose interval can hold the minimum
-are queried exactly, with the same per-pair function (:meth:`CollisionWorld.pair_distances`) as
-the unoptimised path. The minimum distance — the only distance that enters ``g`` and the
-constraint — is therefore the same number, bit for bit, and so is every control decision.
+**Optimised path** (``optimised=True``, used by BAORNN; bit-identical to the plain path):
+
+- *Bounded states* (:meth:`Objective.near_states` with ``bounded``): near the current state,
+  whose exact per-link distances and witnesses are known, every link's exact distance at a
+  nearby pose lies in a rigorous interval (:mod:`baornn_cli.nearby`: carried witness points
+  above, the carried separating slab below, or a displacement bound). The controller decides
+  its comparisons (which antenna is worse, feasibility, improvement) from these bounds and
+  calls :meth:`Objective.refine` only where they overlap.
+- *Refinement* queries only the links whose interval can hold the minimum, with the same
+  per-pair function (:meth:`CollisionWorld.pair_distances`) as the plain path, so the
+  minimum distance — the only distance in ``g`` and the constraint — is the same number.
+- The accepted state gets all links exact (``full``): the log needs them and they are the
+  base of the next step's bounds.
 """
 
 from __future__ import annotations
@@ -22,7 +29,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from baornn_cli.collision import CollisionWorld, Witnesses
-from baornn_cli.nearby import distance_intervals, penalty_bounds, tighten, witness_bounds
+from baornn_cli.nearby import (
+    computed_bounds,
+    distance_intervals,
+    penalty_bounds,
+    witness_bounds,
+)
 from baornn_cli.robot import Robot
 
 
@@ -102,6 +114,11 @@ class Objective:
         self.optimised = optimised and bool(world.n_links) and bool(world.obstacle_hulls)
         self._frames = np.asarray(robot.collision_frames, dtype=np.intp)
         self._links = np.arange(len(self._frames))
+        # Collision frames are usually a leading run of frames: then a view, not a copy.
+        n = len(self._frames)
+        self._frame_sel: slice | np.ndarray = (
+            slice(0, n) if np.array_equal(self._frames, np.arange(n)) else self._frames
+        )
         self._needs_distance = params.Lambda > 0.0 or params.dmin_constraint
         self._cache: dict[bytes, State] = {}
         self._prefetched: dict[bytes, int] = {}
@@ -197,7 +214,7 @@ class Objective:
         if not missing:
             return out  # type: ignore[return-value]
         poses, x_ee = self._poses(Q, missing)
-        T = poses[:, self._frames]  # (n, L, 4, 4)
+        T = poses[:, self._frame_sel]  # (n, L, 4, 4)
         bounds = None if full else self._bounds(base, T)
         if bounds is not None:
             lo, hi = bounds
@@ -223,12 +240,9 @@ class Objective:
         Tb = base.poses[self._frames]
         assert base.witnesses is not None and base.link_distances is not None
         true = witness_bounds(self.world, Tb, base.witnesses, T)
-        lo, hi = (
-            distance_intervals(base.link_distances, Tb, T, self.world.link_radius)
-            if true is None
-            else (np.full(T.shape[:2], -np.inf), np.full(T.shape[:2], np.inf))
-        )
-        return tighten(lo, hi, true)
+        if true is None:
+            return distance_intervals(base.link_distances, Tb, T, self.world.link_radius)
+        return computed_bounds(*true)
 
     def _complete(self, state: State) -> None:
         """Give a state its all-link distances and witnesses (one query, once)."""

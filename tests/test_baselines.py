@@ -83,31 +83,32 @@ def test_tracks_circle_without_obstacle(far_circle: Experiment, name: str) -> No
 
 
 @pytest.fixture(scope="module")
-def default_circle() -> Experiment:
-    return prepare(RunConfig(traj="circle", ts=0.01, duration=30.0))
+def default_rectangle() -> Experiment:
+    return prepare(RunConfig(traj="rectangle", ts=0.01, duration=22.0))
 
 
-def test_jmpi_collides_with_the_default_obstacle(default_circle: Experiment) -> None:
-    """Without avoidance (the paper's "traditional" method) a link hits the obstacle by 23 s."""
-    sink = _run(default_circle, "jmpi")
+def test_jmpi_collides_with_the_default_obstacle(default_rectangle: Experiment) -> None:
+    """Without avoidance (the paper's "traditional" method) a link hits the obstacle by 20 s
+    on the rectangle (first contact at 17.8 s at Ts = 10 ms)."""
+    sink = _run(default_rectangle, "jmpi")
     d, t = np.array(sink.min_distance), np.array(sink.t)
-    assert d[t <= 23.0].min() <= 0.0
+    assert d[t <= 20.0].min() <= 0.0
     assert np.array(sink.error)[t >= 3.0].max() < 1e-3  # it collides while tracking well
 
 
 @pytest.mark.parametrize("name", ["jmpi-nullspace", "qp"])
-def test_avoiding_baselines_keep_dmin(default_circle: Experiment, name: str) -> None:
+def test_avoiding_baselines_keep_dmin(default_rectangle: Experiment, name: str) -> None:
     """Through the stretch where jmpi collides, min_distance stays ≥ dmin and tracking holds."""
-    sink = _run(default_circle, name)
+    sink = _run(default_rectangle, name)
     d, t = np.array(sink.min_distance), np.array(sink.t)
-    assert d.min() >= default_circle.config.params.dmin
+    assert d.min() >= default_rectangle.config.params.dmin
     assert np.array(sink.error)[t >= 3.0].max() < 2e-3
-    assert _within_limits(default_circle, sink)
+    assert _within_limits(default_rectangle, sink)
 
 
-def test_damper_normal_gives_the_distance_rate(default_circle: Experiment) -> None:
+def test_damper_normal_gives_the_distance_rate(default_rectangle: Experiment) -> None:
     """The witness normal and Jacobian predict the distance change of a small joint step."""
-    exp = default_circle
+    exp = default_rectangle
     obj = exp.objective()
     rng = np.random.default_rng(0)
     q = exp.q0 + np.array([0.3, 0.6, 0.4, -0.9, 0.1, 0.6, 0.0])  # a link near the obstacle
@@ -121,21 +122,21 @@ def test_damper_normal_gives_the_distance_rate(default_circle: Experiment) -> No
         np.testing.assert_allclose(d_next - w.distance, w.normal @ w.jacobian @ dq, atol=2e-8)
 
 
-def test_gains_unknown_name_lists_the_allowed_ones(default_circle: Experiment) -> None:
+def test_gains_unknown_name_lists_the_allowed_ones(default_rectangle: Experiment) -> None:
     """An unknown gain name is a one-line ConfigError naming the controller's gains."""
     with pytest.raises(ConfigError, match=r"gains: Kp: unknown gain for controller 'qp' "
                        r"\(allowed: K, rho, limit_gain, xi, d_influence, margin\)"):
-        build_controller("qp", default_circle, default_circle.objective(), {"Kp": 1.0})
+        build_controller("qp", default_rectangle, default_rectangle.objective(), {"Kp": 1.0})
     with pytest.raises(ConfigError, match="allowed: none"):
         check_gains("baornn", {"K": 1.0})
 
 
-def test_gains_out_of_range_and_overrides(default_circle: Experiment) -> None:
+def test_gains_out_of_range_and_overrides(default_rectangle: Experiment) -> None:
     """Gains override their defaults by name; out-of-range values are rejected."""
-    c = build_controller("qp", default_circle, default_circle.objective(), {"xi": 0.5})
+    c = build_controller("qp", default_rectangle, default_rectangle.objective(), {"xi": 0.5})
     assert c.gains == QpGains(xi=0.5)  # type: ignore[attr-defined]
     with pytest.raises(ConfigError, match=r"gains: limit_gain: 2.0 out of range"):
-        build_controller("qp", default_circle, default_circle.objective(), {"limit_gain": 2})
+        build_controller("qp", default_rectangle, default_rectangle.objective(), {"limit_gain": 2})
 
 
 def test_registry_names() -> None:
@@ -145,14 +146,14 @@ def test_registry_names() -> None:
     assert GAIN_NAMES["qp"] == gain_names(QpGains)
 
 
-def test_every_controller_builds_with_its_name(default_circle: Experiment) -> None:
+def test_every_controller_builds_with_its_name(default_rectangle: Experiment) -> None:
     """build_controller returns a controller whose name is the one asked for."""
     for name in CONTROLLER_NAMES:
-        c = build_controller(name, default_circle, default_circle.objective(), {})
+        c = build_controller(name, default_rectangle, default_rectangle.objective(), {})
         assert c.name == name
 
 
-def test_unknown_controller_is_a_config_error(tmp_path: Path, default_circle: Experiment) -> None:
+def test_unknown_controller_is_a_config_error(tmp_path: Path, default_rectangle: Experiment) -> None:
     """An unknown controller name is a ConfigError listing the allowed names."""
     with pytest.raises(ConfigError, match="allowed: baornn, jmpi, jmpi-nullspace, qp"):
-        build_controller("pid", default_circle, default_circle.objective(), {})
+        build_controller("pid", default_rectangle, default_rectangle.objective(), {})

@@ -7,7 +7,7 @@ import pytest
 from conftest import MemorySink, short_experiment
 
 from baornn_cli.convex import EXACT_TOL, gjk_distance
-from baornn_cli.nearby import distance_intervals
+from baornn_cli.nearby import computed_bounds, distance_intervals, witness_bounds
 from baornn_cli.simulate import REFERENCE_CHUNK, simulate
 from baornn_cli.trajectory import load_trajectory
 
@@ -125,3 +125,23 @@ def test_reference_sampled_in_chunks_equals_sampling_at_once(name):
         part = t[c : c + REFERENCE_CHUNK]
         assert np.array_equal(traj.sample(part), whole[c : c + REFERENCE_CHUNK])
         assert np.array_equal(traj.velocity(part), vel[c : c + REFERENCE_CHUNK])
+
+
+def test_witness_bounds_contain_the_exact_distances_nearby():
+    """Bounds from a base state's witnesses hold the exact distances of nearby poses, tightly."""
+    exp = short_experiment()
+    r, w = exp.robot, exp.world
+    rng = np.random.default_rng(4)
+    Q, T = _random_link_poses(exp, 10, seed=5, spread=0.3)
+    links = np.arange(w.n_links)
+    for q, Tb in zip(Q, T, strict=True):
+        base = w.pair_witnesses(Tb[:, :3, :3], Tb[:, :3, 3], links)
+        Qn = np.clip(q + rng.normal(0, 1e-3, (6, len(q))), r.lower, r.upper)
+        Tn = r.fk_batch(Qn)[0][:, r.collision_frames]
+        bounds = witness_bounds(w, Tb, base, Tn)
+        assert bounds is not None
+        lo, hi = computed_bounds(*bounds)
+        exact = np.array([w.link_distances(Ti) for Ti in Tn])
+        assert np.all(lo <= exact) and np.all(exact <= hi)
+        ok = base.d > 0
+        assert np.median((hi - lo)[:, ok]) < 1e-3  # far tighter than the displacement bound
