@@ -13,8 +13,10 @@ import math
 import os
 import signal
 import sys
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.console import Console
@@ -22,6 +24,9 @@ from rich.table import Table
 
 from baornn_cli import __version__
 from baornn_cli.errors import BaornnError, ConfigError
+
+if TYPE_CHECKING:
+    from baornn_cli.simulate import Experiment, RunResult
 
 app = typer.Typer(
     name="baornn",
@@ -212,10 +217,10 @@ def run(
 
     previous = {s: signal.signal(s, request_stop) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
-        if quiet:
-            result = record_run(exp, path, force=force, should_stop=lambda: stop["requested"])
-        else:
-            result = _run_with_progress(exp, path, force, lambda: stop["requested"], record_run)
+        with _progress(exp, enabled=not quiet) as progress:
+            result = record_run(
+                exp, path, force=force, progress=progress, should_stop=lambda: stop["requested"]
+            )
     finally:
         for s, handler in previous.items():
             signal.signal(s, handler)
@@ -226,7 +231,12 @@ def run(
         raise typer.Exit(EXIT_INTERRUPTED)
 
 
-def _run_with_progress(exp: Any, path: Path, force: bool, should_stop: Any, record_run: Any) -> Any:
+@contextmanager
+def _progress(exp: Experiment, enabled: bool) -> Iterator[Callable[[int, int], None] | None]:
+    """A rich progress bar (sim time, steps/s, ETA) on stderr; yields its update callback."""
+    if not enabled:
+        yield None
+        return
     from rich.progress import (
         BarColumn,
         Progress,
@@ -248,19 +258,19 @@ def _run_with_progress(exp: Any, path: Path, force: bool, should_stop: Any, reco
     with Progress(*columns, console=err_console, transient=False) as bar:
         task = bar.add_task(exp.trajectory.name, total=len(exp.times), sim=0.0, rate=0.0)
 
-        def progress(done: int, total: int) -> None:
+        def update(done: int, total: int) -> None:
             elapsed = bar.tasks[task].elapsed or 0.0
             rate = done / elapsed if elapsed > 0 else 0.0
             bar.update(task, completed=done, sim=done * ts, rate=rate)
 
-        return record_run(exp, path, force=force, progress=progress, should_stop=should_stop)
+        yield update
 
 
 def _fmt_mm(v: float) -> str:
     return "—" if not math.isfinite(v) else f"{v * 1e3:.3f} mm"
 
 
-def _summary_table(exp: Any, result: Any, path: Path) -> Table:
+def _summary_table(exp: Experiment, result: RunResult, path: Path) -> Table:
     s = result.stats
     p = exp.config.params
     table = Table(
@@ -574,7 +584,7 @@ def main() -> None:
         _fail("interrupted", EXIT_INTERRUPTED)
     except TyperException as exc:  # usage errors: bad option, missing file, wrong type
         if type(exc).__name__ == "NoArgsIsHelpError":  # bare `baornn`: the help, not an error
-            sys.stdout.write(exc.format_message() + "\n")  # type: ignore[attr-defined]
+            sys.stdout.write(exc.format_message() + "\n")
             sys.exit(0)
         ctx = getattr(exc, "ctx", None)
         hint = f" (see '{ctx.command_path} --help')" if ctx is not None else ""

@@ -133,6 +133,9 @@ class CollisionWorld:
         self._padded = np.array([np.vstack([v, np.repeat(v[:1], vmax - len(v), axis=0)])
                                  for v in self.link_hulls]).reshape(-1, vmax, 3)
         self._padded_t = np.ascontiguousarray(self._padded.transpose(0, 2, 1))  # (L, 3, V)
+        self._padded_h = np.concatenate(  # homogeneous, (L, 4, V)
+            [self._padded_t, np.ones((len(self._padded_t), 1, vmax))], axis=1
+        )
 
         self._obs_core: list[np.ndarray] = []
         self._obs_hull: list[Hull | None] = []
@@ -369,9 +372,13 @@ class CollisionWorld:
         return len(self._obs_objs) == 1 and self._obs_radius[0] == 0
 
     @property
-    def padded_link_hulls_t(self) -> np.ndarray:
-        """Link hull vertices, link frame, padded to a common count V, shape (L, 3, V) [m]."""
-        return self._padded_t
+    def padded_link_hulls_h(self) -> np.ndarray:
+        """Link hull vertices, link frame, homogeneous, shape (L, 4, V) [m].
+
+        Padded to a common count V by repeating a vertex; ``T[:3] @ padded`` are the world
+        vertices of a link at pose ``T``.
+        """
+        return self._padded_h
 
     def min_distance(self, T_links: np.ndarray) -> tuple[float, int]:
         """Exact minimum link–obstacle distance and its link, skipping links that cannot win.

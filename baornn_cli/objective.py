@@ -8,7 +8,7 @@ an unchanged ``q`` against a moved reference costs only the tracking term.
 
 **Optimised path** (``optimised=True``, used by BAORNN; bit-identical to the plain path):
 
-- *Bounded states* (:meth:`Objective.near_states` with ``bounded``): near the current state,
+- *Bounded states* (:meth:`Objective.nearby`): near the current state,
   whose exact per-link distances and witnesses are known, every link's exact distance at a
   nearby pose lies in a rigorous interval (:mod:`baornn_cli.nearby`: carried witness points
   above, the carried separating slab below, or a displacement bound). The controller decides
@@ -17,8 +17,8 @@ an unchanged ``q`` against a moved reference costs only the tracking term.
 - *Refinement* queries only the links whose interval can hold the minimum, with the same
   per-pair function (:meth:`CollisionWorld.pair_distances`) as the plain path, so the
   minimum distance — the only distance in ``g`` and the constraint — is the same number.
-- The accepted state gets all links exact (``full``): the log needs them and they are the
-  base of the next step's bounds.
+- The accepted state gets all links exact (:meth:`Objective.accept`): the log needs them
+  and they are the base of the next step's bounds.
 """
 
 from __future__ import annotations
@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from baornn_cli.collision import CollisionWorld, Witnesses
+from baornn_cli.convex import EXACT_TOL
 from baornn_cli.nearby import (
     computed_bounds,
     distance_intervals,
@@ -55,6 +56,10 @@ class ObjectiveParams:
     dmin_constraint: bool
 
 
+#: Carried witness bounds of a bounded state (see :attr:`State.carried`).
+Carried = tuple[np.ndarray, np.ndarray, np.ndarray, Witnesses]
+
+
 @dataclass(slots=True)
 class State:
     """Geometry of one configuration: what the objective and the log need.
@@ -73,6 +78,9 @@ class State:
             (:meth:`Objective.refine` makes it exact).
         d_bounds: ``(lo (L,), hi (L,))`` enclosing each link's exact distance [m].
         d_range: ``(min lo, min hi)``: encloses the exact minimum distance [m].
+        carried: ``(lo_true (L,), hi_true (L,), p_link (L, 3), base witnesses)``: the
+            witness bounds on the true distances and the base's witnesses carried to this
+            pose (link witness points moved with the links), when the scene allows them.
         witnesses: Witnesses and certificate slabs of the exact per-link distances,
             when known (the base of nearby bounds).
     """
@@ -88,6 +96,7 @@ class State:
     exact: bool = True
     d_bounds: tuple[np.ndarray, np.ndarray] | None = None
     d_range: tuple[float, float] = (-math.inf, math.inf)
+    carried: Carried | None = None
     witnesses: Witnesses | None = None
 
 
@@ -105,7 +114,7 @@ class Objective:
             robot: Kinematic model (fast FK).
             world: Collision world whose links follow ``robot.collision_links``.
             params: Weights and constraint.
-            optimised: Whether controllers may use :meth:`near_states` (same results,
+            optimised: Whether controllers may use :meth:`nearby` (same results,
                 fewer exact distance queries); False runs the plain path everywhere.
         """
         self.robot = robot
@@ -121,9 +130,6 @@ class Objective:
         )
         self._needs_distance = params.Lambda > 0.0 or params.dmin_constraint
         self._cache: dict[bytes, State] = {}
-        self._prefetched: dict[bytes, int] = {}
-        self._prefetch_poses = np.zeros((0, 0, 4, 4))
-        self._prefetch_x = np.zeros((0, 3))
 
     @property
     def lower(self) -> np.ndarray:
@@ -148,6 +154,17 @@ class Objective:
         feasible = not p.dmin_constraint or d > p.dmin
         return State(q, poses, x_ee, float(d), int(link), float(penalty), bool(feasible))
 
+    def _lookup(self, key: bytes) -> State | None:
+        """Cached state of a configuration (by its bytes), marked most recently used.
+
+        Least-recently-used eviction keeps the current state (looked up every step) while
+        the optimised path adds four nearby states per step.
+        """
+        hit = self._cache.pop(key, None)
+        if hit is not None:
+            self._cache[key] = hit
+        return hit
+
     def _remember(self, key: bytes, state: State) -> State:
         if len(self._cache) >= self._CACHE_SIZE:
             self._cache.pop(next(iter(self._cache)))
@@ -161,7 +178,7 @@ class Objective:
             q: Joint positions, shape (m,).
         """
         key = q.tobytes()
-        hit = self._cache.get(key)
+        hit = self._lookup(key)
         if hit is not None:
             if not hit.exact:
                 self.refine([hit])
@@ -175,74 +192,70 @@ class Objective:
         Args:
             Q: Joint positions, shape (N, m).
         """
-        out: list[State | None] = [self._cache.get(q.tobytes()) for q in Q]
+        out: list[State | None] = [self._lookup(q.tobytes()) for q in Q]
         self.refine([s for s in out if s is not None])
         missing = [i for i, s in enumerate(out) if s is None]
         if missing:
-            poses, x_ee = self._poses(Q, missing)
+            poses, x_ee = self.robot.fk_batch(Q[missing])
             for j, i in enumerate(missing):
                 q = Q[i].copy()
                 out[i] = self._remember(q.tobytes(), self._geometry(q, poses[j], x_ee[j]))
         return out  # type: ignore[return-value]
 
-    def near_states(
-        self, base: State, Q: np.ndarray, full: bool = False, bounded: bool = False
-    ) -> list[State]:
-        """Return the states of configurations near ``base``, querying few exact distances.
+    def nearby(self, base: State, Q: np.ndarray) -> list[State]:
+        """Bounded states of configurations near ``base``: one batched FK, one batch of bounds.
 
-        Exact results equal :meth:`states` bit for bit (same ``min_distance``, feasibility
-        and penalty): each link's exact distance lies in a rigorous interval
-        (:mod:`baornn_cli.nearby`), and a link is skipped only when its interval lies
-        above another link's, so the minimum over the queried links is the minimum over
-        all links, computed by the same per-pair function.
+        The states are not exact (``exact`` False): :meth:`feasibility`,
+        :meth:`value_bounds` and :meth:`refine` work with them, and :meth:`accept` makes one
+        the next base. A row equal to ``base.q`` gives ``base`` itself, as the cache gives
+        the plain path. Without distances in the objective the states are exact at once.
 
         Args:
             base: An exact state near ``Q`` (its all-link distances and witnesses are
                 computed here if not known yet).
             Q: Joint positions near ``base.q``, shape (N, m).
-            full: Compute every link's exact distance and witnesses (``link_distances``),
-                for a state that will be logged and become the next base.
-            bounded: Return states with bounds only (``exact`` False) where not cached;
-                :meth:`feasibility`, :meth:`value_bounds` and :meth:`refine` use them.
         """
-        if not self._needs_distance and not full:
+        if not self._needs_distance:
             return self.states(Q)
-        out: list[State | None] = [self._cache.get(q.tobytes()) for q in Q]
-        missing = [i for i, s in enumerate(out) if s is None]
-        if full:
-            self.refine([s for s in out if s is not None], full=True)
-        if not missing:
-            return out  # type: ignore[return-value]
-        poses, x_ee = self._poses(Q, missing)
-        T = poses[:, self._frame_sel]  # (n, L, 4, 4)
-        bounds = None if full else self._bounds(base, T)
-        if bounds is not None:
-            lo, hi = bounds
-            ranges = zip(lo.min(axis=1).tolist(), hi.min(axis=1).tolist(), strict=True)
-        for j, i in enumerate(missing):
-            q = Q[i].copy()
-            state = State(q, poses[j], x_ee[j], math.nan, -1, math.nan, False, exact=False)
-            if bounds is not None:
-                state.d_bounds = (lo[j], hi[j])
-                state.d_range = next(ranges)
-            out[i] = self._remember(q.tobytes(), state)
-        if not bounded:
-            self.refine([out[i] for i in missing], full=full)  # type: ignore[misc]
-        return out  # type: ignore[return-value]
+        poses, x_ee = self.robot.fk_batch(Q)
+        lo, hi, carried = self._bounds(base, poses[:, self._frame_sel])
+        lo_min, hi_min = lo.min(axis=1).tolist(), hi.min(axis=1).tolist()
+        key = base.q.tobytes()
+        out = []
+        for j, q in enumerate(Q):
+            if q.tobytes() == key:
+                out.append(base)
+                continue
+            s = State(q.copy(), poses[j], x_ee[j], math.nan, -1, math.nan, False, exact=False)
+            s.d_bounds, s.d_range = (lo[j], hi[j]), (lo_min[j], hi_min[j])
+            if carried is not None:
+                t_lo, t_hi, p_new, w_base = carried
+                s.carried = (t_lo[j], t_hi[j], p_new[j], w_base)
+            out.append(s)
+        return out
 
-    def _bounds(self, base: State, T: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def accept(self, s: State) -> None:
+        """Make ``s`` exact with all link distances (logged, and the next base); cache it."""
+        self.refine([s], full=True)
+        self._remember(s.q.tobytes(), s)
+
+    def _bounds(self, base: State, T: np.ndarray) -> tuple[np.ndarray, np.ndarray, Carried | None]:
         """Intervals of every link's exact distance at link poses T (n, L, 4, 4) near base.
 
         The witness bounds (:func:`~baornn_cli.nearby.witness_bounds`) where the scene allows
-        them, else the displacement intervals (:func:`distance_intervals`).
+        them (then also what they carry, see :attr:`State.carried`), else the displacement
+        intervals (:func:`distance_intervals`).
         """
         self._complete(base)
-        Tb = base.poses[self._frames]
+        Tb = base.poses[self._frame_sel]
         assert base.witnesses is not None and base.link_distances is not None
         true = witness_bounds(self.world, Tb, base.witnesses, T)
         if true is None:
-            return distance_intervals(base.link_distances, Tb, T, self.world.link_radius)
-        return computed_bounds(*true)
+            lo, hi = distance_intervals(base.link_distances, Tb, T, self.world.link_radius)
+            return lo, hi, None
+        t_lo, t_hi, p_new = true
+        lo, hi = computed_bounds(t_lo, t_hi)
+        return lo, hi, (t_lo, t_hi, p_new, base.witnesses)
 
     def _complete(self, state: State) -> None:
         """Give a state its all-link distances and witnesses (one query, once)."""
@@ -253,7 +266,7 @@ class Objective:
         """Make bounded states exact, with one batched exact query of the links that can win.
 
         Args:
-            states: States from :meth:`near_states` (exact ones are left as they are,
+            states: States from :meth:`nearby` (exact ones are left as they are,
                 unless ``full`` asks for their all-link distances).
             full: Also compute all links' distances and witnesses.
         """
@@ -262,11 +275,7 @@ class Objective:
             return
         if full:
             for s in todo:  # usually one: the accepted candidate
-                T = s.poses[self._frames]
-                w = self.world.pair_witnesses(T[:, :3, :3], T[:, :3, 3], self._links)
-                link = int(np.argmin(w.d))
-                self._set_distance(s, float(w.d[link]), link)
-                s.link_distances, s.witnesses = w.d, w
+                self._refine_full(s)
             return
         L = len(self._frames)
         sel = np.ones((len(todo), L), dtype=bool)
@@ -281,6 +290,33 @@ class Objective:
         for k, s in enumerate(todo):
             link = int(np.argmin(d[k]))
             self._set_distance(s, float(d[k, link]), link)
+
+    def _refine_full(self, s: State) -> None:
+        """Give ``s`` every link's exact distance and witnesses, querying as few as allowed.
+
+        A link that cannot be the closest (its interval starts above another's) and whose
+        carried witness bounds are within ``EXACT_TOL`` of each other is exact already:
+        its value is the carried witness distance (an upper bound within 1 µm of the true
+        distance, the collision module's guarantee), with the carried witnesses. Every
+        other link is queried, so the minimum is the plain path's number, bit for bit.
+        """
+        T = s.poses[self._frames]
+        need = self._links
+        if s.carried is not None and s.d_bounds is not None:
+            t_lo, t_hi, p_new, wb = s.carried
+            lo, hi = s.d_bounds
+            narrow = (t_hi - t_lo <= EXACT_TOL) & (lo > hi.min()) & (wb.d > 0)
+            need = np.flatnonzero(~narrow)
+        w = self.world.pair_witnesses(T[need, :3, :3], T[need, :3, 3], need)
+        if len(need) < len(self._links):
+            d, p_link = t_hi.copy(), p_new.copy()
+            p_obs, normal, obs_min = wb.p_obs.copy(), wb.normal.copy(), wb.obs_min.copy()
+            d[need], p_link[need], p_obs[need] = w.d, w.p_link, w.p_obs
+            normal[need], obs_min[need] = w.normal, w.obs_min
+            w = Witnesses(d, p_link, p_obs, normal, obs_min)
+        link = int(np.argmin(w.d))
+        self._set_distance(s, float(w.d[link]), link)
+        s.link_distances, s.witnesses = w.d, w
 
     def _set_distance(self, s: State, d: float, link: int) -> None:
         """Fill an exact minimum distance into ``s`` (the same arithmetic as :meth:`_geometry`)."""
@@ -318,27 +354,6 @@ class Objective:
         p_lo, p_hi = penalty_bounds(*s.d_range, p.Lambda, p.beta)
         return e + p_lo, e + p_hi
 
-    def prefetch(self, Q: np.ndarray) -> None:
-        """Compute the poses of configurations that may be evaluated soon, in one batch.
-
-        :meth:`near_states` then takes their poses from here. ``fk_batch`` rows equal
-        ``fk`` bit for bit (tested), so prefetching changes no result.
-
-        Args:
-            Q: Joint positions, shape (N, m).
-        """
-        poses, x_ee = self.robot.fk_batch(Q)
-        self._prefetched = {q.tobytes(): i for i, q in enumerate(Q)}
-        self._prefetch_poses, self._prefetch_x = poses, x_ee
-
-    def _poses(self, Q: np.ndarray, rows: list[int]) -> tuple[np.ndarray, np.ndarray]:
-        """Poses (n, F, 4, 4) and x_ee (n, 3) of ``Q[rows]``, from :meth:`prefetch` if there."""
-        got = self._prefetched
-        idx = [got.get(Q[i].tobytes(), -1) for i in rows]
-        if -1 in idx:
-            return self.robot.fk_batch(Q[rows])
-        return self._prefetch_poses[idx], self._prefetch_x[idx]
-
     @staticmethod
     def tracking(state: State, x_ref: np.ndarray) -> float:
         """Tracking term ``||x_ref - f(q)||`` [m]."""
@@ -357,6 +372,18 @@ class Objective:
             else:
                 state.link_distances = np.zeros(0)
         return state.link_distances
+
+    def closest_points(self, state: State, link: int) -> tuple[np.ndarray, np.ndarray]:
+        """World witness points ``(p_link, p_obstacle)`` [m] of ``link``'s exact distance.
+
+        From the state's witnesses when known (for the closest link they are the ones
+        :meth:`CollisionWorld.closest_points` computes, bit for bit), else queried.
+        """
+        w = state.witnesses
+        if w is not None and state.exact and link == state.closest_link:
+            return w.p_link[link], w.p_obs[link]
+        p_link, p_obs, _ = self.world.closest_points(state.poses[self._frames], link)
+        return p_link, p_obs
 
     def exact_min_distance(self, state: State) -> tuple[float, int]:
         """Exact minimum distance and closest link of ``state``, even where control skips it."""

@@ -7,8 +7,7 @@ thresholds are the acceptance criteria of ``baornn run`` (issue 3): converged wi
 :data:`CONVERGE_WITHIN_S` from home, RMS error after convergence at most
 :data:`STEADY_RMS_MAX_M`, with the report's 3 mm convergence band.
 
-Run as ``python -m baornn_cli.paper REPORT.md RUN.mcap [RUN.mcap ...]`` (what
-``paper.mk`` does).
+``make paper`` runs it as ``baornn paper-report REPORT.md RUN.mcap [RUN.mcap ...]``.
 """
 
 from __future__ import annotations
@@ -26,6 +25,9 @@ CONVERGE_WITHIN_S = 10.0
 """A run "converges from home" if its error settles within this sim time [s]."""
 STEADY_RMS_MAX_M = 0.001
 """... and "stays small" if its RMS error after convergence is at most this [m]."""
+
+FIXED_REFERENCE = "point"
+"""Trajectory name of the fixed-reference run that tests Theorem 1."""
 
 REPRODUCED, NOT_REPRODUCED, NOT_TESTED = "reproduced", "NOT reproduced", "not tested"
 
@@ -106,7 +108,7 @@ def _larger_lambda_clearance(t: pl.DataFrame) -> Claim:
 
 
 def _converges(t: pl.DataFrame) -> Claim:
-    runs = t.filter(pl.col("dmin_constraint"))
+    runs = t.filter(pl.col("dmin_constraint") & (pl.col("trajectory") != FIXED_REFERENCE))
     ev, ok = [], []
     for r in runs.iter_rows(named=True):
         tc, rms = r["t_converge_s"], r["settled_error_rms_m"]
@@ -157,6 +159,21 @@ def _constraints(t: pl.DataFrame) -> Claim:
     return Claim("Joint limits, and d_min when active, are never violated", _verdict(ok), tuple(ev))
 
 
+def _monotone(t: pl.DataFrame) -> Claim:
+    runs = t.filter(pl.col("trajectory") == FIXED_REFERENCE)
+    ev = [
+        f"{r['run']}: objective increased in {r['objective_increases']} of {r['steps']} steps "
+        f"(final error {_mm(r['error_final_m'])})"
+        for r in runs.iter_rows(named=True)
+    ]
+    ok = [r["objective_increases"] == 0 for r in runs.iter_rows(named=True)]
+    return Claim(
+        f"g is monotone for a fixed reference (Theorem 1; the `{FIXED_REFERENCE}` run)",
+        _verdict(ok),
+        tuple(ev),
+    )
+
+
 def check_claims(table: pl.DataFrame) -> list[Claim]:
     """Return the verdict on each claim of the paper from a report table.
 
@@ -172,6 +189,7 @@ def check_claims(table: pl.DataFrame) -> list[Claim]:
         _larger_lambda_clearance(table),
         _converges(table),
         _constraints(table),
+        _monotone(table),
     ]
 
 
@@ -181,10 +199,6 @@ def render_claims(claims: Sequence[Claim]) -> str:
     for c in claims:
         lines.append(f"- **{c.claim}**: {c.verdict}.")
         lines += [f"  - {e}" for e in c.evidence]
-    lines.append(
-        "- **g is monotone for a fixed reference (Theorem 1)**: not tested by these "
-        "runs (the references move); checked by the test suite on a fixed reference."
-    )
     return "\n".join(lines)
 
 

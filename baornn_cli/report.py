@@ -217,12 +217,14 @@ def run_metrics(log: RunLogLike) -> dict[str, Any]:
         cu_med=pl.col("compute_us").cast(pl.Float64).median(),
         cu_p99=pl.col("compute_us").cast(pl.Float64).quantile(0.99, "linear"),
         t_end=pl.col("t").max(),
+        g_up=(pl.col("objective").diff() > 0).sum(),
     ).row(0, named=True)
     return {
         "status": log.status,
         "steps": n,
         "duration_s": agg["t_end"] if n else None,
         "accepted_fraction": agg["accepted"] if n else None,
+        "objective_increases": int(agg["g_up"] or 0),
         "compute_us_median": agg["cu_med"] if n else None,
         "compute_us_p99": agg["cu_p99"] if n else None,
     }

@@ -39,6 +39,9 @@ JSON_KEYS: dict[str, tuple[Any, str, str, str]] = {
     "steps": (pl.Int64, "", "run", "number of /baornn/step messages read"),
     "duration_s": (pl.Float64, "s", "run", "sim time of the last step"),
     "accepted_fraction": (pl.Float64, "", "run", "fraction of steps whose candidate was accepted"),
+    "objective_increases": (pl.Int64, "", "run",
+                            "steps whose objective exceeds the previous step's (0 for a "
+                            "fixed reference: Theorem 1; a moving reference raises g)"),
     "compute_us_median": (pl.Float64, "µs", "run", "median wall time of a control step"),
     "compute_us_p99": (pl.Float64, "µs", "run", "99th percentile of the control-step wall time"),
     "error_rms_m": (pl.Float64, "m", "tracking", "RMS of error = ‖x_ref − x_ee‖ over all steps"),

@@ -220,7 +220,6 @@ def simulate(
     total = len(exp.times)
     status = "complete"
     perf = time.perf_counter_ns
-    frames = exp.robot.collision_frames
     wall0 = time.perf_counter()
     for k in range(total):
         if should_stop():
@@ -245,8 +244,7 @@ def simulate(
         if sink.frame_due(t):
             poses = state.poses
             if link >= 0:
-                p_link, p_obs, _ = exp.world.closest_points(poses[frames], link)
-                closest = (p_link, p_obs)
+                closest = objective.closest_points(state, link)
         sink.write_step(
             step=k,
             t=t,

@@ -26,6 +26,9 @@ def _row(run: str, traj: str, lam: float, dmin: float, constraint: bool, **kw: A
         "steps_below_dmin": 0,
         "joint_limit_margin": 0.1,
         "joint_limit_joint": "joint_2",
+        "objective_increases": 120,
+        "steps": 50001,
+        "error_final_m": 2e-4,
     }
     row.update(kw)
     return row
@@ -57,6 +60,9 @@ def _paper_like(**overrides: dict) -> pl.DataFrame:
         "fig4-rect-f": _row("fig4-rect-f", "rectangle", 0.0002, 0.002, True, min_distance_m=0.01),
         "fig5-circle-a": _row("fig5-circle-a", "circle", 0.005, 0.02, True, min_distance_m=0.05),
         "fig5-circle-f": _row("fig5-circle-f", "circle", 0.0005, 0.002, True, min_distance_m=0.02),
+        "theorem1-point": _row(
+            "theorem1-point", "point", 0.005, 0.02, True, objective_increases=0, t_converge_s=None
+        ),
     }
     for run, kw in overrides.items():
         rows[run] = {**rows[run], **kw}
@@ -64,10 +70,12 @@ def _paper_like(**overrides: dict) -> pl.DataFrame:
 
 
 def test_all_claims_reproduced_on_a_paper_like_table() -> None:
-    """Collisions at Lambda = 0, clearance growing with Lambda, convergence and respected
-    constraints give four 'reproduced' verdicts, with the runs' numbers as evidence."""
+    """Collisions at Lambda = 0, clearance growing with Lambda, convergence, respected
+    constraints and a monotone g on the fixed reference give five 'reproduced' verdicts,
+    with the runs' numbers as evidence; the fixed-reference run is judged by Theorem 1 only."""
     claims = check_claims(_paper_like())
-    assert [c.verdict for c in claims] == [REPRODUCED] * 4
+    assert [c.verdict for c in claims] == [REPRODUCED] * 5
+    assert "0 of 50001 steps" in claims[4].evidence[0]
     assert any("fig3-circle" in e and "-2.00 mm" in e for e in claims[0].evidence)
     assert len(claims[1].evidence) == 2  # 4a vs 4f, 5a vs 5f
     assert any("40.00 mm > 10.00 mm" in e for e in claims[1].evidence)
@@ -83,10 +91,11 @@ def test_each_claim_fails_on_its_counterexample() -> None:
         ({"fig5-circle-a": {"settled_error_rms_m": 0.002}}, 2),
         ({"fig4-rect-a": {"steps_below_dmin": 3}}, 3),
         ({"fig3-rectangle": {"joint_limit_margin": -0.001}}, 3),
+        ({"theorem1-point": {"objective_increases": 1}}, 4),
     ]
     for overrides, index in cases:
         verdicts = [c.verdict for c in check_claims(_paper_like(**overrides))]
-        expected = [REPRODUCED] * 4
+        expected = [REPRODUCED] * 5
         expected[index] = NOT_REPRODUCED
         assert verdicts == expected, overrides
 

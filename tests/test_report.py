@@ -283,3 +283,15 @@ def test_bad_format_and_group_by_are_config_errors(tmp_path: Path) -> None:
         render_report([tmp_path / "r.mcap"], "table", group_by="colour")
     out = render_report([tmp_path / "r.mcap"], "markdown", group_by="Lambda")
     assert "n runs" in out and "±" in out
+
+
+def test_readme_documents_every_json_key():
+    """The README's JSON key table is exactly the one generated from JSON_KEYS."""
+    from pathlib import Path
+
+    from baornn_cli.report_render import json_keys_markdown
+
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    start = readme.index("<!-- json-keys:start")
+    block = readme[readme.index("\n", start) + 1 : readme.index("<!-- json-keys:end -->")]
+    assert block.strip() == json_keys_markdown().strip()

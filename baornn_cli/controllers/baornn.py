@@ -64,8 +64,8 @@ class Baornn:
         self._lower = objective.lower
         self._upper = objective.upper
         self._m = len(self._lower)
-        # The optimised objective evaluates configurations near the current state with
-        # few exact distance queries; results are identical (see Objective.near_states).
+        # The optimised objective bounds configurations near the current state and queries
+        # few exact distances; results are identical (see baornn_cli.objective).
         self._near = bool(getattr(objective, "optimised", False))
 
     def _project(self, q_k: np.ndarray, state_k: State, q: np.ndarray) -> State:
@@ -85,7 +85,11 @@ class Baornn:
         b = self.rng.standard_normal(self._m)
         b /= math.sqrt(float(b @ b))
         q_k = state.q
-        antennae = np.clip(np.stack((q_k + lam * b, q_k - lam * b)), self._lower, self._upper)
+        lb = lam * b
+        antennae = np.empty((2, self._m))
+        np.add(q_k, lb, out=antennae[0])
+        np.subtract(q_k, lb, out=antennae[1])
+        np.clip(antennae, self._lower, self._upper, out=antennae)
         return g_k, lam, delta, b, antennae
 
     def _iterate(self, state: State, x_ref: np.ndarray) -> tuple[State, bool, float, float, float]:
@@ -120,14 +124,14 @@ class Baornn:
         obj = self.objective
         g_k, lam, delta, b, antennae = self._antennae(state, x_ref)
         q_k = state.q
-        # Poses of the antennae and of both possible candidates (direction +-1, the same
-        # expression as the plain path) in one batched FK.
-        cands = np.clip(
-            np.stack((q_k - delta * 1.0 * b, q_k - delta * -1.0 * b)), self._lower, self._upper
-        )
-        Q = np.vstack((antennae, cands))
-        obj.prefetch(Q)
-        s_l, s_r, _, _ = obj.near_states(state, Q, bounded=True)  # one batch of bounds
+        # The antennae and both possible candidates (direction +-1, the same expression
+        # as the plain path), bounded in one batch.
+        Q = np.empty((4, self._m))
+        Q[:2] = antennae
+        np.subtract(q_k, delta * 1.0 * b, out=Q[2])  # = q_k - delta * direction * b
+        np.subtract(q_k, delta * -1.0 * b, out=Q[3])
+        np.clip(Q[2:], self._lower, self._upper, out=Q[2:])
+        s_l, s_r, c_plus, c_minus = obj.nearby(state, Q)
         direction = self._direction(s_l, s_r, g_k, x_ref)
         if direction == 0.0 or lam == 0.0:
             return state, False, g_k, lam, delta
@@ -137,10 +141,10 @@ class Baornn:
             if cand is not state and g_c < g_k:
                 return cand, True, g_c, lam, delta
             return state, False, g_k, lam, delta
-        cand = obj.near_states(state, cands[0 if direction > 0 else 1][None], bounded=True)[0]
+        cand = c_plus if direction > 0 else c_minus
         if cand is state or not self._feasible(cand) or not self._improves(cand, g_k, x_ref):
             return state, False, g_k, lam, delta
-        obj.refine([cand], full=True)  # accepted: logged, and the next base
+        obj.accept(cand)  # exact, all links: logged, and the next base
         return cand, True, obj.value(cand, x_ref), lam, delta
 
     def _feasible(self, s: State) -> bool:
