@@ -53,7 +53,7 @@ def distance_intervals(
 
 def witness_bounds(
     world: CollisionWorld, T_base: np.ndarray, w: Witnesses, T: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+) -> tuple[np.ndarray, np.ndarray] | None:
     """Bounds on each link's true distance at poses near a base pose with known witnesses.
 
     Upper: the base witness point, carried rigidly with the link, stays in the link hull,
@@ -62,8 +62,7 @@ def witness_bounds(
     ``min_obstacle u.x - max_link' u.y``; ``u`` is the base certificate's normal and
     ``min_obstacle u.x`` its obstacle support (static). Valid for a scene of one
     obstacle without radius (None otherwise); links in contact at the base get
-    ``(-inf, inf)``. Where ``hi - lo <= EXACT_TOL``, ``hi`` is itself an exact distance
-    in the collision module's sense, with witnesses ``(p_link', p_obs)`` and slab ``u``.
+    ``(-inf, inf)``.
 
     Args:
         world: The collision world.
@@ -72,14 +71,14 @@ def witness_bounds(
         T: Link poses at N nearby configurations, shape (N, L, 4, 4).
 
     Returns:
-        ``(lo, hi, p_link')`` [m]: bounds of the true distances, each (N, L), and the
-        carried link witness points, world frame, (N, L, 3); or None.
+        ``(lo, hi)`` [m], each (N, L), bounding the true distances; or None.
     """
     if not world.single_plain_obstacle:
         return None
     Rb, tb = T_base[:, :3, :3], T_base[:, :3, 3]
-    yh = np.ones((len(tb), 4, 1))  # the base witness in its link frame, homogeneous
+    yh = np.empty((len(tb), 4, 1))  # the base witness in its link frame, homogeneous
     yh[:, :3, 0] = ((w.p_link - tb)[:, None, :] @ Rb)[:, 0]
+    yh[:, 3] = 1.0
     T3 = T[..., :3, :]  # (N, L, 3, 4)
     p_new = (T3 @ yh)[..., 0]  # (N, L, 3): the witness carried with the link
     gap = w.p_obs - p_new
@@ -90,7 +89,7 @@ def witness_bounds(
     bad = ~(w.d > 0)
     if bad.any():
         lo[:, bad], hi[:, bad] = -np.inf, np.inf
-    return lo, hi, p_new
+    return lo, hi
 
 
 def computed_bounds(lo_true: np.ndarray, hi_true: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

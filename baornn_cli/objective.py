@@ -29,7 +29,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from baornn_cli.collision import CollisionWorld, Witnesses
-from baornn_cli.convex import EXACT_TOL
 from baornn_cli.nearby import (
     computed_bounds,
     distance_intervals,
@@ -56,10 +55,6 @@ class ObjectiveParams:
     dmin_constraint: bool
 
 
-#: Carried witness bounds of a bounded state (see :attr:`State.carried`).
-Carried = tuple[np.ndarray, np.ndarray, np.ndarray, Witnesses]
-
-
 @dataclass(slots=True)
 class State:
     """Geometry of one configuration: what the objective and the log need.
@@ -78,9 +73,6 @@ class State:
             (:meth:`Objective.refine` makes it exact).
         d_bounds: ``(lo (L,), hi (L,))`` enclosing each link's exact distance [m].
         d_range: ``(min lo, min hi)``: encloses the exact minimum distance [m].
-        carried: ``(lo_true (L,), hi_true (L,), p_link (L, 3), base witnesses)``: the
-            witness bounds on the true distances and the base's witnesses carried to this
-            pose (link witness points moved with the links), when the scene allows them.
         witnesses: Witnesses and certificate slabs of the exact per-link distances,
             when known (the base of nearby bounds).
     """
@@ -96,7 +88,6 @@ class State:
     exact: bool = True
     d_bounds: tuple[np.ndarray, np.ndarray] | None = None
     d_range: tuple[float, float] = (-math.inf, math.inf)
-    carried: Carried | None = None
     witnesses: Witnesses | None = None
 
 
@@ -218,7 +209,7 @@ class Objective:
         if not self._needs_distance:
             return self.states(Q)
         poses, x_ee = self.robot.fk_batch(Q)
-        lo, hi, carried = self._bounds(base, poses[:, self._frame_sel])
+        lo, hi = self._bounds(base, poses[:, self._frame_sel])
         lo_min, hi_min = lo.min(axis=1).tolist(), hi.min(axis=1).tolist()
         key = base.q.tobytes()
         out = []
@@ -228,9 +219,6 @@ class Objective:
                 continue
             s = State(q.copy(), poses[j], x_ee[j], math.nan, -1, math.nan, False, exact=False)
             s.d_bounds, s.d_range = (lo[j], hi[j]), (lo_min[j], hi_min[j])
-            if carried is not None:
-                t_lo, t_hi, p_new, w_base = carried
-                s.carried = (t_lo[j], t_hi[j], p_new[j], w_base)
             out.append(s)
         return out
 
@@ -239,23 +227,19 @@ class Objective:
         self.refine([s], full=True)
         self._remember(s.q.tobytes(), s)
 
-    def _bounds(self, base: State, T: np.ndarray) -> tuple[np.ndarray, np.ndarray, Carried | None]:
+    def _bounds(self, base: State, T: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Intervals of every link's exact distance at link poses T (n, L, 4, 4) near base.
 
         The witness bounds (:func:`~baornn_cli.nearby.witness_bounds`) where the scene allows
-        them (then also what they carry, see :attr:`State.carried`), else the displacement
-        intervals (:func:`distance_intervals`).
+        them, else the displacement intervals (:func:`distance_intervals`).
         """
         self._complete(base)
         Tb = base.poses[self._frame_sel]
         assert base.witnesses is not None and base.link_distances is not None
         true = witness_bounds(self.world, Tb, base.witnesses, T)
         if true is None:
-            lo, hi = distance_intervals(base.link_distances, Tb, T, self.world.link_radius)
-            return lo, hi, None
-        t_lo, t_hi, p_new = true
-        lo, hi = computed_bounds(t_lo, t_hi)
-        return lo, hi, (t_lo, t_hi, p_new, base.witnesses)
+            return distance_intervals(base.link_distances, Tb, T, self.world.link_radius)
+        return computed_bounds(*true)
 
     def _complete(self, state: State) -> None:
         """Give a state its all-link distances and witnesses (one query, once)."""
@@ -292,28 +276,9 @@ class Objective:
             self._set_distance(s, float(d[k, link]), link)
 
     def _refine_full(self, s: State) -> None:
-        """Give ``s`` every link's exact distance and witnesses, querying as few as allowed.
-
-        A link that cannot be the closest (its interval starts above another's) and whose
-        carried witness bounds are within ``EXACT_TOL`` of each other is exact already:
-        its value is the carried witness distance (an upper bound within 1 µm of the true
-        distance, the collision module's guarantee), with the carried witnesses. Every
-        other link is queried, so the minimum is the plain path's number, bit for bit.
-        """
+        """Give ``s`` every link's exact distance and witnesses (one batched query)."""
         T = s.poses[self._frames]
-        need = self._links
-        if s.carried is not None and s.d_bounds is not None:
-            t_lo, t_hi, p_new, wb = s.carried
-            lo, hi = s.d_bounds
-            narrow = (t_hi - t_lo <= EXACT_TOL) & (lo > hi.min()) & (wb.d > 0)
-            need = np.flatnonzero(~narrow)
-        w = self.world.pair_witnesses(T[need, :3, :3], T[need, :3, 3], need)
-        if len(need) < len(self._links):
-            d, p_link = t_hi.copy(), p_new.copy()
-            p_obs, normal, obs_min = wb.p_obs.copy(), wb.normal.copy(), wb.obs_min.copy()
-            d[need], p_link[need], p_obs[need] = w.d, w.p_link, w.p_obs
-            normal[need], obs_min[need] = w.normal, w.obs_min
-            w = Witnesses(d, p_link, p_obs, normal, obs_min)
+        w = self.world.pair_witnesses(T[:, :3, :3], T[:, :3, 3], self._links)
         link = int(np.argmin(w.d))
         self._set_distance(s, float(w.d[link]), link)
         s.link_distances, s.witnesses = w.d, w
@@ -357,8 +322,8 @@ class Objective:
     @staticmethod
     def tracking(state: State, x_ref: np.ndarray) -> float:
         """Tracking term ``||x_ref - f(q)||`` [m]."""
-        e = x_ref - state.x_ee
-        return math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
+        e0, e1, e2 = (x_ref - state.x_ee).tolist()  # Python floats: the same IEEE operations
+        return math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
 
     def value(self, state: State, x_ref: np.ndarray) -> float:
         """Objective ``g`` of ``state`` against reference ``x_ref`` (eq. 13)."""

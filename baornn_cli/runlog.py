@@ -13,14 +13,16 @@ import json
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import polars as pl
 from mcap.records import Attachment, Channel, Footer, McapRecord, Message, Metadata, Schema
 from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, Writer
 
 from baornn_cli.errors import OutputExistsError, RunLogError
+
+if TYPE_CHECKING:  # polars costs ~0.1 s to import: only reading a run needs it
+    import polars as pl
 from baornn_cli.proto import (
     RESULT_META,
     RUN_META,
@@ -116,6 +118,7 @@ def read_run(path: Path | str) -> RunLog:
 
 def steps_frame(payloads: list[bytes]) -> pl.DataFrame:
     """Return the step table of serialized ``baornn.Step`` messages (log order)."""
+    import polars as pl
     if payloads:
         first = step_message_class().FromString(payloads[0])
         cols = decode_steps(payloads, len(first.q), len(first.link_distances))

@@ -3,7 +3,9 @@
     .venv/bin/python scripts/bench.py [--steps N] [--repeats R] [--json]
 
 Variants, run interleaved (one of each per repeat, same process), each over the first N
-control steps of ``baornn run --traj circle --lambda 0.005``:
+control steps of ``baornn run --traj circle --lambda 0.005`` (default 20,000 = 20 s: about
+3 s of convergence, where nearly every step is accepted and so logs a new state, then
+steady tracking, where about a quarter is):
 
 - ``optimised`` / ``optimised+rec``: :func:`simulate` with a :class:`NullSink` / with the
   default recorder (a real :class:`Recorder` writing a temporary MCAP, as ``baornn run``).
@@ -258,8 +260,8 @@ def fk_throughput(exp: Experiment) -> dict[str, float]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--steps", type=int, default=3000, help="control steps per run")
-    ap.add_argument("--repeats", type=int, default=5, help="interleaved repeats")
+    ap.add_argument("--steps", type=int, default=20_000, help="control steps per run")
+    ap.add_argument("--repeats", type=int, default=3, help="interleaved repeats")
     ap.add_argument("--json", action="store_true", help="print JSON instead of a table")
     args = ap.parse_args()
     variants: dict[str, Callable[[Experiment, Path], np.ndarray]] = {

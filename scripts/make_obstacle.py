@@ -1,7 +1,8 @@
 """Generate the default scene's obstacle, meshes/scenes/obstacle.stl (deterministic).
 
 A knobbly rock about 0.14 x 0.11 x 0.13 m, centred on its own origin: an
-icosphere (subdivision 2, 162 vertices; its hull has 89 vertices, which keeps distance queries cheap) whose radius is modulated by a fixed sum
+icosphere (subdivision 2, 162 vertices; its hull has 89, which keeps distance queries
+cheap) whose radius is modulated by a fixed sum
 of smooth lobes and one deep dent, so the shape is clearly non-convex (the
 collision world uses its convex hull, the paper's choice). No random numbers:
 the same file comes out on every machine. Binary STL written by hand (no

@@ -124,8 +124,11 @@ def test_damper_normal_gives_the_distance_rate(default_rectangle: Experiment) ->
 
 def test_gains_unknown_name_lists_the_allowed_ones(default_rectangle: Experiment) -> None:
     """An unknown gain name is a one-line ConfigError naming the controller's gains."""
-    with pytest.raises(ConfigError, match=r"gains: Kp: unknown gain for controller 'qp' "
-                       r"\(allowed: K, rho, limit_gain, xi, d_influence, margin\)"):
+    with pytest.raises(
+        ConfigError,
+        match=r"gains: Kp: unknown gain for controller 'qp' "
+        r"\(allowed: K, rho, limit_gain, xi, d_influence, margin\)",
+    ):
         build_controller("qp", default_rectangle, default_rectangle.objective(), {"Kp": 1.0})
     with pytest.raises(ConfigError, match="allowed: none"):
         check_gains("baornn", {"K": 1.0})
@@ -153,7 +156,9 @@ def test_every_controller_builds_with_its_name(default_rectangle: Experiment) ->
         assert c.name == name
 
 
-def test_unknown_controller_is_a_config_error(tmp_path: Path, default_rectangle: Experiment) -> None:
+def test_unknown_controller_is_a_config_error(
+    tmp_path: Path, default_rectangle: Experiment
+) -> None:
     """An unknown controller name is a ConfigError listing the allowed names."""
     with pytest.raises(ConfigError, match="allowed: baornn, jmpi, jmpi-nullspace, qp"):
         build_controller("pid", default_rectangle, default_rectangle.objective(), {})

@@ -20,7 +20,9 @@ from baornn_cli.runlog import read_run
 BAORNN = [sys.executable, "-m", "baornn_cli"]
 
 
-def baornn(*args: str, cwd: Path | None = None, timeout: float = 120) -> subprocess.CompletedProcess:
+def baornn(
+    *args: str, cwd: Path | None = None, timeout: float = 120
+) -> subprocess.CompletedProcess:
     return subprocess.run(
         [*BAORNN, *args], capture_output=True, text=True, cwd=cwd, timeout=timeout, check=False
     )
@@ -47,8 +49,19 @@ def test_help_lists_commands():
 @pytest.fixture(scope="module")
 def short_run(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("run") / "circle.mcap"
-    proc = baornn("run", "--traj", "circle", "--lambda", "0.005", "--duration", "0.3",
-                  "--seed", "3", "--out", str(out))
+    proc = baornn(
+        "run",
+        "--traj",
+        "circle",
+        "--lambda",
+        "0.005",
+        "--duration",
+        "0.3",
+        "--seed",
+        "3",
+        "--out",
+        str(out),
+    )
     assert proc.returncode == 0, proc.stderr
     assert "steady-state RMS error" in proc.stdout
     return out
@@ -64,7 +77,7 @@ def test_run_log_is_consistent_with_the_robot(short_run: Path):
     rows = []
     with short_run.open("rb") as f:
         reader = make_reader(f, decoder_factories=[DecoderFactory()])
-        for _, channel, message, proto in reader.iter_decoded_messages(topics=["/baornn/step"]):
+        for _, _channel, message, proto in reader.iter_decoded_messages(topics=["/baornn/step"]):
             rows.append((message.log_time, proto))
     assert len(rows) == 301
     t0 = rows[0][0]
@@ -83,8 +96,9 @@ def test_run_log_is_consistent_with_the_robot(short_run: Path):
 def test_existing_output_needs_force(short_run: Path):
     """A second run onto the same file fails (exit 2, one line) and leaves the file intact."""
     before = short_run.read_bytes()
-    line = one_line_error(baornn("run", "--traj", "circle", "--duration", "0.05",
-                                 "--out", str(short_run), "--quiet"))
+    line = one_line_error(
+        baornn("run", "--traj", "circle", "--duration", "0.05", "--out", str(short_run), "--quiet")
+    )
     assert str(short_run) in line and "--force" in line
     assert short_run.read_bytes() == before
 
@@ -111,20 +125,41 @@ def _write(tmp_path: Path, name: str, text: str) -> Path:
     ("make_args", "needle"),
     [
         (lambda tp: ["run", "--traj", "nosuchpath"], "nosuchpath"),
-        (lambda tp: ["run", "--traj", str(_write(tp, "t.yaml", "type: circle\nradius: -1\n"))],
-         "t.yaml"),
-        (lambda tp: ["run", "--traj", str(_write(tp, "far.csv", "t,x,y,z\n0,0,0,3\n1,0,0,3\n"))],
-         "far.csv"),
+        (
+            lambda tp: ["run", "--traj", str(_write(tp, "t.yaml", "type: circle\nradius: -1\n"))],
+            "t.yaml",
+        ),
+        (
+            lambda tp: ["run", "--traj", str(_write(tp, "far.csv", "t,x,y,z\n0,0,0,3\n1,0,0,3\n"))],
+            "far.csv",
+        ),
         (lambda tp: ["run", "--traj", "circle", "--lambda", "-1"], "lambda"),
         (lambda tp: ["run", "--traj", "circle", "--q0", "1,2"], "q0"),
         (lambda tp: ["run", "--traj", "circle", "--controller", "pid"], "controller"),
-        (lambda tp: ["run", "--traj", "circle", "--urdf", str(_write(tp, "r.urdf", "<robot"))],
-         "r.urdf"),
-        (lambda tp: ["run", "--traj", "circle", "--scene",
-                     str(_write(tp, "s.yaml", "- box: {size: [1, 1]}\n"))], "s.yaml"),
-        (lambda tp: ["run", "--traj", "circle", "--scene",
-                     str(_write(tp, "hit.yaml", "- sphere: {radius: 0.2}\n  position: [0, 0, 0.8]\n"))],
-         "hit.yaml"),
+        (
+            lambda tp: ["run", "--traj", "circle", "--urdf", str(_write(tp, "r.urdf", "<robot"))],
+            "r.urdf",
+        ),
+        (
+            lambda tp: [
+                "run",
+                "--traj",
+                "circle",
+                "--scene",
+                str(_write(tp, "s.yaml", "- box: {size: [1, 1]}\n")),
+            ],
+            "s.yaml",
+        ),
+        (
+            lambda tp: [
+                "run",
+                "--traj",
+                "circle",
+                "--scene",
+                str(_write(tp, "hit.yaml", "- sphere: {radius: 0.2}\n  position: [0, 0, 0.8]\n")),
+            ],
+            "hit.yaml",
+        ),
         (lambda tp: ["run", "--traj", "circle", "--dmin", "0.5"], "dmin"),
         (lambda tp: ["report", str(_write(tp, "x.mcap", "not an mcap"))], "x.mcap"),
         (lambda tp: ["inspect", "--q", "0,0"], "--q"),
@@ -142,8 +177,19 @@ def test_inspect_json_keys():
     proc = baornn("inspect", "--json", "--geometry")
     assert proc.returncode == 0, proc.stderr
     info = json.loads(proc.stdout)
-    for key in ("joints", "links", "ee_link", "q", "ee_position", "link_poses",
-                "link_distances", "min_distance", "obstacles", "link_hulls", "obstacle_hulls"):
+    for key in (
+        "joints",
+        "links",
+        "ee_link",
+        "q",
+        "ee_position",
+        "link_poses",
+        "link_distances",
+        "min_distance",
+        "obstacles",
+        "link_hulls",
+        "obstacle_hulls",
+    ):
         assert key in info
     assert info["ee_position"] == pytest.approx([0, 0, 1.306], abs=1e-12)
     assert info["min_distance"] == pytest.approx(min(info["link_distances"].values()))
@@ -155,8 +201,9 @@ def test_inspect_third_party_urdf_with_package_paths():
     data = Path(__file__).parent / "data"
     urdf = data / "mypkg" / "urdf" / "arm.urdf"
     empty = data / "empty_scene.yaml"
-    proc = baornn("inspect", "--urdf", str(urdf), "--scene", str(empty), "--json",
-                  "--package-path", str(data))
+    proc = baornn(
+        "inspect", "--urdf", str(urdf), "--scene", str(empty), "--json", "--package-path", str(data)
+    )
     assert proc.returncode == 0, proc.stderr
     info = json.loads(proc.stdout)
     assert info["links"] and info["obstacles"] == [] and info["min_distance"] is None
@@ -166,8 +213,12 @@ def test_inspect_third_party_urdf_with_package_paths():
 def test_signal_mid_run_gives_valid_interrupted_log(tmp_path: Path, sig: int):
     """Ctrl-C or SIGTERM mid-run: exit 130 and a valid indexed log with status interrupted."""
     out = tmp_path / "int.mcap"
-    proc = subprocess.Popen([*BAORNN, "run", "--traj", "circle", "--out", str(out), "--quiet"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [*BAORNN, "run", "--traj", "circle", "--out", str(out), "--quiet"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     deadline = time.monotonic() + 60
     while (not out.exists() or out.stat().st_size < 20_000) and time.monotonic() < deadline:
         time.sleep(0.05)
@@ -185,10 +236,15 @@ def test_signal_mid_run_gives_valid_interrupted_log(tmp_path: Path, sig: int):
 
 
 def test_sigkill_then_repair(tmp_path: Path):
-    """A SIGKILLed run loses at most about 1 s of steps; `repair` makes an indexed log of the rest."""
+    """A SIGKILLed run's torn log reads (truncated) and `repair` indexes what it holds.
+
+    That a kill loses at most about 1 s of steps is measured in test_recording."""
     out = tmp_path / "killed.mcap"
-    proc = subprocess.Popen([*BAORNN, "run", "--traj", "circle", "--out", str(out), "--quiet"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [*BAORNN, "run", "--traj", "circle", "--out", str(out), "--quiet"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     deadline = time.monotonic() + 60
     while not out.exists() and time.monotonic() < deadline:
         time.sleep(0.02)

@@ -12,8 +12,7 @@ def _strings(node):
     if isinstance(node, dict):
         for v in node.values():
             yield from _strings(v)
-        for k in node:
-            yield k
+        yield from node
     elif isinstance(node, list):
         for v in node:
             yield from _strings(v)

@@ -21,7 +21,7 @@ CASES = {
         "duration": 1.0,
     },
 }
-FIELDS = ("q", "accepted", "objective", "min_distance", "x_ee", "error")
+FIELDS = ("q", "accepted", "objective", "min_distance", "link_distances", "x_ee", "error")
 
 
 def _run(overrides: dict, optimised: bool) -> MemorySink:
@@ -32,18 +32,11 @@ def _run(overrides: dict, optimised: bool) -> MemorySink:
 
 @pytest.mark.parametrize("case", list(CASES))
 def test_optimised_and_plain_paths_are_bit_identical(case):
-    """Same seed: every step's q, accepted, objective and min distance are equal bits.
-
-    Per-link distances of links that cannot be the closest may come from carried witness
-    bounds (exact to EXACT_TOL, like fcl's certified answers) instead of a query: both
-    are within EXACT_TOL of the true distance, so they agree to 2 EXACT_TOL.
-    """
+    """Same seed: every step's q, accepted flag, objective and logged distances are equal bits."""
     fast, plain = _run(CASES[case], True), _run(CASES[case], False)
     assert len(fast.rows) == len(plain.rows) > 900
     for name in FIELDS:
         assert np.array_equal(fast.column(name), plain.column(name)), name
-    ld_fast, ld_plain = fast.column("link_distances"), plain.column("link_distances")
-    assert np.all(np.abs(ld_fast - ld_plain) <= 2 * EXACT_TOL)
     if case == "rectangle-dmin-active":  # the constraint really decided steps
         assert 0.2 < plain.column("min_distance").min() < 0.2001
         assert plain.column("accepted").mean() < 0.9
@@ -147,7 +140,7 @@ def test_witness_bounds_contain_the_exact_distances_nearby():
         Tn = r.fk_batch(Qn)[0][:, r.collision_frames]
         bounds = witness_bounds(w, Tb, base, Tn)
         assert bounds is not None
-        lo, hi = computed_bounds(*bounds[:2])
+        lo, hi = computed_bounds(*bounds)
         exact = np.array([w.link_distances(Ti) for Ti in Tn])
         assert np.all(lo <= exact) and np.all(exact <= hi)
         ok = base.d > 0

@@ -93,7 +93,11 @@ class Baornn:
         return g_k, lam, delta, b, antennae
 
     def _iterate(self, state: State, x_ref: np.ndarray) -> tuple[State, bool, float, float, float]:
-        """One search iteration, plainly: every evaluation exact (the reference path)."""
+        """One search iteration (eqs. 15–21); every evaluation exact unless optimised.
+
+        With an optimised objective this is :meth:`_iterate_near` (same result, bit for
+        bit); the code below is the plain path, the reference for the identity test.
+        """
         if self._near:
             return self._iterate_near(state, x_ref)
         obj = self.objective
