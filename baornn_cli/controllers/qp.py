@@ -35,7 +35,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import qpsolvers
 
 from baornn_cli.controllers.base import StepOutput
 from baornn_cli.controllers.gains import check_ranges
@@ -99,6 +98,9 @@ class Qp:
             ts: Sampling period [s].
             solver: qpsolvers backend name.
         """
+        import qpsolvers  # deferred: only QP runs pay for importing it
+
+        self._solve_qp = qpsolvers.solve_qp
         self.objective = objective
         self.gains = gains
         self.ts = ts
@@ -150,7 +152,7 @@ class Qp:
         lb, ub = np.maximum(lb, -_UNBOUNDED), np.minimum(ub, _UNBOUNDED)  # continuous joints
         damp = self.dampers(state)
         G, h = damp if damp is not None else (None, None)
-        qdot = qpsolvers.solve_qp(
+        qdot = self._solve_qp(
             J.T @ J + self._rho_I, -(J.T @ v), G, h, lb=lb, ub=ub, solver=self.solver
         )
         if qdot is None:
