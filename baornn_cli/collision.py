@@ -130,8 +130,9 @@ class CollisionWorld:
         self._cap_r = np.array([r for _, _, r in caps])
         # Hull vertices padded to a common count (repeating vertex 0) for batched maxima.
         vmax = max((len(v) for v in self.link_hulls), default=1)
-        self._padded = np.array([np.vstack([v, np.repeat(v[:1], vmax - len(v), axis=0)])
-                                 for v in self.link_hulls]).reshape(-1, vmax, 3)
+        self._padded = np.array(
+            [np.vstack([v, np.repeat(v[:1], vmax - len(v), axis=0)]) for v in self.link_hulls]
+        ).reshape(-1, vmax, 3)
         self._padded_t = np.ascontiguousarray(self._padded.transpose(0, 2, 1))  # (L, 3, V)
         self._padded_h = np.concatenate(  # homogeneous, (L, 4, V)
             [self._padded_t, np.ones((len(self._padded_t), 1, vmax))], axis=1
@@ -163,8 +164,9 @@ class CollisionWorld:
             self._obs_radius.append(float(o.radius))
         #: Largest distance of a hull vertex from its link frame's origin [m], shape (L,):
         #: a pose change (dR, dt) moves every point of link i by <= |dt| + |dR|_2 r_i.
-        self.link_radius = np.array([float(np.sqrt((v * v).sum(axis=1)).max())
-                                     for v in self.link_hulls])
+        self.link_radius = np.array(
+            [float(np.sqrt((v * v).sum(axis=1)).max()) for v in self.link_hulls]
+        )
         self._req = fcl.DistanceRequest(enable_nearest_points=True, enable_signed_distance=True)
 
     # ---------------------------------------------------------------- bounds
@@ -198,13 +200,15 @@ class CollisionWorld:
         return out[0] if single else out
 
     # ----------------------------------------------------------------- exact
-    def _exact(self, T_links: np.ndarray, links: np.ndarray
-               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _exact(
+        self, T_links: np.ndarray, links: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Exact distance of each link in ``links`` to its nearest obstacle, with witnesses."""
         return self._exact_pairs(T_links[links, :3, :3], T_links[links, :3, 3], links)[:3]
 
-    def _exact_pairs(self, R: np.ndarray, t: np.ndarray, links: np.ndarray
-                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def _exact_pairs(
+        self, R: np.ndarray, t: np.ndarray, links: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Exact distance of link ``links[i]`` at pose ``(R[i], t[i])`` to its nearest obstacle.
 
         The value of each pair is a deterministic function of that pair alone (the
@@ -251,9 +255,15 @@ class CollisionWorld:
             best_u[better], best_om[better] = u[better], om[better]
         return best, best_a, best_b, best_u, best_om
 
-    def _certify(self, j: int, links: np.ndarray, R: np.ndarray, t: np.ndarray,
-                 d_fcl: list[float], w: np.ndarray
-                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def _certify(
+        self,
+        j: int,
+        links: np.ndarray,
+        R: np.ndarray,
+        t: np.ndarray,
+        d_fcl: list[float],
+        w: np.ndarray,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Accept fcl's core distances that a separating slab proves; redo the others.
 
         For fcl's witnesses ``pa`` (link) and ``pb`` (obstacle core), ``u = (pb - pa)/|pb - pa|``:
@@ -279,31 +289,42 @@ class CollisionWorld:
         Rl = R.reshape(-1, 9).tolist()
         dn, u, m, tu = [], [], [], []
         for (x, y, z), (r0, r1, r2, r3, r4, r5, r6, r7, r8), (t0, t1, t2) in zip(
-                n, Rl, tl, strict=True):
+            n, Rl, tl, strict=True
+        ):
             norm = sqrt(x * x + y * y + z * z)
             s = 1.0 / norm if norm > 0 else 0.0
             ux, uy, uz = x * s, y * s, z * s
             dn.append(norm)
             u.append((ux, uy, uz))
-            m.append((r0 * ux + r3 * uy + r6 * uz, r1 * ux + r4 * uy + r7 * uz,
-                      r2 * ux + r5 * uy + r8 * uz))  # R^T u: the normal in the link frame
+            m.append(
+                (
+                    r0 * ux + r3 * uy + r6 * uz,
+                    r1 * ux + r4 * uy + r7 * uz,
+                    r2 * ux + r5 * uy + r8 * uz,
+                )
+            )  # R^T u: the normal in the link frame
             tu.append(t0 * ux + t1 * uy + t2 * uz)
         # Supports, stacked per pair: (k, V, 3) @ (k, 3, 1) and (k, 1, 3) @ (3, V_obstacle).
         ua = np.array(u)
         link_max = (self._padded[links] @ np.array(m)[:, :, None]).max(axis=1)[:, 0].tolist()
         om_a = (ua[:, None, :] @ self._obs_core_t[j]).min(axis=2)[:, 0]
         obs_min = om_a.tolist()
-        bad = [i for i, (di, ni, lm, om, ti) in enumerate(
-                   zip(d_fcl, dn, link_max, obs_min, tu, strict=True))
-               if not (di > 0 and abs(ni - di) <= tol and di - (om - (lm + ti)) <= tol)]
+        bad = [
+            i
+            for i, (di, ni, lm, om, ti) in enumerate(
+                zip(d_fcl, dn, link_max, obs_min, tu, strict=True)
+            )
+            if not (di > 0 and abs(ni - di) <= tol and di - (om - (lm + ti)) <= tol)
+        ]
         d = np.array(d_fcl)
         pa, pb = w[:, 0].copy(), w[:, 1].copy()
         for i in bad:
             li = links[i]
             if d[i] > 0 or not self._verified_contact(j, li, R[i], t[i], pa[i], pb[i]):
                 world = self.link_hulls[li] @ R[i].T + t[i]
-                g, a, b = gjk_distance(world, self._obs_core[j],
-                                       direction=np.array(u[i]) if dn[i] > 0 else None)
+                g, a, b = gjk_distance(
+                    world, self._obs_core[j], direction=np.array(u[i]) if dn[i] > 0 else None
+                )
                 if g > 0:
                     d[i], pa[i], pb[i] = g, a, b
                     continue
@@ -313,8 +334,9 @@ class CollisionWorld:
             d[i] = min(d[i], 0.0)
         return d, pa, pb, ua, om_a
 
-    def _verified_contact(self, j: int, li: int, R: np.ndarray, t: np.ndarray,
-                          pa: np.ndarray, pb: np.ndarray) -> bool:
+    def _verified_contact(
+        self, j: int, li: int, R: np.ndarray, t: np.ndarray, pa: np.ndarray, pb: np.ndarray
+    ) -> bool:
         """Whether fcl's contact claim is proven by a common point of both hulls."""
         link = self._links[li]
         hull = self._obs_hull[j]
@@ -409,8 +431,9 @@ class CollisionWorld:
         k = int(np.argmin(d))
         return (float(d[k]), int(rest[k])) if d[k] < d0 else (d0, first)
 
-    def closest_points(self, T_links: np.ndarray, link: int
-                       ) -> tuple[np.ndarray, np.ndarray, float]:
+    def closest_points(
+        self, T_links: np.ndarray, link: int
+    ) -> tuple[np.ndarray, np.ndarray, float]:
         """Witness points between one link and its nearest obstacle, world frame.
 
         Args:

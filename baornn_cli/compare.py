@@ -18,7 +18,8 @@ from baornn_cli.runlog import read_run
 COLUMNS: tuple[tuple[str, str, float, int], ...] = (
     ("t_converge_s", "converged at [s]", 1.0, 2),
     ("settled_error_rms_m", "RMS error after convergence [mm]", 1e3, 3),
-    ("settled_error_max_m", "max error after convergence [mm]", 1e3, 3),
+    ("late_error_rms_m", "RMS error, 2nd half [mm]", 1e3, 3),
+    ("late_error_max_m", "max error, 2nd half [mm]", 1e3, 3),
     ("min_distance_m", "min distance [mm]", 1e3, 1),
     ("collision_steps", "collision steps", 1.0, 0),
     ("compute_us_median", "step time median [µs]", 1.0, 0),
@@ -75,7 +76,8 @@ def write_comparison(paths: Sequence[Path], out_md: Path) -> str:
         "# Controller comparison\n\n"
         "Default iiwa14 and scene, Ts = 1 ms, d_min = 0.02 m, start at home, full paths; "
         "BAORNN with the paper's Lambda (circle 0.005, rectangle 0.002). 'Converged' = the "
-        f"first time after which the error stays within {DEFAULT_SETTLE_TOL * 1e3:g} mm; "
+        f"first time after which the error stays within {DEFAULT_SETTLE_TOL * 1e3:g} mm (so the "
+        "max after it is about that band; the 2nd-half columns are over t >= T/2); "
         "collision steps = steps with min distance <= 0. Step time = wall time of the "
         "control step on this machine (runs made one after another by `make compare`).\n\n"
         + comparison_markdown(comparison_table(paths))

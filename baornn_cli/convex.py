@@ -56,8 +56,9 @@ def convex_hull(points: np.ndarray) -> Hull:
     vertices = pts[h.vertices]
     faces = index[h.simplices]
     # Qhull's simplices are not consistently oriented; its equations are outward.
-    n = np.cross(vertices[faces[:, 1]] - vertices[faces[:, 0]],
-                 vertices[faces[:, 2]] - vertices[faces[:, 0]])
+    n = np.cross(
+        vertices[faces[:, 1]] - vertices[faces[:, 0]], vertices[faces[:, 2]] - vertices[faces[:, 0]]
+    )
     flip = np.einsum("ij,ij->i", n, h.equations[:, :3]) < 0
     faces[flip] = faces[flip][:, ::-1]
     # Coplanar triangles share a plane: keep each plane once (rounded key).
@@ -103,8 +104,9 @@ def segment_point_distance(p: np.ndarray, q: np.ndarray, x: np.ndarray) -> np.nd
     return np.asarray(np.linalg.norm(x - (p + t[:, None] * d), axis=1))
 
 
-def segment_segment_distance(p1: np.ndarray, q1: np.ndarray,
-                             p2: np.ndarray, q2: np.ndarray) -> np.ndarray:
+def segment_segment_distance(
+    p1: np.ndarray, q1: np.ndarray, p2: np.ndarray, q2: np.ndarray
+) -> np.ndarray:
     """Distance between segments ``p1``–``q1`` and ``p2``–``q2`` (broadcast over ``...``).
 
     Args:
@@ -125,8 +127,9 @@ def segment_segment_distance(p1: np.ndarray, q1: np.ndarray,
     a_s, e_s = np.where(a > 0, a, 1.0), np.where(e > 0, e, 1.0)
     den = a * e - b * b
     # Ericson, Real-Time Collision Detection 5.1.9, branch-free over the batch.
-    s = np.where(den > 1e-14 * a_s * e_s,
-                 np.clip((b * f - c * e) / np.where(den > 0, den, 1.0), 0, 1), 0.0)
+    s = np.where(
+        den > 1e-14 * a_s * e_s, np.clip((b * f - c * e) / np.where(den > 0, den, 1.0), 0, 1), 0.0
+    )
     t = (b * s + f) / e_s
     s = np.where(t < 0, np.clip(-c / a_s, 0, 1), np.where(t > 1, np.clip((b - c) / a_s, 0, 1), s))
     t = np.clip(t, 0, 1)
@@ -164,8 +167,13 @@ def _nearest_on_simplex(w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return best_lam, best_lam @ w
 
 
-def gjk_distance(a: np.ndarray, b: np.ndarray, tol: float = EXACT_TOL, max_iter: int = 200,
-                 direction: np.ndarray | None = None) -> tuple[float, np.ndarray, np.ndarray]:
+def gjk_distance(
+    a: np.ndarray,
+    b: np.ndarray,
+    tol: float = EXACT_TOL,
+    max_iter: int = 200,
+    direction: np.ndarray | None = None,
+) -> tuple[float, np.ndarray, np.ndarray]:
     """Distance between conv(a) and conv(b), certified by its duality gap.
 
     Slow (pure Python, ~1 ms) but robust to the ties (parallel faces, aligned
@@ -182,8 +190,11 @@ def gjk_distance(a: np.ndarray, b: np.ndarray, tol: float = EXACT_TOL, max_iter:
     Returns:
         ``(d, pA, pB)``: distance [m] (0.0 if the hulls intersect) and witness points.
     """
-    ia, ib = (0, 0) if direction is None else (int(np.argmax(a @ direction)),
-                                               int(np.argmin(b @ direction)))
+    ia, ib = (
+        (0, 0)
+        if direction is None
+        else (int(np.argmax(a @ direction)), int(np.argmin(b @ direction)))
+    )
     pa, pb = a[ia], b[ib]
     sa, sb = [pa], [pb]
     for _ in range(max_iter):

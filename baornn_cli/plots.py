@@ -87,9 +87,14 @@ def _arr(log: RunLogLike, col: str) -> np.ndarray:
 
 _LABEL_PARTS: tuple[tuple[str, str, float, str], ...] = (
     # (param, prefix, scale, suffix)
-    ("trajectory", "", 1.0, ""), ("controller", "", 1.0, ""), ("Lambda", "Λ=", 1.0, ""),
-    ("d_min", "d_min=", 1e3, " mm"), ("c1", "c1=", 1.0, ""), ("c2", "c2=", 1.0, ""),
-    ("Ts", "Ts=", 1e3, " ms"), ("seed", "seed ", 1.0, ""),
+    ("trajectory", "", 1.0, ""),
+    ("controller", "", 1.0, ""),
+    ("Lambda", "Λ=", 1.0, ""),
+    ("d_min", "d_min=", 1e3, " mm"),
+    ("c1", "c1=", 1.0, ""),
+    ("c2", "c2=", 1.0, ""),
+    ("Ts", "Ts=", 1e3, " ms"),
+    ("seed", "seed ", 1.0, ""),
 )
 
 
@@ -107,8 +112,9 @@ def run_label(log: RunLogLike, keys: Sequence[str] | None = None) -> str:
         v = p[key]
         if v is None or (keys is not None and key not in keys):
             continue
-        parts.append(f"{prefix}{v * scale:g}{suffix}" if isinstance(v, float) else
-                     f"{prefix}{v}{suffix}")
+        parts.append(
+            f"{prefix}{v * scale:g}{suffix}" if isinstance(v, float) else f"{prefix}{v}{suffix}"
+        )
     if log.status != "complete":
         parts.append(f"[{log.status}]")
     return ", ".join(parts)
@@ -119,8 +125,9 @@ def overlay_labels(logs: Sequence[RunLogLike], names: Sequence[str]) -> tuple[li
     params = [run_params(g.meta) for g in logs]
     differ = [k for k, *_ in _LABEL_PARTS if len({repr(p[k]) for p in params}) > 1]
     same = [k for k, *_ in _LABEL_PARTS if k not in differ]
-    labels = [f"{n}: {run_label(g, differ)}" if differ else n
-              for n, g in zip(names, logs, strict=True)]
+    labels = [
+        f"{n}: {run_label(g, differ)}" if differ else n for n, g in zip(names, logs, strict=True)
+    ]
     return labels, run_label(logs[0], same)
 
 
@@ -134,12 +141,12 @@ def _panel_a(ax3: Any, ax2: Any, log: RunLogLike, frames: RunFrames | None) -> N
     pts = [x_ref, x_ee]
     if frames is not None and frames.obstacle_triangles.size:
         tri = frames.obstacle_triangles
-        ax3.add_collection3d(Poly3DCollection(tri, facecolor="0.45", edgecolor="none",
-                                              alpha=0.6))
+        ax3.add_collection3d(Poly3DCollection(tri, facecolor="0.45", edgecolor="none", alpha=0.6))
         from matplotlib.collections import PolyCollection
 
-        ax2.add_collection(PolyCollection(list(tri[:, :, :2]), facecolor="0.6", edgecolor="none",
-                                          alpha=0.15))
+        ax2.add_collection(
+            PolyCollection(list(tri[:, :, :2]), facecolor="0.6", edgecolor="none", alpha=0.15)
+        )
         ax2.plot([], [], color="0.6", lw=6, alpha=0.5, label="obstacle")
         pts.append(tri.reshape(-1, 3))
     if frames is not None and frames.positions.shape[0]:
@@ -149,15 +156,28 @@ def _panel_a(ax3: Any, ax2: Any, log: RunLogLike, frames: RunFrames | None) -> N
         for n, j in enumerate(moving):
             c = cmap(n / max(1, len(moving) - 1))
             ax3.plot(*P[:, j].T, color=c, lw=0.8, alpha=0.8)
-            ax2.plot(P[:, j, 0], P[:, j, 1], color=c, lw=0.8, alpha=0.8,
-                     label=frames.frame_names[j])
+            ax2.plot(
+                P[:, j, 0], P[:, j, 1], color=c, lw=0.8, alpha=0.8, label=frames.frame_names[j]
+            )
         for k, style in ((0, ":"), (-1, "-")):
-            ax3.plot(*P[k].T, style, color="k", lw=2, marker="o", ms=3,
-                     label="arm at start" if k == 0 else "arm at end")
+            ax3.plot(
+                *P[k].T,
+                style,
+                color="k",
+                lw=2,
+                marker="o",
+                ms=3,
+                label="arm at start" if k == 0 else "arm at end",
+            )
         pts.append(P.reshape(-1, 3))
     else:
-        ax3.text2D(0.02, 0.02, "no /tf in the log: end-effector path only",
-                   transform=ax3.transAxes, fontsize=8)
+        ax3.text2D(
+            0.02,
+            0.02,
+            "no /tf in the log: end-effector path only",
+            transform=ax3.transAxes,
+            fontsize=8,
+        )
     ax3.plot(*x_ee.T, color="tab:red", lw=1.2, label="end effector")
     ax3.plot(*x_ref.T, "--", color="k", lw=1.2, label="reference")
     ax2.plot(x_ee[:, 0], x_ee[:, 1], color="tab:red", lw=1.2, label="end effector")
@@ -167,8 +187,11 @@ def _panel_a(ax3: Any, ax2: Any, log: RunLogLike, frames: RunFrames | None) -> N
     if allp.size:
         lo, hi = allp.min(axis=0), allp.max(axis=0)
         mid, half = (lo + hi) / 2, max(float((hi - lo).max()) / 2, 0.05) * 1.05
-        ax3.set(xlim=(mid[0] - half, mid[0] + half), ylim=(mid[1] - half, mid[1] + half),
-                zlim=(mid[2] - half, mid[2] + half))
+        ax3.set(
+            xlim=(mid[0] - half, mid[0] + half),
+            ylim=(mid[1] - half, mid[1] + half),
+            zlim=(mid[2] - half, mid[2] + half),
+        )
         ax3.set_box_aspect((1, 1, 1))
         ax2.set(xlim=(mid[0] - half, mid[0] + half), ylim=(mid[1] - half, mid[1] + half))
     ax2.set_aspect("equal", adjustable="box")
@@ -182,11 +205,9 @@ def _panel_a(ax3: Any, ax2: Any, log: RunLogLike, frames: RunFrames | None) -> N
 def _panel_b(ax: Any, log: RunLogLike) -> None:
     """Draw end-effector x, y, z and the reference against time."""
     t, x_ee, x_ref = _arr(log, "t"), _arr(log, "x_ee"), _arr(log, "x_ref")
-    for i, (axis, c) in enumerate(zip("xyz", ("tab:blue", "tab:orange", "tab:green"),
-                                      strict=True)):
+    for i, (axis, c) in enumerate(zip("xyz", ("tab:blue", "tab:orange", "tab:green"), strict=True)):
         _line(ax, t, x_ee[:, i], color=c, lw=1.2, label=f"{axis}")
-        _line(ax, t, x_ref[:, i], "--", color="k", lw=0.8,
-                label="reference" if i == 2 else None)
+        _line(ax, t, x_ref[:, i], "--", color="k", lw=0.8, label="reference" if i == 2 else None)
     ax.set(xlabel="t [s]", ylabel="position [m]", title=PANEL_TITLES[2])
     ax.legend(fontsize=8, ncol=4, loc="best")
     ax.grid(alpha=0.3)
@@ -199,8 +220,14 @@ def _panel_c(ax: Any, log: RunLogLike) -> None:
     limits = joint_limits(log.meta)
     cmap = __import__("matplotlib").colormaps["tab10"]
     for j in range(q.shape[1]):
-        _line(ax, t, q[:, j], color=cmap(j % 10), lw=1.0,
-                label=names[j] if j < len(names) else f"q{j + 1}")
+        _line(
+            ax,
+            t,
+            q[:, j],
+            color=cmap(j % 10),
+            lw=1.0,
+            label=names[j] if j < len(names) else f"q{j + 1}",
+        )
         if limits is not None and j < limits[0].size:
             for lim in (limits[0][j], limits[1][j]):
                 if np.isfinite(lim):
@@ -219,17 +246,23 @@ def _panel_d(ax: Any, logs: Sequence[RunLogLike], labels: Sequence[str]) -> None
         t = _arr(log, "t")
         e = (_arr(log, "x_ref") - _arr(log, "x_ee")) * 1e3
         if len(logs) == 1:
-            for i, (axis, c) in enumerate(zip("xyz", ("tab:blue", "tab:orange", "tab:green"),
-                                              strict=True)):
+            for i, (axis, c) in enumerate(
+                zip("xyz", ("tab:blue", "tab:orange", "tab:green"), strict=True)
+            ):
                 _line(ax, t, e[:, i], color=c, lw=0.8, alpha=0.8, label=f"e_{axis}")
             _line(ax, t, _arr(log, "error") * 1e3, color="k", lw=1.2, label="‖e‖")
         else:
-            _line(ax, t, _arr(log, "error") * 1e3, color=_RUN_COLORS[k % 6], lw=1.0,
-                    label=f"‖e‖ {label}")
+            _line(
+                ax,
+                t,
+                _arr(log, "error") * 1e3,
+                color=_RUN_COLORS[k % 6],
+                lw=1.0,
+                label=f"‖e‖ {label}",
+            )
     ax.set_yscale("symlog", linthresh=1.0)
     ax.axhline(0.0, color="0.5", lw=0.5)
-    ax.set(xlabel="t [s]", ylabel="error [mm] (symlog, linear below 1 mm)",
-           title=PANEL_TITLES[4])
+    ax.set(xlabel="t [s]", ylabel="error [mm] (symlog, linear below 1 mm)", title=PANEL_TITLES[4])
     ax.legend(fontsize=7, loc="upper right")
     ax.grid(alpha=0.3)
 
@@ -240,20 +273,38 @@ def _panel_e(ax: Any, logs: Sequence[RunLogLike], labels: Sequence[str]) -> None
     for k, (log, label) in enumerate(zip(logs, labels, strict=True)):
         t, d = _arr(log, "t"), _arr(log, "min_distance")
         c = _RUN_COLORS[k % 6]
-        _line(ax, t, d, color=c if len(logs) > 1 else "tab:blue", lw=1.0,
-                label=label if len(logs) > 1 else "min distance")
+        _line(
+            ax,
+            t,
+            d,
+            color=c if len(logs) > 1 else "tab:blue",
+            lw=1.0,
+            label=label if len(logs) > 1 else "min distance",
+        )
         hit = d <= 0
         if hit.any():
-            ax.fill_between(t, 0, 1, where=hit, transform=ax.get_xaxis_transform(),
-                            color=c, alpha=0.12, lw=0)
-            ax.plot(t[hit], d[hit], "x", color="crimson", ms=4,
-                    label="collision (d ≤ 0)" if k == 0 else None)
+            ax.fill_between(
+                t, 0, 1, where=hit, transform=ax.get_xaxis_transform(), color=c, alpha=0.12, lw=0
+            )
+            ax.plot(
+                t[hit],
+                d[hit],
+                "x",
+                color="crimson",
+                ms=4,
+                label="collision (d ≤ 0)" if k == 0 else None,
+            )
         dmin = run_params(log.meta)["d_min"]
         if dmin is not None:
             dmins.setdefault(dmin, k)
     for dmin, k in dmins.items():
-        ax.axhline(dmin, color=_RUN_COLORS[k % 6] if len(dmins) > 1 else "tab:red", ls="--",
-                   lw=1.0, label=f"d_min = {dmin * 1e3:g} mm")
+        ax.axhline(
+            dmin,
+            color=_RUN_COLORS[k % 6] if len(dmins) > 1 else "tab:red",
+            ls="--",
+            lw=1.0,
+            label=f"d_min = {dmin * 1e3:g} mm",
+        )
     ax.axhline(0.0, color="k", lw=0.8)
     ax.set(xlabel="t [s]", ylabel="min distance [m]", title=PANEL_TITLES[5])
     ax.legend(fontsize=7, loc="best")

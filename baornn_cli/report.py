@@ -148,6 +148,11 @@ def tracking_metrics(log: RunLogLike, settle_tol: float = DEFAULT_SETTLE_TOL) ->
     out["settled_steps"] = 0 if k is None else int(e.size - k)
     sl = slice(k if k is not None else e.size, None)
     out.update(_error_stats(e[sl], comp[sl], "settled_"))
+    # The second half of the run: the settled statistics start where the error has just
+    # entered the band (so their max is about settle_tol); these do not depend on it.
+    late = t >= t[-1] / 2 if t.size else np.zeros(0, dtype=bool)
+    out["late_error_rms_m"] = float(np.sqrt(np.mean(e[late] ** 2))) if late.any() else None
+    out["late_error_max_m"] = float(e[late].max()) if late.any() else None
     return out
 
 
@@ -263,8 +268,9 @@ def link_table(logs: Sequence[RunLogLike], names: Sequence[str]) -> pl.DataFrame
         for j in range(ld.shape[1]):
             i = int(np.argmin(ld[:, j]))
             link = links[j] if j < len(links) else str(j)
-            rows.append({"run": name, "link": link, "min_distance_m": float(ld[i, j]),
-                         "t_s": float(t[i])})
+            rows.append(
+                {"run": name, "link": link, "min_distance_m": float(ld[i, j]), "t_s": float(t[i])}
+            )
     schema = {"run": pl.String, "link": pl.String, "min_distance_m": pl.Float64, "t_s": pl.Float64}
     return pl.DataFrame(rows, schema=schema, orient="row")
 
@@ -288,8 +294,11 @@ def group_runs(table: pl.DataFrame, by: str | Sequence[str]) -> pl.DataFrame:
         KeyError: If a ``by`` column is not in the table.
 
     """
-    keys = [c for c in PARAM_COLUMNS if c != "seed"] if by == GROUP_CONFIG else (
-        [by] if isinstance(by, str) else list(by))
+    keys = (
+        [c for c in PARAM_COLUMNS if c != "seed"]
+        if by == GROUP_CONFIG
+        else ([by] if isinstance(by, str) else list(by))
+    )
     missing = [k for k in keys if k not in table.columns]
     if missing:
         raise KeyError(", ".join(missing))

@@ -33,15 +33,22 @@ JSON_KEYS: dict[str, tuple[Any, str, str, str]] = {
     "c2": (pl.Float64, "", "run", "step-size ratio c2"),
     "Ts": (pl.Float64, "s", "run", "control period"),
     "seed": (pl.Int64, "", "run", "random seed"),
-    "status": (pl.String, "", "run",
-               "file status: complete, interrupted, failed or truncated "
-               "(torn file or no result record)"),
+    "status": (
+        pl.String,
+        "",
+        "run",
+        "file status: complete, interrupted, failed or truncated (torn file or no result record)",
+    ),
     "steps": (pl.Int64, "", "run", "number of /baornn/step messages read"),
     "duration_s": (pl.Float64, "s", "run", "sim time of the last step"),
     "accepted_fraction": (pl.Float64, "", "run", "fraction of steps whose candidate was accepted"),
-    "objective_increases": (pl.Int64, "", "run",
-                            "steps whose objective exceeds the previous step's (0 for a "
-                            "fixed reference: Theorem 1; a moving reference raises g)"),
+    "objective_increases": (
+        pl.Int64,
+        "",
+        "run",
+        "steps whose objective exceeds the previous step's (0 for a "
+        "fixed reference: Theorem 1; a moving reference raises g)",
+    ),
     "compute_us_median": (pl.Float64, "µs", "run", "median wall time of a control step"),
     "compute_us_p99": (pl.Float64, "µs", "run", "99th percentile of the control-step wall time"),
     "error_rms_m": (pl.Float64, "m", "tracking", "RMS of error = ‖x_ref − x_ee‖ over all steps"),
@@ -53,9 +60,13 @@ JSON_KEYS: dict[str, tuple[Any, str, str, str]] = {
     "error_rms_z_m": (pl.Float64, "m", "tracking", "RMS of the z component of x_ref - x_ee"),
     "error_final_m": (pl.Float64, "m", "tracking", "error at the last step"),
     "settle_tol_m": (pl.Float64, "m", "tracking", "convergence band used (--settle-tol)"),
-    "t_converge_s": (pl.Float64, "s", "tracking",
-                     "sim time from which error <= settle_tol at every later step; "
-                     "null if the last step is outside the band"),
+    "t_converge_s": (
+        pl.Float64,
+        "s",
+        "tracking",
+        "sim time from which error <= settle_tol at every later step; "
+        "null if the last step is outside the band",
+    ),
     "settled_steps": (pl.Int64, "", "tracking", "number of steps from t_converge_s on"),
     "settled_error_rms_m": (pl.Float64, "m", "tracking", "RMS error over the settled steps"),
     "settled_error_mean_m": (pl.Float64, "m", "tracking", "mean error over the settled steps"),
@@ -64,8 +75,19 @@ JSON_KEYS: dict[str, tuple[Any, str, str, str]] = {
     "settled_error_rms_x_m": (pl.Float64, "m", "tracking", "per-axis RMS (x), settled steps"),
     "settled_error_rms_y_m": (pl.Float64, "m", "tracking", "per-axis RMS (y), settled steps"),
     "settled_error_rms_z_m": (pl.Float64, "m", "tracking", "per-axis RMS (z), settled steps"),
-    "min_distance_m": (pl.Float64, "m", "distance",
-                       "smallest min_distance over the run (<= 0: penetration)"),
+    "late_error_rms_m": (
+        pl.Float64,
+        "m",
+        "tracking",
+        "RMS error over the second half of the run (t >= t_end / 2)",
+    ),
+    "late_error_max_m": (pl.Float64, "m", "tracking", "max error over the second half of the run"),
+    "min_distance_m": (
+        pl.Float64,
+        "m",
+        "distance",
+        "smallest min_distance over the run (<= 0: penetration)",
+    ),
     "t_min_distance_s": (pl.Float64, "s", "distance", "sim time of that minimum"),
     "min_distance_link": (pl.String, "", "distance", "collision link closest at that time"),
     "steps_below_dmin": (pl.Int64, "", "distance", "steps with min_distance < d_min"),
@@ -74,11 +96,19 @@ JSON_KEYS: dict[str, tuple[Any, str, str, str]] = {
     "collision_steps": (pl.Int64, "", "distance", "steps with min_distance <= 0"),
     "time_in_collision_s": (pl.Float64, "s", "distance", "collision_steps × Ts"),
     "fraction_in_collision": (pl.Float64, "", "distance", "collision_steps / steps"),
-    "collision_episodes": (pl.Int64, "", "distance",
-                           "maximal runs of consecutive steps with min_distance <= 0"),
-    "joint_limit_margin": (pl.Float64, "rad or m", "distance",
-                           "min over steps and joints of min(q - lower, upper - q); "
-                           "< 0: limit exceeded; null if the log has no joint limits"),
+    "collision_episodes": (
+        pl.Int64,
+        "",
+        "distance",
+        "maximal runs of consecutive steps with min_distance <= 0",
+    ),
+    "joint_limit_margin": (
+        pl.Float64,
+        "rad or m",
+        "distance",
+        "min over steps and joints of min(q - lower, upper - q); "
+        "< 0: limit exceeded; null if the log has no joint limits",
+    ),
     "joint_limit_joint": (pl.String, "", "distance", "joint of that closest approach"),
     "t_joint_limit_s": (pl.Float64, "s", "distance", "sim time of that closest approach"),
 }
@@ -95,8 +125,11 @@ each group has the ``group_by`` keys, ``n_runs`` and ``<key>_mean`` /
 are never NaN or infinite in JSON (they become ``null``).
 """
 
-_SECTIONS = (("tracking", "Tracking error"), ("distance", "Clearance and joint limits"),
-             ("run", "Run"))
+_SECTIONS = (
+    ("tracking", "Tracking error"),
+    ("distance", "Clearance and joint limits"),
+    ("run", "Run"),
+)
 
 
 def _label(key: str) -> str:
@@ -125,8 +158,9 @@ def _clean(v: Any) -> Any:
 
 def _rows_for(table: pl.DataFrame, section: str | None) -> list[tuple[str, list[str]]]:
     """Return (label, cells per run) for the keys of ``section`` (None: all columns)."""
-    keys = [k for k in table.columns if section is None or JSON_KEYS.get(k, ("",) * 3)[2]
-            == section]
+    keys = [
+        k for k in table.columns if section is None or JSON_KEYS.get(k, ("",) * 3)[2] == section
+    ]
     out: list[tuple[str, list[str]]] = []
     for k in keys:
         if k == "run":
@@ -141,8 +175,9 @@ def _rows_for(table: pl.DataFrame, section: str | None) -> list[tuple[str, list[
             elif not k.endswith("_std") or k.removesuffix("_std") + "_mean" not in table.columns:
                 cells.append(_fmt(k, r[k]))
         if cells:
-            label = _label(k.removesuffix("_mean")) + (" (mean ± std)" if cells and "±" in
-                                                        cells[0] else "")
+            label = _label(k.removesuffix("_mean")) + (
+                " (mean ± std)" if cells and "±" in cells[0] else ""
+            )
             out.append((label, cells))
     return out
 
@@ -150,13 +185,16 @@ def _rows_for(table: pl.DataFrame, section: str | None) -> list[tuple[str, list[
 def _headers(table: pl.DataFrame, group_keys: Sequence[str]) -> list[str]:
     """Return one column header per run (or per group)."""
     if group_keys:
-        return [", ".join(f"{k}={_fmt('', r[k])}" for k in group_keys) + f" (n={r['n_runs']})"
-                for r in table.iter_rows(named=True)]
+        return [
+            ", ".join(f"{k}={_fmt('', r[k])}" for k in group_keys) + f" (n={r['n_runs']})"
+            for r in table.iter_rows(named=True)
+        ]
     return [str(r) for r in table["run"]]
 
 
-def render_text(table: pl.DataFrame, links: pl.DataFrame, fmt: str,
-                group_keys: Sequence[str] = ()) -> str:
+def render_text(
+    table: pl.DataFrame, links: pl.DataFrame, fmt: str, group_keys: Sequence[str] = ()
+) -> str:
     """Return the report as a transposed rich table (``fmt="table"``) or markdown.
 
     Metrics are rows, runs (or groups) are columns, one block per section.
@@ -178,8 +216,12 @@ def render_text(table: pl.DataFrame, links: pl.DataFrame, fmt: str,
     if fmt == "markdown":
         lines: list[str] = []
         for title, rows in sections:
-            lines += [f"### {title}", "", "| metric | " + " | ".join(heads) + " |",
-                      "|---|" + "---:|" * len(heads)]
+            lines += [
+                f"### {title}",
+                "",
+                "| metric | " + " | ".join(heads) + " |",
+                "|---|" + "---:|" * len(heads),
+            ]
             lines += ["| " + " | ".join([label, *cells]) + " |" for label, cells in rows]
             lines.append("")
         return "\n".join(lines)
@@ -200,8 +242,13 @@ def render_text(table: pl.DataFrame, links: pl.DataFrame, fmt: str,
     return buf.getvalue()
 
 
-def render_tables(table: pl.DataFrame, links: pl.DataFrame, fmt: str, settle_tol: float,
-                  group_keys: Sequence[str] = ()) -> str:
+def render_tables(
+    table: pl.DataFrame,
+    links: pl.DataFrame,
+    fmt: str,
+    settle_tol: float,
+    group_keys: Sequence[str] = (),
+) -> str:
     """Return already computed report tables as text in format ``fmt`` (see FORMATS)."""
     if fmt not in FORMATS:
         raise ValueError(f"format: {fmt!r} (allowed: {', '.join(FORMATS)})")
@@ -258,11 +305,15 @@ def render_report(
     if group_by is not None:
         allowed = [report.GROUP_CONFIG, *[c for c in table.columns if c != "run"]]
         if group_by not in allowed:
-            raise ConfigError(f"--group-by: {group_by!r} is not a column "
-                              f"(allowed: {', '.join(allowed)})")
+            raise ConfigError(
+                f"--group-by: {group_by!r} is not a column (allowed: {', '.join(allowed)})"
+            )
         table = report.group_runs(table, group_by)
-        keys = ([c for c in report.PARAM_COLUMNS if c != "seed"]
-                if group_by == report.GROUP_CONFIG else [group_by])
+        keys = (
+            [c for c in report.PARAM_COLUMNS if c != "seed"]
+            if group_by == report.GROUP_CONFIG
+            else [group_by]
+        )
     return render_tables(table, links, fmt, settle_tol, keys)
 
 

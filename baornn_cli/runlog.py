@@ -119,6 +119,7 @@ def read_run(path: Path | str) -> RunLog:
 def steps_frame(payloads: list[bytes]) -> pl.DataFrame:
     """Return the step table of serialized ``baornn.Step`` messages (log order)."""
     import polars as pl
+
     if payloads:
         first = step_message_class().FromString(payloads[0])
         cols = decode_steps(payloads, len(first.q), len(first.link_distances))

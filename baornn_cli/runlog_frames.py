@@ -50,11 +50,13 @@ def _quat_to_matrix(x: float, y: float, z: float, w: float) -> np.ndarray:
     if n == 0.0:
         return np.eye(3)
     s = 2.0 / n
-    return np.array([
-        [1 - s * (y * y + z * z), s * (x * y - z * w), s * (x * z + y * w)],
-        [s * (x * y + z * w), 1 - s * (x * x + z * z), s * (y * z - x * w)],
-        [s * (x * z - y * w), s * (y * z + x * w), 1 - s * (x * x + y * y)],
-    ])
+    return np.array(
+        [
+            [1 - s * (y * y + z * z), s * (x * y - z * w), s * (x * z + y * w)],
+            [s * (x * y + z * w), 1 - s * (x * x + z * z), s * (y * z - x * w)],
+            [s * (x * z - y * w), s * (y * z + x * w), 1 - s * (x * x + y * y)],
+        ]
+    )
 
 
 def _pose(msg: Any) -> np.ndarray:
@@ -171,11 +173,17 @@ def read_frames(path: Path, t0_ns: int | None = None) -> RunFrames:
     base = t0_ns if t0_ns is not None else (stamps[0] if stamps else 0)
     times = (np.array(stamps, dtype=np.int64) - base) * 1e-9
     last = samples[-1] if samples else {}
-    world = {eid: e for eid, e in entities.items()
-             if e.frame_id not in col or e.frame_id in ("world", "map", "")}
+    world = {
+        eid: e
+        for eid, e in entities.items()
+        if e.frame_id not in col or e.frame_id in ("world", "map", "")
+    }
     named = {eid: e for eid, e in world.items() if "obstacle" in eid.lower()}
-    chosen = named or {eid: e for eid, e in world.items()
-                       if not set(re.split(r"[^a-z0-9]+", eid.lower())) & _NOT_OBSTACLE}
+    chosen = named or {
+        eid: e
+        for eid, e in world.items()
+        if not set(re.split(r"[^a-z0-9]+", eid.lower())) & _NOT_OBSTACLE
+    }
     tris, owners = [], []
     for eid, ent in chosen.items():
         tri = _triangles(ent, last.get(ent.frame_id, np.eye(4)))

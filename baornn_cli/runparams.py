@@ -75,6 +75,7 @@ def joint_limits(meta: Mapping[str, Any]) -> tuple[np.ndarray, np.ndarray] | Non
     for scope in (meta, cfg):
         lo, up = scope.get("joint_lower"), scope.get("joint_upper")
         if lo is not None and up is not None:
+
             def arr(v: Any, inf: float) -> np.ndarray:
                 if isinstance(v, str):
                     v = json.loads(v)

@@ -37,10 +37,26 @@ from baornn_cli.errors import SceneError, where
 from baornn_cli.resources import default_scene
 
 CYLINDER_SIDES = 32
-_KEYS = ("name", "mesh", "box", "sphere", "cylinder", "capsule", "position", "rpy",
-         "quaternion", "scale", "convex_decomposition")
-_SHAPES = {"mesh": (), "box": ("size",), "sphere": ("radius",),
-           "cylinder": ("radius", "length"), "capsule": ("radius", "length")}
+_KEYS = (
+    "name",
+    "mesh",
+    "box",
+    "sphere",
+    "cylinder",
+    "capsule",
+    "position",
+    "rpy",
+    "quaternion",
+    "scale",
+    "convex_decomposition",
+)
+_SHAPES = {
+    "mesh": (),
+    "box": ("size",),
+    "sphere": ("radius",),
+    "cylinder": ("radius", "length"),
+    "capsule": ("radius", "length"),
+}
 
 
 @dataclass(frozen=True, slots=True)
@@ -85,19 +101,33 @@ class Scene:
 def rpy_matrix(rpy: np.ndarray) -> np.ndarray:
     """Rotation matrix of URDF fixed-axis roll-pitch-yaw: ``Rz(yaw) Ry(pitch) Rx(roll)``."""
     r, p, y = (float(v) for v in rpy)
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), \
-        math.sin(y)
-    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-                     [-sp, cp * sr, cp * cr]])
+    cr, sr, cp, sp, cy, sy = (
+        math.cos(r),
+        math.sin(r),
+        math.cos(p),
+        math.sin(p),
+        math.cos(y),
+        math.sin(y),
+    )
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
 
 
 def quaternion_matrix(q: np.ndarray) -> np.ndarray:
     """Rotation matrix of a unit quaternion ``[x, y, z, w]``."""
     x, y, z, w = (float(v) for v in q)
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 def load_scene(path: Path | None = None) -> Scene:
@@ -134,8 +164,11 @@ def load_scene(path: Path | None = None) -> Scene:
 
 
 def _vector(src: Path, field: str, value: Any, n: int) -> np.ndarray:
-    ok = isinstance(value, list) and len(value) == n and all(
-        isinstance(v, int | float) and not isinstance(v, bool) for v in value)
+    ok = (
+        isinstance(value, list)
+        and len(value) == n
+        and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
+    )
     if not ok:
         raise SceneError(f"{where(src, field)}: expected a list of {n} numbers, got {value!r}")
     arr = np.asarray(value, dtype=float)
@@ -158,12 +191,14 @@ def _obstacle(src: Path, i: int, item: Any) -> Obstacle:
         raise SceneError(f"{where(src, at)}: expected a mapping with a shape and a pose")
     for key in item:
         if key not in _KEYS:
-            raise SceneError(f"{where(src, f'{at}.{key}')}: unknown key (allowed: "
-                             f"{', '.join(_KEYS)})")
+            raise SceneError(
+                f"{where(src, f'{at}.{key}')}: unknown key (allowed: {', '.join(_KEYS)})"
+            )
     shapes = [k for k in _SHAPES if k in item]
     if len(shapes) != 1:
-        raise SceneError(f"{where(src, at)}: needs exactly one of {', '.join(_SHAPES)}, "
-                         f"got {shapes or 'none'}")
+        raise SceneError(
+            f"{where(src, at)}: needs exactly one of {', '.join(_SHAPES)}, got {shapes or 'none'}"
+        )
     kind = shapes[0]
     name = item.get("name", f"obstacle_{i}")
     if not isinstance(name, str) or not name:
@@ -171,9 +206,11 @@ def _obstacle(src: Path, i: int, item: Any) -> Obstacle:
     if item.get("convex_decomposition", False) not in (False, True):
         raise SceneError(f"{where(src, f'{at}.convex_decomposition')}: expected true or false")
     if item.get("convex_decomposition", False):
-        raise SceneError(f"{where(src, f'{at}.convex_decomposition')}: not supported (allowed: "
-                         "false; non-convex meshes use their convex hull — split the mesh into "
-                         "convex files for a tighter fit)")
+        raise SceneError(
+            f"{where(src, f'{at}.convex_decomposition')}: not supported (allowed: "
+            "false; non-convex meshes use their convex hull — split the mesh into "
+            "convex files for a tighter fit)"
+        )
     position = _vector(src, f"{at}.position", item.get("position", [0, 0, 0]), 3)
     if "rpy" in item and "quaternion" in item:
         raise SceneError(f"{where(src, at)}: give rpy or quaternion, not both")
@@ -181,8 +218,9 @@ def _obstacle(src: Path, i: int, item: Any) -> Obstacle:
         q = _vector(src, f"{at}.quaternion", item["quaternion"], 4)
         norm = float(np.linalg.norm(q))
         if abs(norm - 1) > 1e-3:
-            raise SceneError(f"{where(src, f'{at}.quaternion')}: norm {norm:.6g} is not 1 "
-                             "(order x, y, z, w)")
+            raise SceneError(
+                f"{where(src, f'{at}.quaternion')}: norm {norm:.6g} is not 1 (order x, y, z, w)"
+            )
         rot = quaternion_matrix(q / norm)
     else:
         rot = rpy_matrix(_vector(src, f"{at}.rpy", item.get("rpy", [0, 0, 0]), 3))
@@ -200,25 +238,35 @@ def _obstacle(src: Path, i: int, item: Any) -> Obstacle:
         try:
             convex_hull(core * scale)
         except ValueError as exc:
-            raise SceneError(f"{where(src, f'{at}.mesh')}: mesh {mesh_path} has no volume "
-                             f"({exc})") from exc
+            raise SceneError(
+                f"{where(src, f'{at}.mesh')}: mesh {mesh_path} has no volume ({exc})"
+            ) from exc
     to_world = rot @ np.diag(scale) if kind == "mesh" else rot
-    return Obstacle(name, kind, pose, verts @ to_world.T + position, faces,
-                    core @ to_world.T + position, radius, mesh_path)
+    return Obstacle(
+        name,
+        kind,
+        pose,
+        verts @ to_world.T + position,
+        faces,
+        core @ to_world.T + position,
+        radius,
+        mesh_path,
+    )
 
 
-def _shape(src: Path, at: str, kind: str, spec: Any, scale: np.ndarray
-           ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, Path | None]:
+def _shape(
+    src: Path, at: str, kind: str, spec: Any, scale: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, Path | None]:
     """Return display (vertices, faces), core and radius in the (scaled) obstacle frame."""
     if kind == "mesh":
         return _mesh(src, at, spec)
     if not isinstance(spec, dict):
-        raise SceneError(f"{where(src, at)}: expected a mapping with "
-                         f"{', '.join(_SHAPES[kind])}")
+        raise SceneError(f"{where(src, at)}: expected a mapping with {', '.join(_SHAPES[kind])}")
     for key in spec:
         if key not in _SHAPES[kind]:
-            raise SceneError(f"{where(src, f'{at}.{key}')}: unknown key (allowed: "
-                             f"{', '.join(_SHAPES[kind])})")
+            raise SceneError(
+                f"{where(src, f'{at}.{key}')}: unknown key (allowed: {', '.join(_SHAPES[kind])})"
+            )
     for key in _SHAPES[kind]:
         if key not in spec:
             raise SceneError(f"{where(src, f'{at}.{key}')}: missing")
@@ -231,8 +279,9 @@ def _shape(src: Path, at: str, kind: str, spec: Any, scale: np.ndarray
     radius = _positive(src, f"{at}.radius", spec["radius"])
     if kind == "sphere":
         if np.ptp(scale) > 0:
-            raise SceneError(f"{where(src, at)}: a sphere needs a uniform scale, got "
-                             f"{scale.tolist()}")
+            raise SceneError(
+                f"{where(src, at)}: a sphere needs a uniform scale, got {scale.tolist()}"
+            )
         r = radius * scale[0]
         ball = trimesh.creation.icosphere(subdivisions=3, radius=r)
         return ball.vertices, ball.faces, np.zeros((1, 3)), r, None
@@ -246,26 +295,31 @@ def _shape(src: Path, at: str, kind: str, spec: Any, scale: np.ndarray
     cyl = trimesh.creation.cylinder(radius=r, height=length, sections=64)
     t = (np.arange(CYLINDER_SIDES) + 0.5) * 2 * np.pi / CYLINDER_SIDES
     ring = np.c_[np.cos(t), np.sin(t)] * (r / math.cos(math.pi / CYLINDER_SIDES))
-    core = np.vstack([np.c_[ring, np.full(len(t), -length / 2)],
-                      np.c_[ring, np.full(len(t), length / 2)]])
+    core = np.vstack(
+        [np.c_[ring, np.full(len(t), -length / 2)], np.c_[ring, np.full(len(t), length / 2)]]
+    )
     return cyl.vertices, cyl.faces, core, 0.0, None
 
 
-def _mesh(src: Path, at: str, spec: Any
-          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, Path | None]:
+def _mesh(
+    src: Path, at: str, spec: Any
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, Path | None]:
     if not isinstance(spec, str) or not spec:
         raise SceneError(f"{where(src, at)}: expected a file path (STL or OBJ)")
     mesh_path = (src.parent / spec).resolve()
     if mesh_path.suffix.lower() not in (".stl", ".obj"):
-        raise SceneError(f"{where(src, at)}: unsupported mesh format '{mesh_path.suffix}' "
-                         "(allowed: .stl, .obj)")
+        raise SceneError(
+            f"{where(src, at)}: unsupported mesh format '{mesh_path.suffix}' (allowed: .stl, .obj)"
+        )
     if not mesh_path.is_file():
         raise SceneError(f"{where(src, at)}: mesh file not found: {mesh_path}")
     try:
         mesh = trimesh.load(mesh_path, force="mesh")
     except Exception as exc:  # trimesh raises many kinds on bad files
-        raise SceneError(f"{where(src, at)}: cannot read {mesh_path} "
-                         f"({' '.join(str(exc).split()) or type(exc).__name__})") from exc
+        raise SceneError(
+            f"{where(src, at)}: cannot read {mesh_path} "
+            f"({' '.join(str(exc).split()) or type(exc).__name__})"
+        ) from exc
     verts = np.asarray(getattr(mesh, "vertices", np.zeros((0, 3))), dtype=float).reshape(-1, 3)
     faces = np.asarray(getattr(mesh, "faces", np.zeros((0, 3))), dtype=np.int64).reshape(-1, 3)
     if len(verts) == 0 or len(faces) == 0:

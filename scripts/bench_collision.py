@@ -29,8 +29,9 @@ def path_configurations(robot, name: str, n: int = 40) -> np.ndarray:
                 break
             e *= min(1.0, 0.05 / np.linalg.norm(e))
             J = robot.ee_jacobian(q)
-            q = np.clip(q + J.T @ np.linalg.solve(J @ J.T + 1e-4 * np.eye(3), e),
-                        robot.lower, robot.upper)
+            q = np.clip(
+                q + J.T @ np.linalg.solve(J @ J.T + 1e-4 * np.eye(3), e), robot.lower, robot.upper
+            )
         out.append(q.copy())
     return np.array(out)
 
@@ -54,16 +55,28 @@ def main() -> None:
         for q in path_configurations(robot, name)[::8]:
             T = robot.fk(q)[0][robot.collision_frames]
             d, link = world.min_distance(T)
-            rows.append((name, d, link, median_us(world.link_distances, T),
-                         median_us(world.min_distance, T), median_us(world.lower_bounds, T)))
-            print(f"{name:9s} min_distance {d:+.4f} m (link {link})  link_distances "
-                  f"{rows[-1][3]:6.1f} µs  min_distance {rows[-1][4]:6.1f} µs  "
-                  f"lower_bounds {rows[-1][5]:5.1f} µs")
+            rows.append(
+                (
+                    name,
+                    d,
+                    link,
+                    median_us(world.link_distances, T),
+                    median_us(world.min_distance, T),
+                    median_us(world.lower_bounds, T),
+                )
+            )
+            print(
+                f"{name:9s} min_distance {d:+.4f} m (link {link})  link_distances "
+                f"{rows[-1][3]:6.1f} µs  min_distance {rows[-1][4]:6.1f} µs  "
+                f"lower_bounds {rows[-1][5]:5.1f} µs"
+            )
     arr = np.array([r[3:] for r in rows])
-    print(f"median over configurations: link_distances {np.median(arr[:, 0]):.1f} µs, "
-          f"min_distance {np.median(arr[:, 1]):.1f} µs, lower_bounds {np.median(arr[:, 2]):.1f} µs "
-          f"({world.n_links} links, hull vertices {[len(h) for h in world.link_hulls]}, "
-          f"obstacle hull {[len(h) for h in world.obstacle_hulls]})")
+    print(
+        f"median over configurations: link_distances {np.median(arr[:, 0]):.1f} µs, "
+        f"min_distance {np.median(arr[:, 1]):.1f} µs, lower_bounds {np.median(arr[:, 2]):.1f} µs "
+        f"({world.n_links} links, hull vertices {[len(h) for h in world.link_hulls]}, "
+        f"obstacle hull {[len(h) for h in world.obstacle_hulls]})"
+    )
 
 
 if __name__ == "__main__":

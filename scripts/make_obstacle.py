@@ -64,8 +64,10 @@ def main() -> None:
     mesh = rock()
     write_stl(mesh, out)
     hull = mesh.convex_hull
-    print(f"{out}: {len(mesh.faces)} faces, extents {np.round(mesh.extents, 4).tolist()} m, "
-          f"volume {mesh.volume:.6f} m^3 (hull {hull.volume:.6f}), watertight {mesh.is_watertight}")
+    print(
+        f"{out}: {len(mesh.faces)} faces, extents {np.round(mesh.extents, 4).tolist()} m, "
+        f"volume {mesh.volume:.6f} m^3 (hull {hull.volume:.6f}), watertight {mesh.is_watertight}"
+    )
 
 
 if __name__ == "__main__":

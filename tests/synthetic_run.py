@@ -17,13 +17,34 @@ BOX_HALF = np.array([0.15, 0.03, 0.2])
 def box_mesh(center: np.ndarray, half: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """An axis-aligned box: 8 vertices (world), 12 triangles."""
     s = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
-    faces = np.array([[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
-                      [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]])
+    faces = np.array(
+        [
+            [0, 1, 3],
+            [0, 3, 2],
+            [4, 6, 7],
+            [4, 7, 5],
+            [0, 4, 5],
+            [0, 5, 1],
+            [2, 3, 7],
+            [2, 7, 6],
+            [0, 2, 6],
+            [0, 6, 4],
+            [1, 5, 7],
+            [1, 7, 3],
+        ]
+    )
     return center + s * half, faces
 
 
-def write_run(path: Path, n: int = 3000, ts: float = 1e-3, lam: float = 0.005,
-              seed: int = 0, frames: bool = True, flush_interval_s: float = 1.0) -> dict[str, Any]:
+def write_run(
+    path: Path,
+    n: int = 3000,
+    ts: float = 1e-3,
+    lam: float = 0.005,
+    seed: int = 0,
+    frames: bool = True,
+    flush_interval_s: float = 1.0,
+) -> dict[str, Any]:
     """Write a run of ``n`` steps; return the arrays the messages were built from.
 
     The arm follows smooth joint sinusoids (FK of the shipped iiwa14); the reference is
@@ -35,8 +56,9 @@ def write_run(path: Path, n: int = 3000, ts: float = 1e-3, lam: float = 0.005,
     t = np.arange(n) * ts
     rng = np.random.default_rng(seed)
     phase = rng.uniform(0, 2 * np.pi, 7)
-    q = (np.array([0.0, 0.6, 0.0, -1.2, 0.0, 0.8, 0.0])
-         + 0.4 * np.sin(2 * np.pi * 0.3 * t[:, None] + phase) * (1 - np.exp(-t[:, None])))
+    q = np.array([0.0, 0.6, 0.0, -1.2, 0.0, 0.8, 0.0]) + 0.4 * np.sin(
+        2 * np.pi * 0.3 * t[:, None] + phase
+    ) * (1 - np.exp(-t[:, None]))
     poses, x_ee = robot.fk_batch(q)
     comp = np.c_[0.04 * np.exp(-2 * t), 0 * t, 4e-4 * np.sin(2 * np.pi * 2 * t)]
     x_ref = x_ee + comp
@@ -53,27 +75,58 @@ def write_run(path: Path, n: int = 3000, ts: float = 1e-3, lam: float = 0.005,
         reference_path=x_ref[::50],
     )
     meta = {
-        "config": {"traj": "synthetic.yaml", "controller": "baornn", "lambda": lam,
-                   "dmin": 0.02, "c1": 0.002, "c2": 2.0, "ts": ts, "seed": seed},
-        "seed": seed, "ts": ts, "trajectory": "synthetic",
+        "config": {
+            "traj": "synthetic.yaml",
+            "controller": "baornn",
+            "lambda": lam,
+            "dmin": 0.02,
+            "c1": 0.002,
+            "c2": 2.0,
+            "ts": ts,
+            "seed": seed,
+        },
+        "seed": seed,
+        "ts": ts,
+        "trajectory": "synthetic",
         "joint_names": [j.name for j in robot.joints],
-        "joint_lower": robot.lower.tolist(), "joint_upper": robot.upper.tolist(),
+        "joint_lower": robot.lower.tolist(),
+        "joint_upper": robot.upper.tolist(),
         "link_names": [lk.name for lk in robot.collision_links],
-        "frame_names": list(robot.frame_names), "ee_link": robot.ee_link,
+        "frame_names": list(robot.frame_names),
+        "ee_link": robot.ee_link,
     }
     accepted = rng.random(n) < 0.5
     compute = rng.gamma(3.0, 10.0, n)
-    with Recorder(path, meta, static, (), frame_rate_hz=50.0,
-                  flush_interval_s=flush_interval_s) as rec:
+    with Recorder(
+        path, meta, static, (), frame_rate_hz=50.0, flush_interval_s=flush_interval_s
+    ) as rec:
         for k in range(n):
             due = frames and rec.frame_due(float(t[k]))
             rec.write_step(
-                step=k, t=float(t[k]), q=q[k], x_ref=x_ref[k], x_ee=x_ee[k],
-                error=float(error[k]), min_distance=float(ld[k].min()), link_distances=ld[k],
-                objective=float(error[k]), accepted=bool(accepted[k]),
-                antenna_length=0.0, step_size=0.0, compute_us=float(compute[k]),
+                step=k,
+                t=float(t[k]),
+                q=q[k],
+                x_ref=x_ref[k],
+                x_ee=x_ee[k],
+                error=float(error[k]),
+                min_distance=float(ld[k].min()),
+                link_distances=ld[k],
+                objective=float(error[k]),
+                accepted=bool(accepted[k]),
+                antenna_length=0.0,
+                step_size=0.0,
+                compute_us=float(compute[k]),
                 poses=poses[k] if due else None,
                 closest=(x_ee[k], BOX_CENTER) if due else None,
             )
-    return {"t": t, "q": q, "x_ee": x_ee, "x_ref": x_ref, "error": error, "ld": ld,
-            "poses": poses, "box": vb, "robot": robot}
+    return {
+        "t": t,
+        "q": q,
+        "x_ee": x_ee,
+        "x_ref": x_ref,
+        "error": error,
+        "ld": ld,
+        "poses": poses,
+        "box": vb,
+        "robot": robot,
+    }

@@ -48,8 +48,9 @@ def _seg_seg(p1, q1, p2, q2):
     s, t = (b * f - c * e) / safe, (a * f - b * c) / safe
     inner = np.linalg.norm(r + s[..., None] * d1 - t[..., None] * d2, axis=-1)
     inner = np.where(ok & (s >= 0) & (s <= 1) & (t >= 0) & (t <= 1), inner, np.inf)
-    ends = np.minimum.reduce([_pt_seg(p1, p2, q2), _pt_seg(q1, p2, q2),
-                              _pt_seg(p2, p1, q1), _pt_seg(q2, p1, q1)])
+    ends = np.minimum.reduce(
+        [_pt_seg(p1, p2, q2), _pt_seg(q1, p2, q2), _pt_seg(p2, p1, q1), _pt_seg(q2, p1, q1)]
+    )
     return np.minimum(inner, ends)
 
 
@@ -58,8 +59,9 @@ def _features(points):
     if len(points) <= 2:
         return points, np.zeros((0, 3), int), np.array([[0, 1]]) if len(points) == 2 else None
     tri = ConvexHull(points).simplices
-    edges = np.unique(np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]),
-                              axis=1), axis=0)
+    edges = np.unique(
+        np.sort(np.concatenate([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]]), axis=1), axis=0
+    )
     return points, tri, edges
 
 
@@ -72,8 +74,9 @@ def brute_distance(A, B):
     if len(ta):
         d.append(_pt_tri(vb[:, None], va[ta[:, 0]], va[ta[:, 1]], va[ta[:, 2]]).min())
     if ea is not None and eb is not None:
-        d.append(_seg_seg(va[ea[:, 0]][:, None], va[ea[:, 1]][:, None],
-                          vb[eb[:, 0]], vb[eb[:, 1]]).min())
+        d.append(
+            _seg_seg(va[ea[:, 0]][:, None], va[ea[:, 1]][:, None], vb[eb[:, 0]], vb[eb[:, 1]]).min()
+        )
     if len(va) == 1 and len(vb) <= 2:
         d.append(_pt_seg(va[0], vb[0], vb[-1]))
     return float(min(d))
@@ -84,8 +87,9 @@ def intersects(A, B):
     na, nb = len(A), len(B)
     eq = np.zeros((5, na + nb))
     eq[:3, :na], eq[:3, na:], eq[3, :na], eq[4, na:] = A.T, -B.T, 1, 1
-    res = linprog(np.zeros(na + nb), A_eq=eq, b_eq=[0, 0, 0, 1, 1], bounds=(0, None),
-                  method="highs")
+    res = linprog(
+        np.zeros(na + nb), A_eq=eq, b_eq=[0, 0, 0, 1, 1], bounds=(0, None), method="highs"
+    )
     return res.status == 0
 
 
@@ -129,7 +133,8 @@ def test_axis_aligned_ties_match_analytic_box_and_sphere_distances(monkeypatch):
         gap = np.maximum(np.abs(off) - [1.0, 1.5, 0.75], 0)
         if gap.any():
             assert box.link_distances(pose(t=-off)[None])[0] == pytest.approx(
-                np.linalg.norm(gap), abs=TOL)
+                np.linalg.norm(gap), abs=TOL
+            )
         gap = np.maximum(np.abs(off) - 0.5, 0)
         expected = np.linalg.norm(gap) - 0.25
         if expected > 0:
@@ -143,8 +148,7 @@ def test_axis_aligned_ties_match_analytic_box_and_sphere_distances(monkeypatch):
 
 def test_capsule_matches_analytic_segment_box_distance():
     """A z-capsule beside an axis-aligned cube: distance = AABB gap of the segment minus radius."""
-    world = CollisionWorld([CUBE], Scene((obstacle("capsule", [[0, 0, -0.3], [0, 0, 0.3]],
-                                                  0.1),)))
+    world = CollisionWorld([CUBE], Scene((obstacle("capsule", [[0, 0, -0.3], [0, 0, 0.3]], 0.1),)))
     for off in [(1.2, 0, 0), (1.2, 0.9, 0), (0, 0, 1.5), (0.8, 0.8, 1.1), (-2, 0.3, -0.2)]:
         off = np.array(off, float)
         seg_box = np.array([[off[0], off[0]], [off[1], off[1]], [off[2] - 0.3, off[2] + 0.3]])
@@ -163,11 +167,13 @@ def test_random_hulls_and_poses_match_brute_force(kind):
     for _ in range(60):
         link = random_points(rng, int(rng.integers(4, 30)))
         radius = 0.0 if kind == "mesh" else float(rng.uniform(0.01, 0.1))
-        core = {"mesh": random_points(rng, int(rng.integers(4, 30))) + rng.uniform(-.3, .3, 3),
-                "sphere": rng.uniform(-.3, .3, (1, 3)),
-                "capsule": rng.uniform(-.3, .3, (2, 3))}[kind]
+        core = {
+            "mesh": random_points(rng, int(rng.integers(4, 30))) + rng.uniform(-0.3, 0.3, 3),
+            "sphere": rng.uniform(-0.3, 0.3, (1, 3)),
+            "capsule": rng.uniform(-0.3, 0.3, (2, 3)),
+        }[kind]
         world = CollisionWorld([link], Scene((obstacle(kind, core, radius),)))
-        R, t = Rotation.random(random_state=rng).as_matrix(), rng.uniform(-.4, .4, 3)
+        R, t = Rotation.random(random_state=rng).as_matrix(), rng.uniform(-0.4, 0.4, 3)
         p = link @ R.T + t
         if intersects(p, core):
             continue
@@ -179,9 +185,15 @@ def test_random_hulls_and_poses_match_brute_force(kind):
         if d > 0:
             assert np.linalg.norm(p_link - p_obs) == pytest.approx(d, abs=TOL)
         assert brute_distance(p, p_link[None]) < TOL or intersects(p, p_link[None])
-        core_dist = (np.linalg.norm(p_obs - core[0]) if kind == "sphere" else
-                     _pt_seg(p_obs, core[0], core[1]) if kind == "capsule" else
-                     0.0 if intersects(core, p_obs[None]) else brute_distance(core, p_obs[None]))
+        core_dist = (
+            np.linalg.norm(p_obs - core[0])
+            if kind == "sphere"
+            else _pt_seg(p_obs, core[0], core[1])
+            if kind == "capsule"
+            else 0.0
+            if intersects(core, p_obs[None])
+            else brute_distance(core, p_obs[None])
+        )
         if d > 0:
             assert core_dist == pytest.approx(radius, abs=TOL)
         checked += 1
@@ -210,8 +222,11 @@ def test_penetration_is_never_positive_and_boxes_give_their_depth():
         d = world.link_distances(pose(Q, Q @ off)[None])[0]
         assert d <= 0
         assert d == pytest.approx(-np.min(1 - np.abs(off)), abs=1e-6)
-    for kind, core, r in (("sphere", [[0.3, 0.1, 0]], 0.2), ("capsule", [[0, 0, 0], [2, 0, 0]], .1),
-                          ("mesh", CUBE * 0.1 + 0.45, 0.0)):
+    for kind, core, r in (
+        ("sphere", [[0.3, 0.1, 0]], 0.2),
+        ("capsule", [[0, 0, 0], [2, 0, 0]], 0.1),
+        ("mesh", CUBE * 0.1 + 0.45, 0.0),
+    ):
         world = CollisionWorld([CUBE], Scene((obstacle(kind, core, r),)))
         assert world.link_distances(pose()[None])[0] <= 0
         assert world.min_distance(pose()[None])[0] <= 0
@@ -225,11 +240,14 @@ def test_touching_boxes_give_zero():
 
 # ------------------------------------------------------- bounds and min_distance
 def _random_world(rng):
-    links = [random_points(rng, int(rng.integers(8, 40))) + np.array([0, 0, 0.1 * i])
-             for i in range(5)]
-    obs = (obstacle("mesh", random_points(rng, 30) + np.array([0.3, 0.2, 0.3])),
-           obstacle("sphere", [[-0.3, 0.1, 0.2]], 0.05),
-           obstacle("capsule", [[0.1, -0.3, 0.0], [0.1, -0.3, 0.4]], 0.04))
+    links = [
+        random_points(rng, int(rng.integers(8, 40))) + np.array([0, 0, 0.1 * i]) for i in range(5)
+    ]
+    obs = (
+        obstacle("mesh", random_points(rng, 30) + np.array([0.3, 0.2, 0.3])),
+        obstacle("sphere", [[-0.3, 0.1, 0.2]], 0.05),
+        obstacle("capsule", [[0.1, -0.3, 0.0], [0.1, -0.3, 0.4]], 0.04),
+    )
     return CollisionWorld(links, Scene(obs))
 
 
@@ -238,9 +256,17 @@ def test_lower_bounds_never_exceed_exact_distances_and_min_matches():
     equals min(link_distances) with the right link."""
     rng = np.random.default_rng(11)
     world = _random_world(rng)
-    T = np.stack([np.stack([pose(Rotation.random(random_state=rng).as_matrix(),
-                                 rng.uniform(-.35, .35, 3)) for _ in range(5)])
-                  for _ in range(40)])
+    T = np.stack(
+        [
+            np.stack(
+                [
+                    pose(Rotation.random(random_state=rng).as_matrix(), rng.uniform(-0.35, 0.35, 3))
+                    for _ in range(5)
+                ]
+            )
+            for _ in range(40)
+        ]
+    )
     lb = world.lower_bounds(T)
     assert lb.shape == (40, 5)
     for n in range(40):

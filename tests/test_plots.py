@@ -62,8 +62,7 @@ def _titles(fig: object) -> list[str]:
     return [ax.get_title() for ax in fig.axes]  # type: ignore[attr-defined]
 
 
-def test_single_run_figure_has_paper_panels(runs: tuple[list[Path], dict], tmp_path: Path
-                                            ) -> None:
+def test_single_run_figure_has_paper_panels(runs: tuple[list[Path], dict], tmp_path: Path) -> None:
     """One run: a 1800×1000 PNG with the six Fig. 4/5 panels, labelled axes with units,
     and a title naming the run's parameters."""
     from matplotlib.image import imread
@@ -101,8 +100,7 @@ def test_overlay_names_what_differs(runs: tuple[list[Path], dict], tmp_path: Pat
     assert out == paths[0].with_suffix(".png") and out.exists()
 
 
-def test_no_tf_falls_back_to_end_effector(runs: tuple[list[Path], dict], tmp_path: Path
-                                          ) -> None:
+def test_no_tf_falls_back_to_end_effector(runs: tuple[list[Path], dict], tmp_path: Path) -> None:
     """Without /tf panel (a) draws the end-effector path and says so; no joint limits in
     the metadata are noted in panel (c)'s title instead of failing."""
     paths, _ = runs

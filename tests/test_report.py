@@ -34,8 +34,9 @@ class FakeLog:
     steps: pl.DataFrame
 
 
-def synthetic(n: int = N, seed: int = 0, lam: float = 0.005, status: str = "complete"
-              ) -> tuple[FakeLog, dict[str, np.ndarray]]:
+def synthetic(
+    n: int = N, seed: int = 0, lam: float = 0.005, status: str = "complete"
+) -> tuple[FakeLog, dict[str, np.ndarray]]:
     """A log with error 0.05·exp(−t) along x plus a 0.5 mm ripple along y, and a known
     collision pattern: episodes at steps 100–109, 200 and 300–349 on link_2."""
     rng = np.random.default_rng(seed)
@@ -53,20 +54,50 @@ def synthetic(n: int = N, seed: int = 0, lam: float = 0.005, status: str = "comp
     q[700, 2] = UPPER[2] - 0.01  # closest approach to a limit: joint_3 at step 700
     accepted = rng.random(n) < 0.4
     compute = rng.gamma(2.0, 20.0, size=n)
-    steps = pl.DataFrame({
-        "step": np.arange(n), "t": t, "q": q.tolist(), "x_ref": x_ref.tolist(),
-        "x_ee": x_ee.tolist(), "error": error, "min_distance": ld.min(axis=1),
-        "link_distances": ld.tolist(), "objective": error, "accepted": accepted,
-        "antenna_length": error, "step_size": error, "compute_us": compute,
-    })
+    steps = pl.DataFrame(
+        {
+            "step": np.arange(n),
+            "t": t,
+            "q": q.tolist(),
+            "x_ref": x_ref.tolist(),
+            "x_ee": x_ee.tolist(),
+            "error": error,
+            "min_distance": ld.min(axis=1),
+            "link_distances": ld.tolist(),
+            "objective": error,
+            "accepted": accepted,
+            "antenna_length": error,
+            "step_size": error,
+            "compute_us": compute,
+        }
+    )
     meta = {
-        "config": {"traj": "trajectories/circle.yaml", "controller": "baornn", "lambda": lam,
-                   "dmin": 0.02, "c1": 0.002, "c2": 2.0, "ts": TS, "seed": seed},
-        "trajectory": "circle", "joint_names": JOINTS, "link_names": LINKS, "ee_link": "flange",
-        "joint_lower": LOWER.tolist(), "joint_upper": UPPER.tolist(),
+        "config": {
+            "traj": "trajectories/circle.yaml",
+            "controller": "baornn",
+            "lambda": lam,
+            "dmin": 0.02,
+            "c1": 0.002,
+            "c2": 2.0,
+            "ts": TS,
+            "seed": seed,
+        },
+        "trajectory": "circle",
+        "joint_names": JOINTS,
+        "link_names": LINKS,
+        "ee_link": "flange",
+        "joint_lower": LOWER.tolist(),
+        "joint_upper": UPPER.tolist(),
     }
-    arrays = {"t": t, "comp": comp, "error": error, "ld": ld, "q": q, "accepted": accepted,
-              "compute": compute}
+    arrays = {
+        "t": t,
+        "comp": comp,
+        "error": error,
+        "ld": ld,
+        "q": q,
+        "accepted": accepted,
+        "compute": compute,
+    }
     return FakeLog(meta, {"status": status}, status, steps), arrays
 
 
@@ -88,8 +119,9 @@ def test_tracking_metrics_match_numpy() -> None:
     assert m["error_max_m"] == pytest.approx(0.05, rel=1e-12)
     assert m["error_final_m"] == pytest.approx(e[-1], rel=1e-12)
     for i, ax in enumerate("xyz"):
-        assert m[f"error_rms_{ax}_m"] == pytest.approx(np.sqrt(np.mean(comp[:, i] ** 2)),
-                                                       rel=1e-9, abs=1e-15)
+        assert m[f"error_rms_{ax}_m"] == pytest.approx(
+            np.sqrt(np.mean(comp[:, i] ** 2)), rel=1e-9, abs=1e-15
+        )
     k = first_settled(e, TOL)
     assert k is not None
     # 0.05·exp(−t) (plus ripple) leaves the 3 mm band near t = ln(0.05/0.003) ≈ 2.81 s
@@ -102,6 +134,9 @@ def test_tracking_metrics_match_numpy() -> None:
     assert m["settled_error_median_m"] == pytest.approx(np.median(tail), rel=1e-12)
     assert m["settled_error_max_m"] == pytest.approx(tail.max(), rel=1e-12)
     assert m["settled_error_rms_y_m"] == pytest.approx(np.sqrt(np.mean(ctail[:, 1] ** 2)))
+    late = e[t >= t[-1] / 2]
+    assert m["late_error_rms_m"] == pytest.approx(np.sqrt(np.mean(late**2)), rel=1e-12)
+    assert m["late_error_max_m"] == pytest.approx(late.max(), rel=1e-12)
 
 
 def test_settle_time_exact_and_never() -> None:
@@ -142,7 +177,8 @@ def test_distance_metrics_match_known_pattern() -> None:
     assert m["fraction_below_dmin"] == pytest.approx(below / N)
     margin = np.minimum(a["q"] - LOWER, UPPER - a["q"])
     assert m["joint_limit_margin"] == pytest.approx(margin.min()) and margin.min() == (
-        pytest.approx(0.01))
+        pytest.approx(0.01)
+    )
     assert m["joint_limit_joint"] == "joint_3"
     assert m["t_joint_limit_s"] == pytest.approx(a["t"][700])
     links = report.link_table([log], ["r"])
@@ -173,7 +209,13 @@ def test_run_metrics_and_params() -> None:
     row = table.row(0, named=True)
     assert row["trajectory"] == "circle" and row["controller"] == "baornn"
     assert (row["Lambda"], row["d_min"], row["c1"], row["c2"], row["Ts"], row["seed"]) == (
-        0.005, 0.02, 0.002, 2.0, TS, 4)
+        0.005,
+        0.02,
+        0.002,
+        2.0,
+        TS,
+        4,
+    )
     assert row["status"] == "truncated" and row["steps"] == N
     assert row["accepted_fraction"] == pytest.approx(a["accepted"].mean())
     assert row["compute_us_median"] == pytest.approx(np.median(a["compute"]))

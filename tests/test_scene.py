@@ -39,8 +39,10 @@ def write(tmp_path: Path, text: str, name: str = "scene.yaml") -> Path:
 @pytest.fixture
 def tetra(tmp_path):
     """An L-free, asymmetric tetrahedron STL next to the scene file."""
-    mesh = trimesh.Trimesh([[0, 0, 0], [0.1, 0, 0], [0, 0.2, 0], [0, 0, 0.3]],
-                           [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
+    mesh = trimesh.Trimesh(
+        [[0, 0, 0], [0.1, 0, 0], [0, 0.2, 0], [0, 0, 0.3]],
+        [[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]],
+    )
     mesh.export(tmp_path / "tetra.stl")
     return mesh
 
@@ -62,8 +64,9 @@ def test_default_scene_is_one_nonconvex_mesh_clear_of_the_arm_at_home():
 def test_rpy_is_fixed_axis_xyz_like_urdf(tmp_path):
     """rpy [r, p, y] gives R = Rz(y) Ry(p) Rx(r) (not Rx Ry Rz) for pose and vertices."""
     rpy = [0.3, -0.5, 1.2]
-    path = write(tmp_path, "- box: {size: [0.1, 0.2, 0.3]}\n  position: [1, 2, 3]\n"
-                 f"  rpy: {rpy}\n")
+    path = write(
+        tmp_path, f"- box: {{size: [0.1, 0.2, 0.3]}}\n  position: [1, 2, 3]\n  rpy: {rpy}\n"
+    )
     (box,) = load_scene(path).obstacles
     R = Rz(rpy[2]) @ Ry(rpy[1]) @ Rx(rpy[0])
     assert np.allclose(box.pose[:3, :3], R)
@@ -86,8 +89,11 @@ def test_quaternion_is_xyzw(tmp_path):
 
 def test_mesh_scale_and_pose_are_applied(tmp_path, tetra):
     """A 3-vector scale multiplies the mesh in its own frame before rotation and translation."""
-    path = write(tmp_path, "obstacles:\n  - mesh: tetra.stl\n    scale: [1, 2, 3]\n"
-                 "    rpy: [0, 0, 1.5707963267948966]\n    position: [1, 0, 0]\n")
+    path = write(
+        tmp_path,
+        "obstacles:\n  - mesh: tetra.stl\n    scale: [1, 2, 3]\n"
+        "    rpy: [0, 0, 1.5707963267948966]\n    position: [1, 0, 0]\n",
+    )
     (obs,) = load_scene(path).obstacles
     expected = (tetra.vertices * [1, 2, 3]) @ Rz(math.pi / 2).T + [1, 0, 0]
     assert np.allclose(np.sort(obs.core, axis=0), np.sort(expected, axis=0), atol=1e-7)
@@ -99,12 +105,15 @@ def test_mesh_scale_and_pose_are_applied(tmp_path, tetra):
 def test_primitive_geometry(tmp_path):
     """Box corners exact; sphere/capsule are a point/segment plus radius; the cylinder prism
     circumscribes the circle; primitive scale scales size, radius and length."""
-    path = write(tmp_path, """
+    path = write(
+        tmp_path,
+        """
 - {name: b, box: {size: [0.2, 0.4, 0.6]}, scale: [1, 1, 2]}
 - {name: s, sphere: {radius: 0.1}, position: [1, 0, 0], scale: 2}
 - {name: c, capsule: {radius: 0.05, length: 0.4}, rpy: [1.5707963267948966, 0, 0]}
 - {name: y, cylinder: {radius: 0.1, length: 0.2}}
-""")
+""",
+    )
     b, s, c, y = load_scene(path).obstacles
     assert np.allclose(np.ptp(b.core, axis=0), [0.2, 0.4, 1.2]) and len(b.core) == 8
     assert np.allclose(s.core, [[1, 0, 0]]) and s.radius == pytest.approx(0.2)
@@ -141,16 +150,25 @@ BAD = [
     ("- {mesh: empty.stl}\n", "obstacles[0].mesh", "empty"),
     ("- {mesh: model.dae}\n", "obstacles[0].mesh", "allowed: .stl, .obj"),
     ("- {sphere: {radius: 1}, quaternion: [0, 0, 0, 2]}\n", "obstacles[0].quaternion", "norm"),
-    ("- {sphere: {radius: 1}, quaternion: [0, 0, 1], rpy: [0, 0, 0]}\n", "obstacles[0]",
-     "not both"),
+    (
+        "- {sphere: {radius: 1}, quaternion: [0, 0, 1], rpy: [0, 0, 0]}\n",
+        "obstacles[0]",
+        "not both",
+    ),
     ("- {sphere: {radius: 1}, box: {size: [1, 1, 1]}}\n", "obstacles[0]", "exactly one"),
     ("- {position: [0, 0, 0]}\n", "obstacles[0]", "exactly one"),
-    ("- {box: {size: [1, 1, 1]}, convex_decomposition: true}\n",
-     "obstacles[0].convex_decomposition", "not supported"),
+    (
+        "- {box: {size: [1, 1, 1]}, convex_decomposition: true}\n",
+        "obstacles[0].convex_decomposition",
+        "not supported",
+    ),
     ("- {sphere: {radius: 1}, scale: [1, 2, 1]}\n", "obstacles[0].sphere", "uniform scale"),
     ("- {box: {size: [1, 1, 1]}, scale: 0}\n", "obstacles[0].scale", "> 0"),
-    ("- {box: {size: [1, 1, 1]}, name: a}\n- {box: {size: [1, 1, 1]}, name: a}\n",
-     "obstacles[1].name", "duplicate"),
+    (
+        "- {box: {size: [1, 1, 1]}, name: a}\n- {box: {size: [1, 1, 1]}, name: a}\n",
+        "obstacles[1].name",
+        "duplicate",
+    ),
     ("- {box: {size: [1, 1, 1]}, name: 3}\n", "obstacles[0].name", "string"),
     ("obstacle: []\n", "obstacle", "unknown key"),
     ("obstacles: {box: 1}\n", "obstacles", "list"),

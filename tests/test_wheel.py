@@ -20,7 +20,10 @@ def installed_wheel(tmp_path_factory) -> Path:
     dist = tmp_path_factory.mktemp("dist")
     proc = subprocess.run(
         [sys.executable, "-m", "pip", "wheel", "--no-deps", "--quiet", "-w", str(dist), str(ROOT)],
-        capture_output=True, text=True, check=False, timeout=300,
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=300,
     )
     if proc.returncode != 0:
         pytest.fail(f"wheel build failed: {proc.stderr[-2000:]}")
@@ -38,8 +41,15 @@ def installed_wheel(tmp_path_factory) -> Path:
 def _run(site: Path, cwd: Path, *args: str) -> subprocess.CompletedProcess:
     env = dict(os.environ, PYTHONPATH=str(site))
     code = "import sys, baornn_cli.cli as c; sys.argv[0] = 'baornn'; c.main()"
-    return subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True,
-                          cwd=cwd, env=env, check=False, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-c", code, *args],
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        env=env,
+        check=False,
+        timeout=300,
+    )
 
 
 def test_inspect_from_the_wheel_outside_the_checkout(installed_wheel: Path, tmp_path: Path):
@@ -54,7 +64,8 @@ def test_inspect_from_the_wheel_outside_the_checkout(installed_wheel: Path, tmp_
 
 def test_short_run_from_the_wheel(installed_wheel: Path, tmp_path: Path):
     """`baornn run --traj circle` resolves the built-in name from the wheel and writes a log."""
-    proc = _run(installed_wheel, tmp_path, "run", "--traj", "circle", "--duration", "0.05",
-                "--quiet")
+    proc = _run(
+        installed_wheel, tmp_path, "run", "--traj", "circle", "--duration", "0.05", "--quiet"
+    )
     assert proc.returncode == 0, proc.stderr
     assert list((tmp_path / "runs").glob("circle-*.mcap"))

@@ -61,8 +61,13 @@ class JmpiGains:
     sigma_cutoff: float = 1e-6
 
     def __post_init__(self) -> None:
-        check_ranges(self, {"K": (lambda v: v >= 0, "K ≥ 0 [1/s]"),
-                            "sigma_cutoff": (lambda v: v >= 0, "sigma_cutoff ≥ 0 [m/rad]")})
+        check_ranges(
+            self,
+            {
+                "K": (lambda v: v >= 0, "K ≥ 0 [1/s]"),
+                "sigma_cutoff": (lambda v: v >= 0, "sigma_cutoff ≥ 0 [m/rad]"),
+            },
+        )
 
 
 @dataclass(frozen=True, slots=True)

@@ -78,9 +78,7 @@ def build_controller(
     """
     cfg = exp.config
     if name not in CONTROLLER_NAMES:
-        raise ConfigError(
-            f"controller: unknown {name!r} (allowed: {', '.join(CONTROLLER_NAMES)})"
-        )
+        raise ConfigError(f"controller: unknown {name!r} (allowed: {', '.join(CONTROLLER_NAMES)})")
     check_gains(name, gains)
     if name == "jmpi":
         return Jmpi(objective, build_gains(JmpiGains, gains, name), cfg.ts)
