@@ -20,13 +20,13 @@ from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.console import Console
-from rich.table import Table
 
 from baornn_cli import __version__
 from baornn_cli.errors import BaornnError, ConfigError
+from baornn_cli.render import inspection_tables, summary_table
 
 if TYPE_CHECKING:
-    from baornn_cli.simulate import Experiment, RunResult
+    from baornn_cli.simulate import Experiment
 
 app = typer.Typer(
     name="baornn",
@@ -225,7 +225,7 @@ def run(
         for s, handler in previous.items():
             signal.signal(s, handler)
     if not quiet:
-        out_console.print(_summary_table(exp, result, path))
+        out_console.print(summary_table(exp, result, path))
     if result.status == "interrupted":
         err_console.print(f"interrupted after {result.steps} steps; the log is valid: {path}")
         raise typer.Exit(EXIT_INTERRUPTED)
@@ -264,49 +264,6 @@ def _progress(exp: Experiment, enabled: bool) -> Iterator[Callable[[int, int], N
             bar.update(task, completed=done, sim=done * ts, rate=rate)
 
         yield update
-
-
-def _fmt_mm(v: float) -> str:
-    return "—" if not math.isfinite(v) else f"{v * 1e3:.3f} mm"
-
-
-def _summary_table(exp: Experiment, result: RunResult, path: Path) -> Table:
-    s = result.stats
-    p = exp.config.params
-    table = Table(
-        title=f"{exp.trajectory.name} · {exp.config.controller} · Lambda {p.Lambda:g}"
-        f" · d_min {p.dmin:g} m · seed {exp.config.seed}",
-        show_header=False,
-    )
-    table.add_column(style="bold")
-    table.add_column()
-    link = exp.robot.collision_links[s.min_distance_link].name if s.min_distance_link >= 0 else "—"
-    rows = [
-        (
-            "status",
-            f"{result.status}, {result.steps} steps in {result.wall_s:.2f} s "
-            f"({result.steps / max(result.wall_s, 1e-9):,.0f} steps/s)",
-        ),
-        ("converged (3 mm)", f"at t = {s.settle_time:.3f} s" if s.converged else "no"),
-        ("steady-state RMS error", _fmt_mm(s.steady_rms)),
-        ("steady-state max error", _fmt_mm(s.steady_max)),
-        (
-            "minimum distance",
-            f"{_fmt_mm(s.min_distance)} at t = {s.min_distance_time:.3f} s ({link})"
-            if math.isfinite(s.min_distance)
-            else "no obstacles",
-        ),
-        ("collisions", f"{s.collision_steps} steps in {s.collision_episodes} episodes"),
-        ("accepted steps", f"{100 * s.acceptance:.1f} %"),
-        (
-            "step time median / p99",
-            f"{s.compute_quantile(0.5):.1f} / {s.compute_quantile(0.99):.1f} µs",
-        ),
-        ("log", str(path)),
-    ]
-    for k, v in rows:
-        table.add_row(k, v)
-    return table
 
 
 @app.command()
@@ -530,40 +487,8 @@ def inspect(
     if as_json:
         typer.echo(json.dumps(info))
         return
-    _print_inspection(info)
-
-
-def _print_inspection(info: dict[str, Any]) -> None:
-    joints = Table(title=f"joints ({len(info['joints'])})")
-    for col in ("name", "type", "lower", "upper", "velocity", "q"):
-        joints.add_column(col, justify="right" if col != "name" else "left")
-    for j, qj in zip(info["joints"], info["q"], strict=True):
-        joints.add_row(
-            j["name"], j["type"], _num(j["lower"]), _num(j["upper"]), _num(j["velocity"]), _num(qj)
-        )
-    out_console.print(joints)
-    links = Table(title=f"collision links ({len(info['links'])})")
-    for col in ("link", "vertices", "hull vertices", "distance [m]"):
-        links.add_column(col, justify="right" if col != "link" else "left")
-    for name in info["links"]:
-        counts = info["link_counts"][name]
-        links.add_row(
-            name,
-            str(counts["vertices"]),
-            str(counts["hull_vertices"]),
-            _num(info["link_distances"][name]),
-        )
-    out_console.print(links)
-    x = info["ee_position"]
-    out_console.print(
-        f"end effector [bold]{info['ee_link']}[/] at ({x[0]:.4f}, {x[1]:.4f}, {x[2]:.4f}) m"
-    )
-    obstacles = ", ".join(o["name"] for o in info["obstacles"]) or "none"
-    out_console.print(f"obstacles: {obstacles}; minimum distance {_num(info['min_distance'])} m")
-
-
-def _num(v: float | None) -> str:
-    return "—" if v is None else f"{v:.4f}"
+    for renderable in inspection_tables(info):
+        out_console.print(renderable)
 
 
 def _fail(message: str, code: int) -> None:

@@ -41,7 +41,7 @@ class RunStats:
     _hist: np.ndarray = field(
         default_factory=lambda: np.zeros(int((_LOG_MAX - _LOG_MIN) * _BINS_PER_DECADE) + 1)
     )
-    _ever_settled: bool = True
+    last_error: float = math.nan
 
     def add(
         self,
@@ -64,6 +64,7 @@ class RunStats:
         """
         self.steps += 1
         self.accepted += accepted
+        self.last_error = error
         if error > self.settle_tol:
             # Any excursion restarts the settled part after this step.
             self.settle_time = math.nan
