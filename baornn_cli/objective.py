@@ -349,13 +349,3 @@ class Objective:
             return w.p_link[link], w.p_obs[link]
         p_link, p_obs, _ = self.world.closest_points(state.poses[self._frames], link)
         return p_link, p_obs
-
-    def exact_min_distance(self, state: State) -> tuple[float, int]:
-        """Exact minimum distance and closest link of ``state``, even where control skips it."""
-        if not math.isnan(state.min_distance):
-            return state.min_distance, state.closest_link
-        d = self.link_distances(state)
-        if d.size == 0:
-            return math.inf, -1
-        i = int(np.argmin(d))
-        return float(d[i]), i

@@ -31,8 +31,8 @@ def summary_table(exp: Experiment, result: RunResult, path: Path) -> Table:
     rows = [
         (
             "status",
-            f"{result.status}, {result.steps} steps in {result.wall_s:.2f} s "
-            f"({result.steps / max(result.wall_s, 1e-9):,.0f} steps/s)",
+            f"{result.status}: {result.steps} steps, {result.wall_s:.2f} s, "
+            f"{result.steps / max(result.wall_s, 1e-9):,.0f} steps/s",
         ),
         (
             "converged (3 mm)",
@@ -40,8 +40,8 @@ def summary_table(exp: Experiment, result: RunResult, path: Path) -> Table:
             if s.converged
             else f"not yet (final error {_fmt_mm(s.last_error)})",
         ),
-        ("steady-state RMS error", _fmt_mm(s.steady_rms)),
-        ("steady-state max error", _fmt_mm(s.steady_max)),
+        ("RMS error after convergence", _fmt_mm(s.steady_rms)),
+        ("error, 2nd half: RMS / max", f"{_fmt_mm(s.late_rms)} / {_fmt_mm(s.late_max)}"),
         (
             "minimum distance",
             f"{_fmt_mm(s.min_distance)} at t = {s.min_distance_time:.3f} s ({link})"

@@ -216,7 +216,7 @@ def simulate(
         controller = make_controller(exp, objective)
     x_ref_all = xdot_ref_all = np.zeros((0, 3))
     q = exp.q0.copy()
-    stats = RunStats()
+    stats = RunStats(late_from=float(exp.times[-1]) / 2)
     total = len(exp.times)
     status = "complete"
     perf = time.perf_counter_ns

@@ -63,7 +63,7 @@ def short_run(tmp_path_factory) -> Path:
         str(out),
     )
     assert proc.returncode == 0, proc.stderr
-    assert "steady-state RMS error" in proc.stdout
+    assert "RMS error after convergence" in proc.stdout
     return out
 
 
