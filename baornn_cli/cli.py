@@ -410,7 +410,7 @@ def sweep(
         out_console.print(
             f"{len(result.results)} runs ({result.ran} run, {result.resumed} reused, "
             f"{result.failed} failed) in {result.wall_s:.1f} s on {result.executor}; "
-            f"tables in {result.spec.out}"
+            f"tables in {result.spec.out.resolve()}"
         )
     if result.failed:
         for r in result.results.filter(pl.col("status") == "failed").iter_rows(named=True):

@@ -159,7 +159,7 @@ def _check_start(exp: Experiment) -> None:
     i = int(np.argmin(d))
     link = exp.robot.collision_links[i].name
     p = exp.config.params
-    if d[i] <= 0.0 and p.dmin_constraint:
+    if d[i] <= 0.0:  # a scene error whatever the constraint: the run would start inside
         raise InfeasibleError(
             f"{exp.scene.path or 'scene'}: link '{link}' collides with an obstacle at the start "
             "configuration (move the obstacle or set --q0)"

@@ -258,3 +258,22 @@ def test_sigkill_then_repair(tmp_path: Path):
     assert log.status == "truncated"
     assert len(log.steps) > 0
     assert baornn("report", str(out)).returncode == 0  # the torn file reads too
+
+
+def test_start_in_collision_is_an_error_even_without_the_constraint(tmp_path: Path):
+    """An obstacle touching the arm at the start names the link, also with --no-dmin-constraint."""
+    scene = _write(tmp_path, "hit.yaml", "- sphere: {radius: 0.2}\n  position: [0, 0, 0.8]\n")
+    line = one_line_error(
+        baornn(
+            "run",
+            "--traj",
+            "circle",
+            "--lambda",
+            "0",
+            "--no-dmin-constraint",
+            "--scene",
+            str(scene),
+            cwd=tmp_path,
+        )
+    )
+    assert "hit.yaml" in line and "link_" in line and "collides" in line
