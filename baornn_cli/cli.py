@@ -384,7 +384,9 @@ def sweep(
 
     from baornn_cli.sweep import run_sweep
     from baornn_cli.sweep_plot import plot_tradeoff
+    from baornn_cli.sweep_spec import load_sweep
 
+    load_sweep(sweep_file)  # a bad sweep file fails here, before any progress bar
     if quiet:
         result = run_sweep(sweep_file, workers, scheduler, None, resume=not rerun)
     else:
