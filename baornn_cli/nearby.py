@@ -51,8 +51,24 @@ def distance_intervals(
     return lo, hi
 
 
+def witness_in_link_frames(T_base: np.ndarray, w: Witnesses) -> np.ndarray:
+    """The base witness points in their links' frames, homogeneous, shape (L, 4, 1).
+
+    Depends only on the base, so a caller may keep it while the base stays the same.
+    """
+    Rb, tb = T_base[:, :3, :3], T_base[:, :3, 3]
+    yh = np.empty((len(tb), 4, 1))
+    yh[:, :3, 0] = ((w.p_link - tb)[:, None, :] @ Rb)[:, 0]
+    yh[:, 3] = 1.0
+    return yh
+
+
 def witness_bounds(
-    world: CollisionWorld, T_base: np.ndarray, w: Witnesses, T: np.ndarray
+    world: CollisionWorld,
+    T_base: np.ndarray,
+    w: Witnesses,
+    T: np.ndarray,
+    y_h: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray] | None:
     """Bounds on each link's true distance at poses near a base pose with known witnesses.
 
@@ -69,16 +85,14 @@ def witness_bounds(
         T_base: Link poses at the base, shape (L, 4, 4).
         w: The base's witnesses (:meth:`CollisionWorld.pair_witnesses` of all links).
         T: Link poses at N nearby configurations, shape (N, L, 4, 4).
+        y_h: :func:`witness_in_link_frames` of the base, if the caller kept it.
 
     Returns:
         ``(lo, hi)`` [m], each (N, L), bounding the true distances; or None.
     """
     if not world.single_plain_obstacle:
         return None
-    Rb, tb = T_base[:, :3, :3], T_base[:, :3, 3]
-    yh = np.empty((len(tb), 4, 1))  # the base witness in its link frame, homogeneous
-    yh[:, :3, 0] = ((w.p_link - tb)[:, None, :] @ Rb)[:, 0]
-    yh[:, 3] = 1.0
+    yh = witness_in_link_frames(T_base, w) if y_h is None else y_h
     T3 = T[..., :3, :]  # (N, L, 3, 4)
     p_new = (T3 @ yh)[..., 0]  # (N, L, 3): the witness carried with the link
     gap = w.p_obs - p_new

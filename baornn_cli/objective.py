@@ -34,6 +34,7 @@ from baornn_cli.nearby import (
     distance_intervals,
     penalty_bounds,
     witness_bounds,
+    witness_in_link_frames,
 )
 from baornn_cli.robot import Robot
 
@@ -75,6 +76,8 @@ class State:
         d_range: ``(min lo, min hi)``: encloses the exact minimum distance [m].
         witnesses: Witnesses and certificate slabs of the exact per-link distances,
             when known (the base of nearby bounds).
+        base_cache: Link poses and link-frame witnesses of this state as a *base* of
+            bounds (:meth:`Objective.nearby`), computed once while it stays the base.
     """
 
     q: np.ndarray
@@ -89,6 +92,7 @@ class State:
     d_bounds: tuple[np.ndarray, np.ndarray] | None = None
     d_range: tuple[float, float] = (-math.inf, math.inf)
     witnesses: Witnesses | None = None
+    base_cache: tuple[np.ndarray, np.ndarray | None] | None = None
 
 
 class Objective:
@@ -234,9 +238,17 @@ class Objective:
         them, else the displacement intervals (:func:`distance_intervals`).
         """
         self._complete(base)
-        Tb = base.poses[self._frame_sel]
         assert base.witnesses is not None and base.link_distances is not None
-        true = witness_bounds(self.world, Tb, base.witnesses, T)
+        if base.base_cache is None:  # what depends on the base only, kept while it stays
+            Tb = base.poses[self._frame_sel]
+            y_h = (
+                witness_in_link_frames(Tb, base.witnesses)
+                if self.world.single_plain_obstacle
+                else None
+            )
+            base.base_cache = (Tb, y_h)
+        Tb, y_h = base.base_cache
+        true = witness_bounds(self.world, Tb, base.witnesses, T, y_h)
         if true is None:
             return distance_intervals(base.link_distances, Tb, T, self.world.link_radius)
         return computed_bounds(*true)
