@@ -269,7 +269,10 @@ def _progress(exp: Experiment, enabled: bool) -> Iterator[Callable[[int, int], N
 @app.command()
 def report(
     runs: Annotated[
-        list[Path], typer.Argument(help="Run logs (.mcap).", exists=True, dir_okay=False)
+        list[Path],
+        typer.Argument(
+            metavar="RUN.mcap", help="Run logs (.mcap).", exists=True, dir_okay=False
+        ),
     ],
     fmt: Annotated[
         str, typer.Option("--format", "-f", help="Output: table, markdown, csv or json.")
@@ -308,7 +311,12 @@ def report(
 def plot(
     runs: Annotated[
         list[Path],
-        typer.Argument(help="Run logs (.mcap); several are overlaid.", exists=True, dir_okay=False),
+        typer.Argument(
+            metavar="RUN.mcap",
+            help="Run logs (.mcap); several are overlaid.",
+            exists=True,
+            dir_okay=False,
+        ),
     ],
     out: Annotated[
         Path | None, typer.Option("--out", "-o", help="PNG file (default: next to the first log).")
@@ -326,7 +334,10 @@ def repair(
     broken: Annotated[
         Path,
         typer.Argument(
-            help="A torn run log (e.g. from a killed run).", exists=True, dir_okay=False
+            metavar="BROKEN.mcap",
+            help="A torn run log (e.g. from a killed run).",
+            exists=True,
+            dir_okay=False,
         ),
     ],
     out: Annotated[
@@ -347,7 +358,12 @@ def repair(
 def sweep(
     sweep_file: Annotated[
         Path,
-        typer.Argument(help="Sweep YAML (base, grid, seeds, out).", exists=True, dir_okay=False),
+        typer.Argument(
+            metavar="SWEEP.yaml",
+            help="Sweep YAML (base, grid, seeds, out).",
+            exists=True,
+            dir_okay=False,
+        ),
     ],
     workers: Annotated[
         int | None,
