@@ -27,7 +27,7 @@ $(COMPARE_DIR)/%.mcap: experiments/compare/$$(word 1,$$(subst -seed, ,$$*)).yaml
 	mv -f $(@:.mcap=.part.mcap) $@
 
 $(COMPARE_DIR)/COMPARE.md: $(COMPARE_MCAP)
-	$(BIN)/baornn compare-report $@ $^
+	$(BIN)/baornn write-report compare $@ $^
 
 compare-clean:  ## Remove results/compare/
 	rm -rf $(COMPARE_DIR)

@@ -32,7 +32,7 @@ $(PAPER_DIR)/fig5-overlay.png: $(PAPER_DIR)/fig5-circle-a.mcap $(PAPER_DIR)/fig5
 	$(BIN)/baornn plot $^ -o $@
 
 $(PAPER_DIR)/REPORT.md: $(PAPER_MCAP)
-	$(BIN)/baornn paper-report $@ $^
+	$(BIN)/baornn write-report paper $@ $^
 
 paper-clean:  ## Remove results/paper/
 	rm -rf $(PAPER_DIR)

@@ -13,6 +13,7 @@ import math
 import os
 import signal
 import sys
+import threading
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -196,9 +197,9 @@ def run(
         "urdf": urdf,
         "ee_link": ee_link,
         "scene": scene,
-        "package_paths": package_path or None,
+        "package_paths": package_path,
         "controller": controller,
-        "gains": gain or None,
+        "gains": gain,
         "dmin_constraint": dmin_constraint,
         "duration": duration,
         "iterations": iterations,
@@ -206,21 +207,15 @@ def run(
         "out": out,
         "q0": _parse_floats(q0, "--q0") if q0 is not None else None,
     }
-    cfg = load_run_config(config, {k: v for k, v in overrides.items() if v is not None})
+    cfg = load_run_config(config, overrides)  # flags not given (None) are ignored there
     exp = prepare(cfg)
     path = cfg.out if cfg.out is not None else default_output(exp)
 
-    stop = {"requested": False}
-
-    def request_stop(signum: int, frame: object) -> None:
-        stop["requested"] = True
-
-    previous = {s: signal.signal(s, request_stop) for s in (signal.SIGINT, signal.SIGTERM)}
+    stop = threading.Event()  # Ctrl-C / SIGTERM: the loop ends at the next step, log intact
+    previous = {s: signal.signal(s, lambda *_: stop.set()) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         with _progress(exp, enabled=not quiet) as progress:
-            result = record_run(
-                exp, path, force=force, progress=progress, should_stop=lambda: stop["requested"]
-            )
+            result = record_run(exp, path, force=force, progress=progress, should_stop=stop.is_set)
     finally:
         for s, handler in previous.items():
             signal.signal(s, handler)
@@ -270,9 +265,7 @@ def _progress(exp: Experiment, enabled: bool) -> Iterator[Callable[[int, int], N
 def report(
     runs: Annotated[
         list[Path],
-        typer.Argument(
-            metavar="RUN.mcap", help="Run logs (.mcap).", exists=True, dir_okay=False
-        ),
+        typer.Argument(metavar="RUN.mcap", help="Run logs (.mcap).", exists=True, dir_okay=False),
     ],
     fmt: Annotated[
         str, typer.Option("--format", "-f", help="Output: table, markdown, csv or json.")
@@ -348,7 +341,7 @@ def repair(
     ] = False,
 ) -> None:
     """Rewrite every complete record of a torn log into a valid, indexed MCAP file."""
-    from baornn_cli.recording import repair as repair_log
+    from baornn_cli.runlog import repair as repair_log
 
     steps = repair_log(broken, out, overwrite=force)
     err_console.print(f"recovered {steps} steps into {out}")
@@ -435,27 +428,26 @@ def sweep(
             err_console.print(f"failed: {r['run']}: {r['error']}", markup=False, highlight=False)
 
 
-@app.command("paper-report", hidden=True)
-def paper_report_cmd(
-    out: Annotated[Path, typer.Argument(help="REPORT.md to write.", dir_okay=False)],
-    runs: Annotated[list[Path], typer.Argument(help="The paper runs' logs.", dir_okay=False)],
+@app.command("write-report", hidden=True)
+def write_report(
+    kind: Annotated[str, typer.Argument(metavar="paper|compare", help="Which summary to write.")],
+    out: Annotated[Path, typer.Argument(help="Markdown file to write.", dir_okay=False)],
+    runs: Annotated[
+        list[Path],
+        typer.Argument(metavar="RUN.mcap", help="Run logs.", exists=True, dir_okay=False),
+    ],
 ) -> None:
-    """Write the paper-reproduction report (used by `make paper`)."""
-    from baornn_cli.paper import paper_report
+    """Write the paper-reproduction report or the controller comparison (used by make)."""
+    if kind == "paper":
+        from baornn_cli.paper import paper_report
 
-    paper_report(runs, out)
-    err_console.print(f"wrote {out}")
+        paper_report(runs, out)
+    elif kind == "compare":
+        from baornn_cli.compare import write_comparison
 
-
-@app.command("compare-report", hidden=True)
-def compare_report_cmd(
-    out: Annotated[Path, typer.Argument(help="COMPARE.md to write.", dir_okay=False)],
-    runs: Annotated[list[Path], typer.Argument(help="The comparison runs' logs.", dir_okay=False)],
-) -> None:
-    """Write the controller-comparison table (used by `make compare`)."""
-    from baornn_cli.compare import write_comparison
-
-    write_comparison(runs, out)
+        write_comparison(runs, out)
+    else:
+        raise ConfigError(f"write-report: unknown kind {kind!r} (allowed: paper, compare)")
     err_console.print(f"wrote {out}")
 
 

@@ -137,17 +137,14 @@ class Objective:
         return self.robot.upper
 
     def _geometry(self, q: np.ndarray, poses: np.ndarray, x_ee: np.ndarray) -> State:
-        p = self.params
+        """The exact state of ``q`` (plain path): minimum distance, penalty, feasibility."""
         if self._needs_distance and self.world.n_links:
             d, link = self.world.min_distance(poses[self._frames])
         else:
             d, link = math.nan, -1
-        if p.Lambda > 0.0:
-            penalty = p.Lambda / d**p.beta if d > 0.0 else math.inf
-        else:
-            penalty = 0.0
-        feasible = not p.dmin_constraint or d > p.dmin
-        return State(q, poses, x_ee, float(d), int(link), float(penalty), bool(feasible))
+        s = State(q, poses, x_ee, math.nan, -1, math.nan, False)
+        self._set_distance(s, d, link)
+        return s
 
     def _lookup(self, key: bytes) -> State | None:
         """Cached state of a configuration (by its bytes), marked most recently used.
@@ -296,7 +293,7 @@ class Objective:
         s.link_distances, s.witnesses = w.d, w
 
     def _set_distance(self, s: State, d: float, link: int) -> None:
-        """Fill an exact minimum distance into ``s`` (the same arithmetic as :meth:`_geometry`)."""
+        """Fill an exact minimum distance into ``s``: its penalty and feasibility (both paths)."""
         p = self.params
         if not self._needs_distance:
             d, link = math.nan, -1

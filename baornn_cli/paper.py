@@ -7,7 +7,7 @@ thresholds are the acceptance criteria of ``baornn run`` (issue 3): converged wi
 :data:`CONVERGE_WITHIN_S` from home, RMS error after convergence at most
 :data:`STEADY_RMS_MAX_M`, with the report's 3 mm convergence band.
 
-``make paper`` runs it as ``baornn paper-report REPORT.md RUN.mcap [RUN.mcap ...]``.
+``make paper`` runs it as ``baornn write-report paper REPORT.md RUN.mcap [RUN.mcap ...]``.
 """
 
 from __future__ import annotations
@@ -205,7 +205,7 @@ def render_claims(claims: Sequence[Claim]) -> str:
 def paper_table(mcaps: Sequence[Path]) -> tuple[pl.DataFrame, pl.DataFrame]:
     """Read run logs; return their report table (plus ``dmin_constraint``) and link table."""
     from baornn_cli import report
-    from baornn_cli.recording import read_run
+    from baornn_cli.runlog import read_run
     from baornn_cli.runparams import run_config
 
     logs = [read_run(Path(p)) for p in mcaps]

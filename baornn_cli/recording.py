@@ -65,9 +65,8 @@ from baornn_cli.proto import (
     encode_meta,
     step_schema_data,
 )
-from baornn_cli.runlog import RunLog, read_run, repair
 
-__all__ = ["T0_NS", "Recorder", "RunLog", "StaticScene", "read_run", "repair"]
+__all__ = ["T0_NS", "Recorder", "StaticScene"]
 
 T0_NS = 1_704_067_200_000_000_000  # 2024-01-01T00:00:00Z: fixed, so equal runs give equal logs
 STATUSES = ("complete", "interrupted", "failed")

@@ -25,7 +25,7 @@ def complete_log(point: SweepPoint) -> Any | None:
     """Return the run log of ``point`` if its MCAP is complete and has the same config."""
     if point.config is None or not point.out.is_file():
         return None
-    from baornn_cli.recording import read_run
+    from baornn_cli.runlog import read_run
 
     try:
         log = read_run(point.out)
@@ -92,7 +92,7 @@ def execute_point(
     if log is not None:
         return _row_from_log(point, log, extra), "resumed"
     try:
-        from baornn_cli.recording import read_run
+        from baornn_cli.runlog import read_run
         from baornn_cli.runner import record_run
         from baornn_cli.simulate import prepare
 

@@ -23,7 +23,8 @@ from scipy.spatial.transform import Rotation
 
 from baornn_cli.errors import OutputExistsError, RunLogError
 from baornn_cli.proto import StepEncoder, decode_steps, step_message_class
-from baornn_cli.recording import T0_NS, Recorder, StaticScene, read_run, repair
+from baornn_cli.recording import T0_NS, Recorder, StaticScene
+from baornn_cli.runlog import read_run, repair
 
 TS = 0.001
 M, L = 7, 8
