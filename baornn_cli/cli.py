@@ -59,6 +59,10 @@ EeOpt = Annotated[
     str | None,
     typer.Option("--ee-link", help="End-effector link (default: tip of the longest chain)."),
 ]
+RunLogsArg = Annotated[
+    list[Path],
+    typer.Argument(metavar="RUN.mcap", help="Run logs (.mcap).", exists=True, dir_okay=False),
+]
 PkgOpt = Annotated[
     list[Path] | None,
     typer.Option(
@@ -263,10 +267,7 @@ def _progress(exp: Experiment, enabled: bool) -> Iterator[Callable[[int, int], N
 
 @app.command()
 def report(
-    runs: Annotated[
-        list[Path],
-        typer.Argument(metavar="RUN.mcap", help="Run logs (.mcap).", exists=True, dir_okay=False),
-    ],
+    runs: RunLogsArg,
     fmt: Annotated[
         str, typer.Option("--format", "-f", help="Output: table, markdown, csv or json.")
     ] = "table",
@@ -302,15 +303,7 @@ def report(
 
 @app.command()
 def plot(
-    runs: Annotated[
-        list[Path],
-        typer.Argument(
-            metavar="RUN.mcap",
-            help="Run logs (.mcap); several are overlaid.",
-            exists=True,
-            dir_okay=False,
-        ),
-    ],
+    runs: RunLogsArg,
     out: Annotated[
         Path | None, typer.Option("--out", "-o", help="PNG file (default: next to the first log).")
     ] = None,
@@ -432,10 +425,7 @@ def sweep(
 def write_report(
     kind: Annotated[str, typer.Argument(metavar="paper|compare", help="Which summary to write.")],
     out: Annotated[Path, typer.Argument(help="Markdown file to write.", dir_okay=False)],
-    runs: Annotated[
-        list[Path],
-        typer.Argument(metavar="RUN.mcap", help="Run logs.", exists=True, dir_okay=False),
-    ],
+    runs: RunLogsArg,
 ) -> None:
     """Write the paper-reproduction report or the controller comparison (used by make)."""
     if kind == "paper":
