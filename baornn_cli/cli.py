@@ -308,7 +308,7 @@ def plot(
         Path | None, typer.Option("--out", "-o", help="PNG file (default: next to the first log).")
     ] = None,
 ) -> None:
-    """The paper's Fig. 4/5 panels for a run; several runs overlay error and clearance."""
+    """The paper's Figure 4/5 panels for a run; several runs overlay error and clearance."""
     from baornn_cli.plots import plot_runs
 
     path = plot_runs(runs, out)
