@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from baornn_cli.collision import CollisionWorld, Witnesses
+from baornn_cli.local_model import D_CAP, LocalModel, build_model, link_constants, local_bounds
 from baornn_cli.nearby import (
     computed_bounds,
     distance_intervals,
@@ -125,6 +126,23 @@ class Objective:
         )
         self._needs_distance = params.Lambda > 0.0 or params.dmin_constraint
         self._cache: dict[bytes, State] = {}
+        self._local = (
+            self.optimised
+            and robot.chain.revolute_only
+            and (world.single_plain_obstacle or not self._needs_distance)
+        )
+        self._model: LocalModel | None = None
+        self._model_base: State | None = None
+        if self._local:
+            ch = robot.chain
+            self._consts = link_constants(
+                ch.joint_reach(),
+                ch.ancestors,
+                robot.ee_frame,
+                self._frames,
+                world.link_radius,
+                world.padded_link_hulls_h,
+            )
 
     @property
     def lower(self) -> np.ndarray:
@@ -223,10 +241,86 @@ class Objective:
             out.append(s)
         return out
 
+    def exact_state(self, q: np.ndarray) -> State:
+        """The exact state of ``q`` with every link's distance and witnesses (cached).
+
+        What :meth:`accept` makes of a bounded state, for a configuration decided without
+        one (:meth:`local_bounds`): one FK, one all-link query.
+        """
+        key = q.tobytes()
+        hit = self._lookup(key)
+        if hit is not None:
+            self._complete(hit)
+            return hit
+        poses, x_ee = self.robot.fk(q)
+        s = State(q.copy(), poses, x_ee, math.nan, -1, math.nan, False, exact=False)
+        if self._needs_distance:
+            self._refine_full(s)
+        else:
+            self._set_distance(s, math.nan, -1)
+        return self._remember(key, s)
+
+    def local_bounds(
+        self, base: State, Q: np.ndarray, x_ref: np.ndarray, scale: list[float], b: np.ndarray
+    ) -> tuple[list[float], list[float], list[bool | None]] | None:
+        """Bounds of ``g`` and feasibility at configurations near ``base``, with no FK.
+
+        From the base's :class:`~baornn_cli.local_model.LocalModel` (built once per base):
+        ``|Q[n] - base.q| <= scale[n] |b|`` componentwise. None where no model applies
+        (prismatic joints, several or rounded obstacles, contact at the base, a step
+        beyond :data:`~baornn_cli.local_model.D_CAP`).
+
+        Returns:
+            ``(g_lo, g_hi, feasible)`` per row: the plain path's ``value`` lies in
+            ``[g_lo, g_hi]``; ``feasible`` is True, False, or None if the bounds cannot tell.
+        """
+        if not self._local:
+            return None
+        a = np.abs(b)
+        if max(scale) * float(a.sum()) > D_CAP:
+            return None
+        model = self.local_model(base)
+        if model is None:
+            return None
+        e_lo, e_hi, d_lo, d_hi = local_bounds(model, Q, x_ref, a, scale)
+        if not self._needs_distance:
+            return e_lo, e_hi, [True] * len(e_lo)
+        p = self.params
+        constrained, dmin, Lam, beta = p.dmin_constraint, p.dmin, p.Lambda, p.beta
+        feas: list[bool | None] = [
+            True if not constrained or dl > dmin else (False if dh <= dmin else None)
+            for dl, dh in zip(d_lo, d_hi, strict=True)
+        ]
+        if Lam <= 0.0:
+            return e_lo, e_hi, feas
+        pen = [penalty_bounds(dl, dh, Lam, beta) for dl, dh in zip(d_lo, d_hi, strict=True)]
+        g_lo = [e + pl for e, (pl, _) in zip(e_lo, pen, strict=True)]
+        g_hi = [e + ph for e, (_, ph) in zip(e_hi, pen, strict=True)]
+        return g_lo, g_hi, feas
+
+    def local_model(self, base: State) -> LocalModel | None:
+        """The local model of ``base`` (built once; one kept, for the current state)."""
+        if not self._local:
+            return None
+        if base is not self._model_base:
+            links = None
+            if self._needs_distance:
+                self._complete(base)
+                assert base.witnesses is not None and base.link_distances is not None
+                links = (base.poses[self._frame_sel], base.link_distances, base.witnesses)
+            axes = self.robot.chain.joint_axes(base.poses)
+            self._model = build_model(base.q, axes, base.x_ee, self._consts, links)
+            self._model_base = base
+        return self._model
+
     def accept(self, s: State) -> None:
-        """Make ``s`` exact with all link distances (logged, and the next base); cache it."""
+        """Make ``s`` the next base: exact with all link distances (logged), cached.
+
+        Its local model is built here too: moving there includes preparing the next step.
+        """
         self.refine([s], full=True)
         self._remember(s.q.tobytes(), s)
+        self.local_model(s)
 
     def _bounds(self, base: State, T: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Intervals of every link's exact distance at link poses T (n, L, 4, 4) near base.

@@ -20,7 +20,7 @@ from baornn_cli.config import RunConfig
 from baornn_cli.controllers.base import Controller
 from baornn_cli.controllers.registry import check_gains, make_controller
 from baornn_cli.errors import ConfigError, InfeasibleError
-from baornn_cli.objective import Objective, ObjectiveParams
+from baornn_cli.objective import Objective, ObjectiveParams, State
 from baornn_cli.robot import Robot, load_robot
 from baornn_cli.runstats import RunStats
 from baornn_cli.scene import Scene, load_scene
@@ -220,6 +220,8 @@ def simulate(
     total = len(exp.times)
     status = "complete"
     perf = time.perf_counter_ns
+    last: State | None = None
+    d_links, link, d_min = np.zeros(0), -1, math.inf
     wall0 = time.perf_counter()
     for k in range(total):
         if should_stop():
@@ -236,9 +238,11 @@ def simulate(
         compute_us = (perf() - c0) * 1e-3
         q = out.q
         state = objective.state(q)
-        d_links = objective.link_distances(state)
-        link = int(d_links.argmin()) if d_links.size else -1
-        d_min = float(d_links[link]) if link >= 0 else math.inf
+        if state is not last:  # a rejected step keeps the state and its distances
+            last = state
+            d_links = objective.link_distances(state)
+            link = int(d_links.argmin()) if d_links.size else -1
+            d_min = float(d_links[link]) if link >= 0 else math.inf
         err = objective.tracking(state, x_ref)
         poses = closest = None
         if sink.frame_due(t):

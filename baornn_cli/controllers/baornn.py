@@ -68,15 +68,28 @@ class Baornn:
         # few exact distances; results are identical (see baornn_cli.objective).
         self._near = bool(getattr(objective, "optimised", False))
 
+    def _clipped(self, q: np.ndarray) -> np.ndarray:
+        """``q`` clipped to the joint limits, in place (``np.clip`` without its overhead)."""
+        np.maximum(q, self._lower, out=q)
+        return np.minimum(q, self._upper, out=q)
+
+    def _points(self, q_k: np.ndarray, b: np.ndarray, steps: list[float]) -> np.ndarray:
+        """``clip(q_k + s b)`` for each step s, shape (len(steps), m).
+
+        ``s = lambda, -lambda`` are the antennae (eq. 15), ``s = -delta * direction`` the
+        candidate (eq. 18).
+        """
+        Q = np.multiply.outer(steps, b)
+        Q += q_k
+        return self._clipped(Q)
+
     def _project(self, q_k: np.ndarray, state_k: State, q: np.ndarray) -> State:
         """P_Omega (eq. 16): clip to the joint limits; an infeasible point collapses to q_k."""
-        s = self.objective.state(np.clip(q, self._lower, self._upper))
+        s = self.objective.state(self._clipped(q))
         return s if s.feasible else state_k
 
-    def _antennae(
-        self, state: State, x_ref: np.ndarray
-    ) -> tuple[float, float, float, np.ndarray, np.ndarray]:
-        """``g_k``, ``lambda_k``, ``delta_k`` (eqs. 22, 23), direction ``b``, antennae (2, m)."""
+    def _antennae(self, state: State, x_ref: np.ndarray) -> tuple[float, float, float, np.ndarray]:
+        """``g_k``, ``lambda_k``, ``delta_k`` (eqs. 22, 23) and the unit direction ``b``."""
         obj = self.objective
         g_k = obj.value(state, x_ref)
         size = obj.tracking(state, x_ref) if self.gains.antenna_from_tracking else g_k
@@ -84,13 +97,7 @@ class Baornn:
         delta = self.gains.c2 * lam
         b = self.rng.standard_normal(self._m)
         b /= math.sqrt(float(b @ b))
-        q_k = state.q
-        lb = lam * b
-        antennae = np.empty((2, self._m))
-        np.add(q_k, lb, out=antennae[0])
-        np.subtract(q_k, lb, out=antennae[1])
-        np.clip(antennae, self._lower, self._upper, out=antennae)
-        return g_k, lam, delta, b, antennae
+        return g_k, lam, delta, b
 
     def _iterate(self, state: State, x_ref: np.ndarray) -> tuple[State, bool, float, float, float]:
         """One search iteration (eqs. 15–21); every evaluation exact unless optimised.
@@ -101,9 +108,9 @@ class Baornn:
         if self._near:
             return self._iterate_near(state, x_ref)
         obj = self.objective
-        g_k, lam, delta, b, antennae = self._antennae(state, x_ref)
+        g_k, lam, delta, b = self._antennae(state, x_ref)
         q_k = state.q
-        s_l, s_r = obj.states(antennae)
+        s_l, s_r = obj.states(self._points(q_k, b, [lam, -lam]))
         g_l = obj.value(s_l, x_ref) if s_l.feasible else g_k
         g_r = obj.value(s_r, x_ref) if s_r.feasible else g_k
         direction = float(np.sign(g_l - g_r))
@@ -126,15 +133,15 @@ class Baornn:
         next step (``g_k``, the accepted state and its objective) is exact.
         """
         obj = self.objective
-        g_k, lam, delta, b, antennae = self._antennae(state, x_ref)
+        g_k, lam, delta, b = self._antennae(state, x_ref)
         q_k = state.q
-        # The antennae and both possible candidates (direction +-1, the same expression
-        # as the plain path), bounded in one batch.
-        Q = np.empty((4, self._m))
-        Q[:2] = antennae
-        np.subtract(q_k, delta * 1.0 * b, out=Q[2])  # = q_k - delta * direction * b
-        np.subtract(q_k, delta * -1.0 * b, out=Q[3])
-        np.clip(Q[2:], self._lower, self._upper, out=Q[2:])
+        # The antennae and both possible candidates (direction +-1), bounded in one batch.
+        Q = self._points(q_k, b, [lam, -lam, -delta, delta])
+        local = obj.local_bounds(state, Q, x_ref, [lam, lam, delta, delta], b)
+        if local is not None:
+            decided = self._decide_local(state, x_ref, g_k, lam, delta, Q, *local)
+            if decided is not None:
+                return decided
         s_l, s_r, c_plus, c_minus = obj.nearby(state, Q)
         direction = self._direction(s_l, s_r, g_k, x_ref)
         if direction == 0.0 or lam == 0.0:
@@ -150,6 +157,52 @@ class Baornn:
             return state, False, g_k, lam, delta
         obj.accept(cand)  # exact, all links: logged, and the next base
         return cand, True, obj.value(cand, x_ref), lam, delta
+
+    def _decide_local(
+        self,
+        state: State,
+        x_ref: np.ndarray,
+        g_k: float,
+        lam: float,
+        delta: float,
+        Q: np.ndarray,
+        g_lo: list[float],
+        g_hi: list[float],
+        feas: list[bool | None],
+    ) -> tuple[State, bool, float, float, float] | None:
+        """The plain path's iteration decided from local-model bounds; None if they cannot tell.
+
+        Rows of ``Q``: the two antennae, then the candidates for direction +1 and -1.
+
+        The direction and the rejections the bounds prove come from the bounds; any other
+        candidate is evaluated exactly (with all links: if it improves, it is the next state).
+        """
+        reject = state, False, g_k, lam, delta
+        if lam == 0.0:
+            return reject
+        f_l, f_r = feas[0], feas[1]
+        if f_l is None or f_r is None:
+            return None
+        lo_l, hi_l = (g_lo[0], g_hi[0]) if f_l else (g_k, g_k)
+        lo_r, hi_r = (g_lo[1], g_hi[1]) if f_r else (g_k, g_k)
+        if lo_l > hi_r:
+            c = 2
+        elif hi_l < lo_r:
+            c = 3
+        elif not (f_l or f_r):  # both antennae at g_k: sign 0
+            return reject
+        else:
+            return None
+        obj = self.objective
+        q_c = Q[c]
+        if q_c.tobytes() == state.q.tobytes() or feas[c] is False or g_lo[c] >= g_k:
+            return reject  # the candidate is the state itself, infeasible, or no better
+        cand = obj.exact_state(q_c)  # the next state if it improves: all links exact
+        g_c = obj.value(cand, x_ref)
+        if not (cand.feasible and g_c < g_k):
+            return reject
+        obj.accept(cand)  # the next base
+        return cand, True, g_c, lam, delta
 
     def _feasible(self, s: State) -> bool:
         """``s.feasible`` of the plain path, from bounds if they decide."""

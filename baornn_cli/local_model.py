@@ -1,0 +1,253 @@
+"""First-order models of the arm's geometry near a state, with rigorous remainders (no FK).
+
+Around a base configuration ``q0`` (all joints revolute) every point ``p`` rigidly attached
+to a link moves, for ``q = q0 + Δ`` along the straight joint-space segment, as
+
+    p(q) = p(q0) + J_p(q0) Δ + r,    |r| <= (1/2) sum_k a_k ρ_k (3 S_k + a_k)  =:  a^T W a,
+
+with ``a = |Δ|``, ``S_k = sum_{j<k} a_j`` over the joints that move the point, and ``ρ_k``
+a configuration-independent bound on the point's distance from joint k's axis point.
+(``ṗ = Σ Δ_j w_j × (p − o_j)``; differentiating once more, ``ẇ_j`` and ``ȯ_j`` come from
+the joints before j, so ``|p̈| <= Σ_k a_k ρ_k (3 S_k + a_k)``; Taylor's remainder is half
+its maximum.) On the paper's path a step moves the joints by ~1e-3 rad, and the
+remainder is a few µm.
+
+A :class:`LocalModel` applies this to everything a BAORNN comparison needs:
+
+- the end effector: the tracking term ``||x_ref − f(q)||`` within ``± r_ee``;
+- each *contender* link (one whose distance can be the minimum nearby): the base witness
+  point carried with the link bounds its distance above, and the link's support along
+  the base certificate's slab normal, vertex by vertex, bounds it below;
+- every other link: its base distance minus its largest point motion, a floor far above
+  the minimum (contenders are chosen with a margin for steps up to :data:`D_CAP`).
+
+So most comparisons of the optimised controller are decided with one small matrix
+product and no FK and no distance query; the intervals enclose the *computed* values
+(FK rounding, the certificate's ``EXACT_TOL``), so a decision taken from them is the
+plain path's decision.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from baornn_cli.collision import BOUND_EPS, Witnesses
+from baornn_cli.convex import EXACT_TOL
+
+#: Largest joint step ``max(lambda, delta) * |b|_1`` [rad] a model answers for (steady
+#: tracking on the paper's path: ~3e-3).
+D_CAP = 0.006
+#: Slack on every interval [m]: FK and product rounding (~1e-15 m) and the certificate.
+_SLACK = EXACT_TOL + BOUND_EPS
+_I1, _I2 = [1, 2, 0], [2, 0, 1]
+
+
+def remainder_forms(reach: np.ndarray, moves: np.ndarray, radius: np.ndarray) -> np.ndarray:
+    """Quadratic forms ``W`` of the remainder bound ``a^T W a``, one per frame.
+
+    Args:
+        reach: :meth:`KinematicChain.joint_reach` of the frames, shape (n, m).
+        moves: Which joints move each frame, shape (n, m) bool.
+        radius: Largest distance of the frame's points from its origin [m], shape (n,)
+            (0 for the frame origin itself, the hull radius for a link's hull).
+
+    Returns:
+        Shape (n, m, m): ``W[k, k] = ρ_k / 2`` and ``W[k, j] = 3 ρ_k / 2`` for ``j < k``,
+        ``ρ_k`` the reach plus the radius, over the joints that move the frame (0 elsewhere).
+    """
+    mv = moves.astype(float)
+    rho = (reach + radius[:, None]) * mv  # (n, m)
+    m = reach.shape[1]
+    below = np.tril(np.ones((m, m)), -1)[None] * mv[:, None, :]  # j < k, j moves the frame
+    return 1.5 * rho[:, :, None] * below + 0.5 * rho[:, :, None] * np.eye(m)[None]
+
+
+@dataclass(frozen=True, slots=True)
+class LinkConstants:
+    """What models of one robot and world share (configuration independent).
+
+    Attributes:
+        moves: Which joints move the end effector (row 0) and each link, shape (1 + L, m).
+        W: Remainder forms of the end effector (0) and each link's hull, shape (1 + L, m, m).
+        rate: Largest point speed of each link per unit ``|Δ|_1`` [m/rad], shape (L,).
+        hulls_h: Padded homogeneous link hulls, link frame, shape (L, 4, V).
+    """
+
+    moves: np.ndarray
+    W: np.ndarray
+    rate: np.ndarray
+    hulls_h: np.ndarray
+
+
+def link_constants(
+    reach: np.ndarray,
+    moves: np.ndarray,
+    ee: int,
+    frames: np.ndarray,
+    radius: np.ndarray,
+    hulls_h: np.ndarray,
+) -> LinkConstants:
+    """:class:`LinkConstants` from :meth:`KinematicChain.joint_reach` and ``ancestors``.
+
+    Args:
+        reach: Joint reach of every frame, shape (F, m).
+        moves: Which joints move every frame, shape (F, m) bool.
+        ee: End-effector frame.
+        frames: Frame of each collision link, shape (L,).
+        radius: Hull radius of each link [m], shape (L,).
+        hulls_h: Padded homogeneous link hulls, shape (L, 4, V).
+    """
+    rows = np.concatenate([[ee], frames])
+    rad = np.concatenate([[0.0], radius])
+    rate = ((reach[frames] + radius[:, None]) * moves[frames]).max(axis=1)
+    return LinkConstants(
+        moves[rows].astype(float), remainder_forms(reach[rows], moves[rows], rad), rate, hulls_h
+    )
+
+
+@dataclass(frozen=True, slots=True)
+class LocalModel:
+    """A base state's geometry, linear in ``Δ = q − q0`` (rows: see :func:`build_model`).
+
+    Attributes:
+        q0: Base configuration, shape (m,).
+        c0: Row values at ``q0``: ``−x_ee``, then ``p_obs − p_w`` per contender, then the
+            support ``u·v`` of each contender's hull vertices that can be its maximum,
+            shape (R,).
+        M: Row derivatives, shape (R, m).
+        n_contenders: Number C of contender links.
+        starts: First support row of each contender (relative to the support rows), (C,).
+        obs_min: Obstacle support ``min u·x`` of each contender's slab, C floats.
+        W: Remainder forms of the end effector and each contender, shape (1 + C, m, m).
+        floor: Lower bound of every other link's computed distance for steps up to
+            :data:`D_CAP` [m] (inf if there are none).
+    """
+
+    q0: np.ndarray
+    c0: np.ndarray
+    M: np.ndarray
+    n_contenders: int
+    starts: np.ndarray
+    obs_min: tuple[float, ...]
+    W: np.ndarray
+    floor: float
+
+
+#: ``skew(w).ravel() == w @ _SKEW``: the cross-product matrix of a vector.
+_SKEW = np.zeros((3, 9))
+_SKEW[2, 1], _SKEW[1, 2], _SKEW[2, 3] = -1.0, 1.0, 1.0
+_SKEW[0, 5], _SKEW[1, 6], _SKEW[0, 7] = -1.0, -1.0, 1.0
+
+
+def build_model(
+    q0: np.ndarray,
+    axes: tuple[np.ndarray, np.ndarray],
+    x_ee: np.ndarray,
+    k: LinkConstants,
+    links: tuple[np.ndarray, np.ndarray, Witnesses] | None,
+) -> LocalModel | None:
+    """The local model of a base state (its end effector, and its links if distances matter).
+
+    Args:
+        q0: Base configuration, shape (m,).
+        axes: :meth:`KinematicChain.joint_axes` at the base, ``(w, o)`` each (m, 3).
+        x_ee: End-effector position [m], shape (3,).
+        k: The robot's and world's :class:`LinkConstants`.
+        links: None if no distance is needed, else ``(T_links (L, 4, 4), d (L,), witnesses)``:
+            the links' base poses, computed distances [m] and witnesses (one obstacle
+            without radius).
+
+    Returns:
+        The model, or None if a link touches the obstacle at the base.
+    """
+    wj, oj = axes
+    m = len(q0)
+    K = (wj @ _SKEW).reshape(m, 3, 3)  # w_j × p = K_j p
+    Ks, kc = K.reshape(3 * m, 3), (K @ oj[:, :, None]).reshape(3 * m, 1)
+    if links is None:
+        J = (Ks @ x_ee[:, None] - kc).reshape(m, 3).T * k.moves[0]
+        return LocalModel(q0, -x_ee, -J, 0, np.zeros(0, np.intp), (), k.W[:1], math.inf)
+    T, d, w = links
+    if not (d > 0).all():
+        return None
+    # Contenders: links whose distance can come within reach of the minimum for any step
+    # up to D_CAP; the others share one floor.
+    spread = k.rate * D_CAP + 2 * _SLACK
+    lo, hi = d - spread, d + spread
+    is_cont = lo <= hi.min()
+    cont = np.flatnonzero(is_cont)
+    floor = float(np.where(is_cont, math.inf, lo).min())
+    rows = np.concatenate([[0], cont + 1])
+    mv = k.moves[rows]  # (1 + C, m)
+    # Point Jacobians of the end effector and the contenders' witness points.
+    P = np.vstack([x_ee, w.p_link[cont]])
+    J = (Ks @ P.T - kc).reshape(m, 3, -1).transpose(2, 1, 0) * mv[:, None, :]  # (1+C, 3, m)
+    # Supports u·v of the hull vertices along the slab normal u, and their derivatives
+    # u·(w_j × (v − o_j)) = (v − o_j)·(u × w_j). A vertex whose support is more than
+    # 2 rate D_CAP below the maximum cannot become the maximum: it is left out.
+    u = w.normal[cont]
+    Vh = T[cont, :3, :] @ k.hulls_h[cont]  # (C, 3, V) world vertices
+    s0 = (u[:, None, :] @ Vh)[:, 0]  # (C, V)
+    keep = s0 >= s0.max(axis=1, keepdims=True) - 2 * spread[cont, None]
+    ci, vi = np.nonzero(keep)
+    uw = -(Ks @ u.T).reshape(m, 3, -1).transpose(2, 0, 1) * mv[1:, :, None]  # (C, m, 3)
+    G = Vh.transpose(0, 2, 1) @ uw.transpose(0, 2, 1)  # (C, V, m)
+    G_k = G[ci, vi] - (oj[None] * uw).sum(axis=2)[ci]
+    c0 = np.concatenate([-x_ee, (w.p_obs[cont] - w.p_link[cont]).ravel(), s0[ci, vi]])
+    M = np.concatenate([-J.reshape(-1, m), G_k])
+    starts = np.searchsorted(ci, np.arange(len(cont)))
+    return LocalModel(
+        q0, c0, M, len(cont), starts, tuple(w.obs_min[cont].tolist()), k.W[rows], floor
+    )
+
+
+def local_bounds(
+    model: LocalModel, Q: np.ndarray, x_ref: np.ndarray, a: np.ndarray, scale: list[float]
+) -> tuple[list[float], list[float], list[float], list[float]]:
+    """Bounds of the computed tracking term and minimum distance at configurations near ``q0``.
+
+    Args:
+        model: The base's model.
+        Q: Configurations, shape (N, m).
+        x_ref: Reference position [m], shape (3,).
+        a: Componentwise bound of ``|Q[n] − q0| / scale[n]`` for every row, shape (m,).
+        scale: N step sizes (``|Q[n] − q0| <= scale[n] a``); ``scale[n] * |a|_1 <= D_CAP``.
+
+    Returns:
+        ``(e_lo, e_hi, d_lo, d_hi)``, N floats each [m]: the computed tracking term and
+        minimum link distance lie in these intervals (``d_lo`` is -inf where contact
+        cannot be excluded; both inf if the model has no links).
+    """
+    C = model.n_contenders
+    Z = model.M @ (Q - model.q0).T  # (R, N)
+    Z += model.c0[:, None]
+    Z[:3] += x_ref[:, None]
+    g = Z[: 3 * (1 + C)]
+    norms = np.sqrt((g * g).reshape(1 + C, 3, -1).sum(axis=1)).tolist()
+    quad = ((model.W @ a) @ a).tolist()
+    e_lo, e_hi = [], []
+    r_e, e_row = quad[0], norms[0]
+    for n, s in enumerate(scale):
+        r = r_e * s * s + BOUND_EPS
+        e = e_row[n]
+        e_lo.append(max(e - r, 0.0))
+        e_hi.append(e + r)
+    if not C:
+        inf = [math.inf] * len(scale)
+        return e_lo, e_hi, inf, inf
+    support = np.maximum.reduceat(Z[3 * (1 + C) :], model.starts, axis=0).tolist()
+    d_lo, d_hi = [], []
+    floor, obs_min = model.floor, model.obs_min
+    for n, s in enumerate(scale):
+        s2 = s * s
+        lo, hi = floor, math.inf
+        for c in range(C):
+            r = quad[c + 1] * s2 + _SLACK
+            hi = min(hi, norms[c + 1][n] + r)
+            lo = min(lo, obs_min[c] - support[c][n] - r)
+        d_lo.append(lo if lo > 0.0 else -math.inf)
+        d_hi.append(hi)
+    return e_lo, e_hi, d_lo, d_hi
