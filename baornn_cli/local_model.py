@@ -119,6 +119,7 @@ class LocalModel:
             shape (R,).
         M: Row derivatives, shape (R, m).
         n_contenders: Number C of contender links.
+        contenders: Their link indices, shape (C,).
         starts: First support row of each contender (relative to the support rows), (C,).
         obs_min: Obstacle support ``min u·x`` of each contender's slab, C floats.
         W: Remainder forms of the end effector and each contender, shape (1 + C, m, m).
@@ -130,6 +131,7 @@ class LocalModel:
     c0: np.ndarray
     M: np.ndarray
     n_contenders: int
+    contenders: np.ndarray
     starts: np.ndarray
     obs_min: tuple[float, ...]
     W: np.ndarray
@@ -169,7 +171,8 @@ def build_model(
     Ks, kc = K.reshape(3 * m, 3), (K @ oj[:, :, None]).reshape(3 * m, 1)
     if links is None:
         J = (Ks @ x_ee[:, None] - kc).reshape(m, 3).T * k.moves[0]
-        return LocalModel(q0, -x_ee, -J, 0, np.zeros(0, np.intp), (), k.W[:1], math.inf)
+        none = np.zeros(0, np.intp)
+        return LocalModel(q0, -x_ee, -J, 0, none, none, (), k.W[:1], math.inf)
     T, d, w = links
     if not (d > 0).all():
         return None
@@ -200,54 +203,79 @@ def build_model(
     M = np.concatenate([-J.reshape(-1, m), G_k])
     starts = np.searchsorted(ci, np.arange(len(cont)))
     return LocalModel(
-        q0, c0, M, len(cont), starts, tuple(w.obs_min[cont].tolist()), k.W[rows], floor
+        q0, c0, M, len(cont), cont, starts, tuple(w.obs_min[cont].tolist()), k.W[rows], floor
     )
 
 
-def local_bounds(
-    model: LocalModel, Q: np.ndarray, x_ref: np.ndarray, a: np.ndarray, scale: list[float]
-) -> tuple[list[float], list[float], list[float], list[float]]:
-    """Bounds of the computed tracking term and minimum distance at configurations near ``q0``.
+@dataclass(frozen=True, slots=True)
+class Columns:
+    """A model evaluated at N configurations (columns) in G groups of N/G columns.
+
+    Column n is ``q0 + s_n b_g`` (clipped to the joint limits), ``g = n // (N/G)``: each
+    group one direction ``b_g``, each column one step ``s_n`` along it. Bounds are read
+    column by column (:meth:`bounds`), only for the columns a caller needs.
+
+    Attributes:
+        model: The model.
+        ee: The linearised end effector, negated: ``-(x_ee + J Δ)``, 3 x N (lists).
+        norms: Each contender's linearised witness gap, C x N.
+        support: Each contender's largest linearised vertex support, C x N.
+        quad: Remainder forms ``|b_g|^T W |b_g|`` of the end effector and each contender,
+            (1 + C) x G.
+        scale2: ``s_n**2`` of each column, N floats.
+        per_group: Columns per group, N/G.
+    """
+
+    model: LocalModel
+    ee: list[list[float]]
+    norms: list[list[float]]
+    support: list[list[float]]
+    quad: list[list[float]]
+    scale2: list[float]
+    per_group: int
+
+    def bounds(self, n: int, x_ref: list[float]) -> tuple[float, float, float, float]:
+        """``(e_lo, e_hi, d_lo, d_hi)`` of column n against reference ``x_ref`` [m].
+
+        The computed tracking term and the computed minimum link distance lie in these
+        intervals (``d_lo`` is -inf where contact cannot be excluded; both d bounds are inf
+        if the model has no links).
+        """
+        ee, quad, s2, g = self.ee, self.quad, self.scale2[n], n // self.per_group
+        e0, e1, e2 = x_ref[0] + ee[0][n], x_ref[1] + ee[1][n], x_ref[2] + ee[2][n]
+        e = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
+        r = quad[0][g] * s2 + BOUND_EPS
+        e_lo, e_hi = max(e - r, 0.0), e + r
+        m = self.model
+        if not m.n_contenders:
+            return e_lo, e_hi, math.inf, math.inf
+        lo, hi, norms, support = m.floor, math.inf, self.norms, self.support
+        for c, om in enumerate(m.obs_min):
+            r = quad[c + 1][g] * s2 + _SLACK
+            hi = min(hi, norms[c][n] + r)
+            lo = min(lo, om - support[c][n] - r)
+        return e_lo, e_hi, (lo if lo > 0.0 else -math.inf), hi
+
+
+def local_columns(model: LocalModel, Q: np.ndarray, a: np.ndarray, scale: np.ndarray) -> Columns:
+    """Evaluate a model at configurations near its base (see :class:`Columns`).
 
     Args:
         model: The base's model.
-        Q: Configurations, shape (N, m).
-        x_ref: Reference position [m], shape (3,).
-        a: Componentwise bound of ``|Q[n] − q0| / scale[n]`` for every row, shape (m,).
-        scale: N step sizes (``|Q[n] − q0| <= scale[n] a``); ``scale[n] * |a|_1 <= D_CAP``.
+        Q: The columns' configurations, shape (N, m).
+        a: ``|b_g|`` of each group's direction, shape (G, m).
+        scale: ``|s_n|`` of each column, shape (N,), with ``s_n |b_g|_1 <= D_CAP``;
+            ``|Q[n] - q0| <= |s_n| |b_g|`` componentwise.
 
     Returns:
-        ``(e_lo, e_hi, d_lo, d_hi)``, N floats each [m]: the computed tracking term and
-        minimum link distance lie in these intervals (``d_lo`` is -inf where contact
-        cannot be excluded; both inf if the model has no links).
+        The :class:`Columns`.
     """
     C = model.n_contenders
     Z = model.M @ (Q - model.q0).T  # (R, N)
     Z += model.c0[:, None]
-    Z[:3] += x_ref[:, None]
-    g = Z[: 3 * (1 + C)]
-    norms = np.sqrt((g * g).reshape(1 + C, 3, -1).sum(axis=1)).tolist()
-    quad = ((model.W @ a) @ a).tolist()
-    e_lo, e_hi = [], []
-    r_e, e_row = quad[0], norms[0]
-    for n, s in enumerate(scale):
-        r = r_e * s * s + BOUND_EPS
-        e = e_row[n]
-        e_lo.append(max(e - r, 0.0))
-        e_hi.append(e + r)
-    if not C:
-        inf = [math.inf] * len(scale)
-        return e_lo, e_hi, inf, inf
-    support = np.maximum.reduceat(Z[3 * (1 + C) :], model.starts, axis=0).tolist()
-    d_lo, d_hi = [], []
-    floor, obs_min = model.floor, model.obs_min
-    for n, s in enumerate(scale):
-        s2 = s * s
-        lo, hi = floor, math.inf
-        for c in range(C):
-            r = quad[c + 1] * s2 + _SLACK
-            hi = min(hi, norms[c + 1][n] + r)
-            lo = min(lo, obs_min[c] - support[c][n] - r)
-        d_lo.append(lo if lo > 0.0 else -math.inf)
-        d_hi.append(hi)
-    return e_lo, e_hi, d_lo, d_hi
+    g = Z[3 : 3 * (1 + C)]
+    norms = np.sqrt((g * g).reshape(C, 3, -1).sum(axis=1)).tolist() if C else []
+    quad = ((a @ model.W) * a).sum(axis=2).tolist()  # (1 + C, G)
+    support = np.maximum.reduceat(Z[3 * (1 + C) :], model.starts, axis=0).tolist() if C else []
+    s2 = (scale * scale).tolist()
+    return Columns(model, Z[:3].tolist(), norms, support, quad, s2, len(Q) // len(a))

@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from baornn_cli.collision import CollisionWorld, Witnesses
-from baornn_cli.local_model import D_CAP, LocalModel, build_model, link_constants, local_bounds
+from baornn_cli.local_model import Columns, LocalModel, build_model, link_constants, local_columns
 from baornn_cli.nearby import (
     computed_bounds,
     distance_intervals,
@@ -260,43 +260,79 @@ class Objective:
             self._set_distance(s, math.nan, -1)
         return self._remember(key, s)
 
-    def local_bounds(
-        self, base: State, Q: np.ndarray, x_ref: np.ndarray, scale: list[float], b: np.ndarray
-    ) -> tuple[list[float], list[float], list[bool | None]] | None:
-        """Bounds of ``g`` and feasibility at configurations near ``base``, with no FK.
+    def local_columns(
+        self, base: State, Q: np.ndarray, a: np.ndarray, scale: np.ndarray
+    ) -> Columns | None:
+        """Bound configurations near ``base`` with its local model: no FK, no distance query.
 
-        From the base's :class:`~baornn_cli.local_model.LocalModel` (built once per base):
-        ``|Q[n] - base.q| <= scale[n] |b|`` componentwise. None where no model applies
-        (prismatic joints, several or rounded obstacles, contact at the base, a step
-        beyond :data:`~baornn_cli.local_model.D_CAP`).
-
-        Returns:
-            ``(g_lo, g_hi, feasible)`` per row: the plain path's ``value`` lies in
-            ``[g_lo, g_hi]``; ``feasible`` is True, False, or None if the bounds cannot tell.
+        See :func:`~baornn_cli.local_model.local_columns` for the arguments; read each
+        column's bounds with :meth:`column_bounds`. None where no model applies (prismatic
+        joints, several or rounded obstacles, contact at the base).
         """
-        if not self._local:
-            return None
-        a = np.abs(b)
-        if max(scale) * float(a.sum()) > D_CAP:
-            return None
         model = self.local_model(base)
-        if model is None:
-            return None
-        e_lo, e_hi, d_lo, d_hi = local_bounds(model, Q, x_ref, a, scale)
+        return None if model is None else local_columns(model, Q, a, scale)
+
+    def column_bounds(
+        self, cols: Columns, n: int, x_ref: list[float]
+    ) -> tuple[float, float, bool | None]:
+        """``(g_lo, g_hi, feasible)`` of column n of :meth:`local_columns` against ``x_ref``.
+
+        The plain path's ``value`` lies in ``[g_lo, g_hi]``; ``feasible`` is True, False, or
+        None if the bounds cannot tell.
+        """
+        e_lo, e_hi, d_lo, d_hi = cols.bounds(n, x_ref)
         if not self._needs_distance:
-            return e_lo, e_hi, [True] * len(e_lo)
+            return e_lo, e_hi, True
         p = self.params
-        constrained, dmin, Lam, beta = p.dmin_constraint, p.dmin, p.Lambda, p.beta
-        feas: list[bool | None] = [
-            True if not constrained or dl > dmin else (False if dh <= dmin else None)
-            for dl, dh in zip(d_lo, d_hi, strict=True)
-        ]
-        if Lam <= 0.0:
-            return e_lo, e_hi, feas
-        pen = [penalty_bounds(dl, dh, Lam, beta) for dl, dh in zip(d_lo, d_hi, strict=True)]
-        g_lo = [e + pl for e, (pl, _) in zip(e_lo, pen, strict=True)]
-        g_hi = [e + ph for e, (_, ph) in zip(e_hi, pen, strict=True)]
-        return g_lo, g_hi, feas
+        if not p.dmin_constraint or d_lo > p.dmin:
+            feasible: bool | None = True
+        else:
+            feasible = False if d_hi <= p.dmin else None
+        if p.Lambda > 0.0:
+            p_lo, p_hi = penalty_bounds(d_lo, d_hi, p.Lambda, p.beta)
+            return e_lo + p_lo, e_hi + p_hi, feasible
+        return e_lo, e_hi, feasible
+
+    def near_states(self, base: State, Q: np.ndarray) -> list[State]:
+        """Exact states (the plain path's values) of configurations bounded from ``base``.
+
+        One FK batch; exact distances only for the base model's contender links: the other
+        links lie above the model's floor, so where a contender is at or below it, the
+        contenders' minimum is the minimum (the same number: each pair's distance is a
+        function of that pair alone). Otherwise the plain query. Rows must be within the
+        model's reach (as :meth:`local_columns` requires).
+
+        Args:
+            base: A state with a local model.
+            Q: Configurations, shape (N, m).
+        """
+        model = self.local_model(base)
+        assert model is not None
+        poses, x_ee = self.robot.fk_batch(Q)
+        cont = model.contenders
+        d = None
+        if self._needs_distance:
+            T = poses[:, self._frames[cont]].reshape(-1, 4, 4)
+            d = self.world.pair_distances(T[:, :3, :3], T[:, :3, 3], np.tile(cont, len(Q)))
+            d = d.reshape(len(Q), -1)
+        out = []
+        for j, q in enumerate(Q):
+            hit = self._lookup(q.tobytes())
+            if hit is not None:
+                self.refine([hit])
+                out.append(hit)
+                continue
+            s = State(q.copy(), poses[j], x_ee[j], math.nan, -1, math.nan, False)
+            if d is None:
+                self._set_distance(s, math.nan, -1)
+            else:
+                k = int(np.argmin(d[j]))
+                if d[j, k] <= model.floor:
+                    self._set_distance(s, float(d[j, k]), int(cont[k]))
+                else:
+                    self._set_distance(s, *self.world.min_distance(poses[j][self._frames]))
+            out.append(self._remember(s.q.tobytes(), s))
+        return out
 
     def local_model(self, base: State) -> LocalModel | None:
         """The local model of ``base`` (built once; one kept, for the current state)."""

@@ -221,6 +221,7 @@ def simulate(
     status = "complete"
     perf = time.perf_counter_ns
     last: State | None = None
+    lookahead = getattr(controller, "lookahead", None)  # optional: coming references
     d_links, link, d_min = np.zeros(0), -1, math.inf
     wall0 = time.perf_counter()
     for k in range(total):
@@ -234,6 +235,8 @@ def simulate(
         t = float(exp.times[k])
         x_ref = x_ref_all[k % REFERENCE_CHUNK]
         c0 = perf()
+        if lookahead is not None:
+            lookahead(x_ref_all[k % REFERENCE_CHUNK + 1 :])
         out = controller.step(q, x_ref, xdot_ref_all[k % REFERENCE_CHUNK])
         compute_us = (perf() - c0) * 1e-3
         q = out.q

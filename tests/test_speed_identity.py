@@ -14,6 +14,15 @@ from baornn_cli.trajectory import load_trajectory
 CASES = {
     "circle-lambda0.005": {"traj": "circle", "lambda": 0.005, "duration": 1.5},
     "rectangle-dmin-active": {"traj": "rectangle", "lambda": 0.002, "dmin": 0.2, "duration": 1.0},
+    "circle-small-antennae": {"traj": "circle", "lambda": 0.005, "c1": 0.0005, "duration": 1.5},
+    "figure8-beta2-tracking-antennae": {
+        "traj": "figure8",
+        "lambda": 0.003,
+        "beta": 2.0,
+        "c1": 0.001,
+        "antenna_from_tracking": True,
+        "duration": 1.0,
+    },
     "circle-lambda0-unconstrained": {
         "traj": "circle",
         "lambda": 0.0,

@@ -10,12 +10,15 @@ every step (PAPER.md decision 1): the reference moves, a stale ``g_k`` freezes t
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass
+from itertools import islice
 
 import numpy as np
 
 from baornn_cli.controllers.base import StepOutput
 from baornn_cli.errors import ConfigError
+from baornn_cli.local_model import D_CAP, Columns
 from baornn_cli.objective import Objective, State
 
 
@@ -45,6 +48,41 @@ class BaornnGains:
             raise ConfigError(f"iterations: {self.iterations} is out of range (allowed: >= 1)")
 
 
+#: Control steps a plan bounds at once (a plan ends earlier when the state moves).
+PLAN_STEPS = 6
+
+
+@dataclass(slots=True)
+class _Plan:
+    """The coming steps' antennae and candidates, bounded at once from one base state.
+
+    Most steps are rejected and leave the state as it is; so when the controller arrives
+    at a state it bounds the next :data:`PLAN_STEPS` steps' four points each (one local
+    model evaluation, :meth:`Objective.local_columns`), as if the state stayed. A step uses
+    its entry only if its state, reference, direction and ``g_k``, ``lambda_k``,
+    ``delta_k`` (recomputed as always) are the planned ones.
+
+    Attributes:
+        base: The state the plan starts from.
+        keys: Each step's reference (bytes).
+        g: Each step's ``g_k``; ``lam``, ``delta``: its ``lambda_k`` and ``delta_k``.
+        dirs: Each step's direction ``b`` (the objects the steps will draw).
+        Q: Per step the antennae, then the candidates for direction +1 and -1, (4K, m).
+        cols: The local model at the rows of ``Q``.
+        next: Index of the next step's entry.
+    """
+
+    base: State
+    keys: list[bytes]
+    g: list[float]
+    lam: list[float]
+    delta: list[float]
+    dirs: list[np.ndarray]
+    Q: np.ndarray
+    cols: Columns
+    next: int = 0
+
+
 class Baornn:
     """The BAORNN controller. Knows an objective and joint limits, not a robot."""
 
@@ -67,6 +105,20 @@ class Baornn:
         # The optimised objective bounds configurations near the current state and queries
         # few exact distances; results are identical (see baornn_cli.objective).
         self._near = bool(getattr(objective, "optimised", False))
+        self._ahead = gains.iterations == 1  # plans reach ahead (one iteration per step)
+        self._plan: _Plan | None = None
+        self._upcoming = np.zeros((0, 3))
+        self._dirs: deque[np.ndarray] = deque()  # directions drawn ahead, in draw order
+
+    def lookahead(self, x_refs: np.ndarray) -> None:
+        """Give the references of the steps after the next :meth:`step` (any number).
+
+        Used only to bound coming steps ahead (:class:`_Plan`); results do not depend on it.
+
+        Args:
+            x_refs: References [m], shape (n, 3), the first for the step after the next.
+        """
+        self._upcoming = x_refs
 
     def _clipped(self, q: np.ndarray) -> np.ndarray:
         """``q`` clipped to the joint limits, in place (``np.clip`` without its overhead)."""
@@ -95,9 +147,81 @@ class Baornn:
         size = obj.tracking(state, x_ref) if self.gains.antenna_from_tracking else g_k
         lam = self.gains.c1 * math.sqrt(size) if math.isfinite(size) else 0.0
         delta = self.gains.c2 * lam
+        b = self._dirs.popleft() if self._dirs else self._draw()
+        return g_k, lam, delta, b
+
+    def _draw(self) -> np.ndarray:
+        """A unit direction from the generator (one draw of m normals)."""
         b = self.rng.standard_normal(self._m)
         b /= math.sqrt(float(b @ b))
-        return g_k, lam, delta, b
+        return b
+
+    def _peek(self, n: int) -> list[np.ndarray]:
+        """The next n directions (drawn now if needed; steps then take them in order)."""
+        while len(self._dirs) < n:
+            self._dirs.append(self._draw())
+        return list(islice(self._dirs, n))
+
+    def _make_plan(self, base: State, X: np.ndarray, dirs: list[np.ndarray]) -> _Plan | None:
+        """Bound the coming steps from ``base`` (references X (K, 3), directions ``dirs``).
+
+        ``g_k``, ``lambda_k``, ``delta_k`` are computed as :meth:`_antennae` does (the same
+        IEEE operations), the points as :meth:`_points`. The plan ends before the first
+        step beyond the local model's reach; None if that is the first.
+        """
+        gains, obj = self.gains, self.objective
+        c1, c2, from_tracking, pen = gains.c1, gains.c2, gains.antenna_from_tracking, base.penalty
+        x0, x1, x2 = base.x_ee.tolist()
+        B = np.array(dirs)
+        a = np.abs(B)
+        keys, g, lam, delta, steps = [], [], [], [], []
+        for x, l1 in zip(X, a.sum(axis=1).tolist(), strict=True):
+            r0, r1, r2 = x.tolist()
+            e0, e1, e2 = r0 - x0, r1 - x1, r2 - x2
+            e = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)  # Objective.tracking
+            g_j = e + pen
+            size = e if from_tracking else g_j
+            lam_j = c1 * math.sqrt(size) if math.isfinite(size) else 0.0
+            delta_j = c2 * lam_j
+            if max(lam_j, delta_j) * l1 > D_CAP:
+                break
+            keys.append(x.tobytes())
+            g.append(g_j)
+            lam.append(lam_j)
+            delta.append(delta_j)
+            steps += [lam_j, -lam_j, -delta_j, delta_j]
+        K = len(keys)
+        if not K:
+            return None
+        S = np.array(steps)
+        Q = S[:, None] * np.repeat(B[:K], 4, axis=0)
+        Q += base.q
+        cols = obj.local_columns(base, self._clipped(Q), a[:K], np.abs(S))
+        return None if cols is None else _Plan(base, keys, g, lam, delta, dirs[:K], Q, cols)
+
+    def _planned(
+        self, state: State, x_ref: np.ndarray, g_k: float, lam: float, delta: float, b: np.ndarray
+    ) -> tuple[_Plan, int] | None:
+        """This step's entry in the current plan (a new plan if it has none), or None."""
+        plan = self._plan
+        if plan is not None and plan.base is state and plan.next < len(plan.keys):
+            j = plan.next
+            if (
+                plan.dirs[j] is b
+                and plan.g[j] == g_k
+                and plan.lam[j] == lam
+                and plan.delta[j] == delta
+                and plan.keys[j] == x_ref.tobytes()
+            ):
+                plan.next = j + 1
+                return plan, j
+        upcoming = self._upcoming[: PLAN_STEPS - 1] if self._ahead else self._upcoming[:0]
+        X = np.vstack([x_ref, upcoming])
+        plan = self._plan = self._make_plan(state, X, [b, *self._peek(len(upcoming))])
+        if plan is None:
+            return None
+        plan.next = 1
+        return plan, 0
 
     def _iterate(self, state: State, x_ref: np.ndarray) -> tuple[State, bool, float, float, float]:
         """One search iteration (eqs. 15–21); every evaluation exact unless optimised.
@@ -135,13 +259,17 @@ class Baornn:
         obj = self.objective
         g_k, lam, delta, b = self._antennae(state, x_ref)
         q_k = state.q
-        # The antennae and both possible candidates (direction +-1), bounded in one batch.
-        Q = self._points(q_k, b, [lam, -lam, -delta, delta])
-        local = obj.local_bounds(state, Q, x_ref, [lam, lam, delta, delta], b)
-        if local is not None:
-            decided = self._decide_local(state, x_ref, g_k, lam, delta, Q, *local)
+        # The antennae and both possible candidates (direction +-1), bounded in one batch:
+        # from the plan (local model, no FK), else from nearby exact states.
+        planned = self._planned(state, x_ref, g_k, lam, delta, b)
+        if planned is not None:
+            plan, j = planned
+            Q = plan.Q[4 * j : 4 * j + 4]
+            decided = self._decide_local(state, x_ref, g_k, lam, delta, Q, plan.cols, 4 * j)
             if decided is not None:
                 return decided
+        else:
+            Q = self._points(q_k, b, [lam, -lam, -delta, delta])
         s_l, s_r, c_plus, c_minus = obj.nearby(state, Q)
         direction = self._direction(s_l, s_r, g_k, x_ref)
         if direction == 0.0 or lam == 0.0:
@@ -166,43 +294,70 @@ class Baornn:
         lam: float,
         delta: float,
         Q: np.ndarray,
-        g_lo: list[float],
-        g_hi: list[float],
-        feas: list[bool | None],
+        cols: Columns,
+        n0: int,
     ) -> tuple[State, bool, float, float, float] | None:
         """The plain path's iteration decided from local-model bounds; None if they cannot tell.
 
-        Rows of ``Q``: the two antennae, then the candidates for direction +1 and -1.
-
-        The direction and the rejections the bounds prove come from the bounds; any other
-        candidate is evaluated exactly (with all links: if it improves, it is the next state).
+        Rows of ``Q`` (and columns ``n0...`` of ``cols``): the two antennae, then the
+        candidates for direction +1 and -1. The direction comes from the bounds, or else
+        from the exact antennae (the plain path's evaluation); rejections the bounds prove
+        come from the bounds; any other candidate is evaluated exactly (with all links: if
+        it improves, it is the next state).
         """
         reject = state, False, g_k, lam, delta
         if lam == 0.0:
             return reject
-        f_l, f_r = feas[0], feas[1]
-        if f_l is None or f_r is None:
-            return None
-        lo_l, hi_l = (g_lo[0], g_hi[0]) if f_l else (g_k, g_k)
-        lo_r, hi_r = (g_lo[1], g_hi[1]) if f_r else (g_k, g_k)
-        if lo_l > hi_r:
-            c = 2
-        elif hi_l < lo_r:
-            c = 3
-        elif not (f_l or f_r):  # both antennae at g_k: sign 0
-            return reject
-        else:
-            return None
         obj = self.objective
+        xr = x_ref.tolist()
+        direction = self._local_direction(
+            g_k, obj.column_bounds(cols, n0, xr), obj.column_bounds(cols, n0 + 1, xr)
+        )
+        if direction is None:  # the plain path's exact antennae decide
+            s_l, s_r = obj.near_states(state, Q[:2])
+            g_l = obj.value(s_l, x_ref) if s_l.feasible else g_k
+            g_r = obj.value(s_r, x_ref) if s_r.feasible else g_k
+            direction = float(np.sign(g_l - g_r))
+            if math.isnan(direction):
+                return None
+        if direction == 0.0:
+            return reject
+        c = 2 if direction > 0 else 3
         q_c = Q[c]
-        if q_c.tobytes() == state.q.tobytes() or feas[c] is False or g_lo[c] >= g_k:
+        g_lo, _, feasible = obj.column_bounds(cols, n0 + c, xr)
+        if q_c.tobytes() == state.q.tobytes() or feasible is False or g_lo >= g_k:
             return reject  # the candidate is the state itself, infeasible, or no better
         cand = obj.exact_state(q_c)  # the next state if it improves: all links exact
         g_c = obj.value(cand, x_ref)
         if not (cand.feasible and g_c < g_k):
             return reject
-        obj.accept(cand)  # the next base
+        obj.accept(cand)  # the next base; its plan is part of moving there
+        if self._ahead and len(self._upcoming):
+            X = self._upcoming[:PLAN_STEPS]
+            self._plan = self._make_plan(cand, X, self._peek(len(X)))
         return cand, True, g_c, lam, delta
+
+    @staticmethod
+    def _local_direction(
+        g_k: float, left: tuple[float, float, bool | None], right: tuple[float, float, bool | None]
+    ) -> float | None:
+        """``sign(g_l - g_r)`` from the antennae's ``(g_lo, g_hi, feasible)``; None if unsure.
+
+        An infeasible antenna counts as ``g_k``, as in the plain path.
+        """
+        lo_l, hi_l, f_l = left
+        lo_r, hi_r, f_r = right
+        if f_l is None or f_r is None:
+            return None
+        if not f_l:
+            lo_l = hi_l = g_k
+        if not f_r:
+            lo_r = hi_r = g_k
+        if lo_l > hi_r:
+            return 1.0
+        if hi_l < lo_r:
+            return -1.0
+        return 0.0 if not (f_l or f_r) else None
 
     def _feasible(self, s: State) -> bool:
         """``s.feasible`` of the plain path, from bounds if they decide."""
