@@ -36,7 +36,7 @@ lint: $(STAMP)  ## ruff + mypy
 	$(BIN)/ruff format --check baornn_cli tests scripts
 	$(BIN)/mypy
 
-bench: $(STAMP)  ## Control-loop benchmark: BAORNN step time (median, p99), breakdown, vs a plain loop
+bench: $(STAMP)  ## Control-loop benchmark: BAORNN step time (median, p99, mean), breakdown, vs a plain loop (~4 min)
 	$(BIN)/python scripts/bench.py
 
 clean:  ## Remove the venv and build outputs

@@ -42,7 +42,6 @@ from baornn_cli.convex import EXACT_TOL
 D_CAP = 0.006
 #: Slack on every interval [m]: FK and product rounding (~1e-15 m) and the certificate.
 _SLACK = EXACT_TOL + BOUND_EPS
-_I1, _I2 = [1, 2, 0], [2, 0, 1]
 
 
 def remainder_forms(reach: np.ndarray, moves: np.ndarray, radius: np.ndarray) -> np.ndarray:
@@ -73,12 +72,15 @@ class LinkConstants:
         moves: Which joints move the end effector (row 0) and each link, shape (1 + L, m).
         W: Remainder forms of the end effector (0) and each link's hull, shape (1 + L, m, m).
         rate: Largest point speed of each link per unit ``|Δ|_1`` [m/rad], shape (L,).
+        spread: ``rate * D_CAP`` plus twice the slack: how far each link's computed
+            distance can move for a step within reach [m], L floats.
         hulls_h: Padded homogeneous link hulls, link frame, shape (L, 4, V).
     """
 
     moves: np.ndarray
     W: np.ndarray
     rate: np.ndarray
+    spread: list[float]
     hulls_h: np.ndarray
 
 
@@ -103,9 +105,9 @@ def link_constants(
     rows = np.concatenate([[ee], frames])
     rad = np.concatenate([[0.0], radius])
     rate = ((reach[frames] + radius[:, None]) * moves[frames]).max(axis=1)
-    return LinkConstants(
-        moves[rows].astype(float), remainder_forms(reach[rows], moves[rows], rad), rate, hulls_h
-    )
+    spread = (rate * D_CAP + 2 * _SLACK).tolist()
+    W = remainder_forms(reach[rows], moves[rows], rad)
+    return LinkConstants(moves[rows].astype(float), W, rate, spread, hulls_h)
 
 
 @dataclass(frozen=True, slots=True)
@@ -178,33 +180,34 @@ def build_model(
         return None
     # Contenders: links whose distance can come within reach of the minimum for any step
     # up to D_CAP; the others share one floor.
-    spread = k.rate * D_CAP + 2 * _SLACK
-    lo, hi = d - spread, d + spread
-    is_cont = lo <= hi.min()
-    cont = np.flatnonzero(is_cont)
-    floor = float(np.where(is_cont, math.inf, lo).min())
-    rows = np.concatenate([[0], cont + 1])
-    mv = k.moves[rows]  # (1 + C, m)
-    # Point Jacobians of the end effector and the contenders' witness points.
-    P = np.vstack([x_ee, w.p_link[cont]])
-    J = (Ks @ P.T - kc).reshape(m, 3, -1).transpose(2, 1, 0) * mv[:, None, :]  # (1+C, 3, m)
-    # Supports u·v of the hull vertices along the slab normal u, and their derivatives
+    dl, spread = d.tolist(), k.spread
+    top = min(di + si for di, si in zip(dl, spread, strict=True))
+    cl = [i for i, (di, si) in enumerate(zip(dl, spread, strict=True)) if di - si <= top]
+    others = [di - si for di, si in zip(dl, spread, strict=True) if di - si > top]
+    floor = min(others, default=math.inf)
+    cont = np.array(cl)
+    mv = k.moves[[0, *(i + 1 for i in cl)]]  # (1 + C, m)
+    # Cross products with the joint axes, in one product: the end effector's and the
+    # contenders' witness points (point Jacobians), and the slab normals u (u × w_j).
+    u = w.normal[cont]
+    X = Ks @ np.vstack([x_ee, w.p_link[cont], u]).T  # (3m, 1 + 2C)
+    C = len(cl)
+    J = (X[:, : 1 + C] - kc).reshape(m, 3, -1).transpose(2, 1, 0) * mv[:, None, :]
+    uw = -X[:, 1 + C :].reshape(m, 3, -1).transpose(2, 0, 1) * mv[1:, :, None]  # (C, m, 3)
+    # Supports u·v of the hull vertices along u, and their derivatives
     # u·(w_j × (v − o_j)) = (v − o_j)·(u × w_j). A vertex whose support is more than
     # 2 rate D_CAP below the maximum cannot become the maximum: it is left out.
-    u = w.normal[cont]
     Vh = T[cont, :3, :] @ k.hulls_h[cont]  # (C, 3, V) world vertices
     s0 = (u[:, None, :] @ Vh)[:, 0]  # (C, V)
-    keep = s0 >= s0.max(axis=1, keepdims=True) - 2 * spread[cont, None]
+    keep = s0 >= s0.max(axis=1, keepdims=True) - 2 * np.array(spread)[cont, None]
     ci, vi = np.nonzero(keep)
-    uw = -(Ks @ u.T).reshape(m, 3, -1).transpose(2, 0, 1) * mv[1:, :, None]  # (C, m, 3)
     G = Vh.transpose(0, 2, 1) @ uw.transpose(0, 2, 1)  # (C, V, m)
     G_k = G[ci, vi] - (oj[None] * uw).sum(axis=2)[ci]
     c0 = np.concatenate([-x_ee, (w.p_obs[cont] - w.p_link[cont]).ravel(), s0[ci, vi]])
     M = np.concatenate([-J.reshape(-1, m), G_k])
     starts = np.searchsorted(ci, np.arange(len(cont)))
-    return LocalModel(
-        q0, c0, M, len(cont), cont, starts, tuple(w.obs_min[cont].tolist()), k.W[rows], floor
-    )
+    obs_min = tuple(w.obs_min[cont].tolist())
+    return LocalModel(q0, c0, M, C, cont, starts, obs_min, k.W[[0, *(i + 1 for i in cl)]], floor)
 
 
 @dataclass(frozen=True, slots=True)

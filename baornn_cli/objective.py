@@ -8,17 +8,24 @@ an unchanged ``q`` against a moved reference costs only the tracking term.
 
 **Optimised path** (``optimised=True``, used by BAORNN; bit-identical to the plain path):
 
-- *Bounded states* (:meth:`Objective.nearby`): near the current state,
-  whose exact per-link distances and witnesses are known, every link's exact distance at a
-  nearby pose lies in a rigorous interval (:mod:`baornn_cli.nearby`: carried witness points
-  above, the carried separating slab below, or a displacement bound). The controller decides
-  its comparisons (which antenna is worse, feasibility, improvement) from these bounds and
-  calls :meth:`Objective.refine` only where they overlap.
-- *Refinement* queries only the links whose interval can hold the minimum, with the same
-  per-pair function (:meth:`CollisionWorld.pair_distances`) as the plain path, so the
-  minimum distance — the only distance in ``g`` and the constraint — is the same number.
-- The accepted state gets all links exact (:meth:`Objective.accept`): the log needs them
-  and they are the base of the next step's bounds.
+- *Local models* (:meth:`Objective.local_columns`, :mod:`baornn_cli.local_model`): around
+  the current state the end effector, the carried witness points and the links' supports
+  along the certificates' slab normals are linear in the joint step, up to a rigorous
+  second-order remainder. With no FK and no distance query this bounds the tracking term
+  and the minimum distance of any nearby configuration to a few µm; the controller
+  decides almost every comparison from these bounds (and bounds its coming steps at once,
+  when it arrives at a state). Where they overlap it evaluates exactly
+  (:meth:`Objective.near_states`: FK, and the exact distance of the links that can be
+  closest, the others lying provably above).
+- *Bounded states* (:meth:`Objective.nearby`), for steps beyond a local model's reach or
+  scenes it does not cover (several or rounded obstacles, prismatic joints): one batched FK,
+  then every link's exact distance bounded from the current state's witnesses
+  (:mod:`baornn_cli.nearby`), and :meth:`Objective.refine` where bounds overlap.
+- Every exact distance is the same per-pair function as the plain path's
+  (:meth:`CollisionWorld.pair_distances`), so the minimum distance — the only distance in
+  ``g`` and the constraint — is the same number.
+- An accepted state gets all links exact (:meth:`Objective.exact_state`,
+  :meth:`Objective.accept`): the log needs them, and they are the base of the next bounds.
 """
 
 from __future__ import annotations
@@ -350,13 +357,9 @@ class Objective:
         return self._model
 
     def accept(self, s: State) -> None:
-        """Make ``s`` the next base: exact with all link distances (logged), cached.
-
-        Its local model is built here too: moving there includes preparing the next step.
-        """
+        """Make ``s`` the next base: exact with all link distances (logged), cached."""
         self.refine([s], full=True)
         self._remember(s.q.tobytes(), s)
-        self.local_model(s)
 
     def _bounds(self, base: State, T: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Intervals of every link's exact distance at link poses T (n, L, 4, 4) near base.

@@ -3,9 +3,9 @@
     .venv/bin/python scripts/bench.py [--steps N] [--repeats R] [--json]
 
 Variants, run interleaved (one of each per repeat, same process), each over the first N
-control steps of ``baornn run --traj circle --lambda 0.005`` (default 20,000 = 20 s: about
-3 s of convergence, where nearly every step is accepted and so logs a new state, then
-steady tracking, where about a quarter is):
+control steps of ``baornn run --traj circle --lambda 0.005`` (default 50,001: the whole
+50 s path; about 3 s of convergence, where nearly every step is accepted and so logs a new
+state, then steady tracking, where about a quarter is):
 
 - ``optimised`` / ``optimised+rec``: :func:`simulate` with a :class:`NullSink` / with the
   default recorder (a real :class:`Recorder` writing a temporary MCAP, as ``baornn run``).
@@ -18,7 +18,11 @@ steady tracking, where about a quarter is):
   log reuses the candidate's distances; no recording.
 
 Per-step time = time between successive steps reaching the sink (everything: controller,
-logging geometry, recorder). Reported: median and p99 per run, then the median over repeats.
+logging geometry, recorder). Reported: median, p99 and mean per run, then the median over
+repeats. The distribution is bimodal: a rejected step (most of them) reads bounds prepared
+when the arm last moved; an accepted step computes the new state's FK and all link
+distances and prepares the next steps. So the median is a rejected step's time and the
+mean (1 / throughput) includes the accepted steps: both are printed, with both ratios.
 The breakdown comes from one extra instrumented run (timers wrapped around the components,
 ~0.3 µs per wrapped call, not included in the timed variants).
 """
@@ -37,6 +41,7 @@ from typing import Any
 import numpy as np
 
 from baornn_cli.config import load_run_config
+from baornn_cli.controllers.baornn import Baornn
 from baornn_cli.objective import Objective
 from baornn_cli.recording import Recorder
 from baornn_cli.runner import attachments, run_metadata, static_scene
@@ -198,15 +203,16 @@ def breakdown(steps: int, tmp: Path) -> dict[str, float]:
     tm = _Timer()
     chain_cls, world_cls = type(exp.robot.chain), type(exp.world)
     wrapped = [
-        (chain_cls, "fk_batch", "FK: chain.fk_batch"),
-        (chain_cls, "fk", "FK: chain.fk"),
+        (chain_cls, "fk_batch", "FK: chain.fk_batch (exact antennae, large steps)"),
+        (chain_cls, "fk", "FK: chain.fk (accepted states)"),
         (world_cls, "_exact_pairs", "distance: exact fcl + certificate"),
-        (Objective, "nearby", "objective.nearby: 4 bounded states (FK, bounds)"),
-        (Objective, "refine", "objective.refine: exact where bounds overlap"),
-        (Objective, "accept", "objective.accept: accepted state, all links"),
-        (Objective, "state", "objective.state (cache hits, cold FK+distance)"),
-        (Objective, "link_distances", "objective.link_distances (log)"),
-        (Recorder, "write_step", "recorder.write_step"),
+        (Baornn, "_make_plan", "plans: coming steps bounded at once"),
+        (Objective, "local_model", "local model of a new state"),
+        (Objective, "exact_state", "accepted state: FK + all-link distances"),
+        (Objective, "near_states", "exact antennae where the bounds overlap"),
+        (Objective, "nearby", "steps beyond the local model (FK, witness bounds)"),
+        (Recorder, "write_step", "recorder.write_step (all)"),
+        (Recorder, "_write_frame", "recorder frames (/tf, scene; 50 Hz)"),
     ]
     saved = [(cls, name, cls.__dict__[name]) for cls, name, _ in wrapped]
     for cls, name, label in wrapped:
@@ -260,7 +266,7 @@ def fk_throughput(exp: Experiment) -> dict[str, float]:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--steps", type=int, default=20_000, help="control steps per run")
+    ap.add_argument("--steps", type=int, default=50_001, help="control steps per run")
     ap.add_argument("--repeats", type=int, default=3, help="interleaved repeats")
     ap.add_argument("--json", action="store_true", help="print JSON instead of a table")
     args = ap.parse_args()
@@ -270,26 +276,34 @@ def main() -> None:
         "plain+rec": lambda e, d: run_simulate(e, False, True, d),
         "straightforward": lambda e, d: Straightforward(e).run(),
     }
-    stats: dict[str, list[tuple[float, float]]] = {k: [] for k in variants}
+    stats: dict[str, list[tuple[float, float, float]]] = {k: [] for k in variants}
     with tempfile.TemporaryDirectory() as tmpdir:
         tmp = Path(tmpdir)
         exp = _experiment(args.steps)
         for _ in range(args.repeats):
             for name, fn in variants.items():
                 us = fn(exp, tmp)
-                stats[name].append((float(np.median(us)), float(np.percentile(us, 99))))
+                stats[name].append(
+                    (float(np.median(us)), float(np.percentile(us, 99)), float(us.mean()))
+                )
         parts = breakdown(args.steps, tmp)
         fk = fk_throughput(exp)
-    summary = {
-        name: {
-            "median_us": float(np.median([m for m, _ in v])),
-            "p99_us": float(np.median([p for _, p in v])),
-            "steps_per_s": 1e6 / float(np.median([m for m, _ in v])),
+    summary = {}
+    for name, v in stats.items():
+        median, p99, mean = (float(np.median(col)) for col in zip(*v, strict=True))
+        summary[name] = {
+            "median_us": median,
+            "p99_us": p99,
+            "mean_us": mean,
+            "steps_per_s": 1e6 / median,
+            "throughput_steps_per_s": 1e6 / mean,
         }
-        for name, v in stats.items()
-    }
+    base = summary["straightforward"]
     ratio = {
-        k: summary["straightforward"]["median_us"] / summary[k]["median_us"]
+        k: {
+            "median": base["median_us"] / summary[k]["median_us"],
+            "mean": base["mean_us"] / summary[k]["mean_us"],
+        }
         for k in ("optimised", "optimised+rec", "plain+rec")
     }
     result = {
@@ -304,19 +318,23 @@ def main() -> None:
         print(json.dumps(result, indent=2))
         return
     print(f"BAORNN on the circle, Lambda 0.005: {args.steps} steps x {args.repeats} repeats")
-    print(f"{'variant':<18}{'median µs':>11}{'p99 µs':>10}{'steps/s':>10}{'speed-up':>10}")
+    print(
+        f"{'variant':<17}{'median µs':>10}{'p99 µs':>9}{'mean µs':>9}{'steps/s':>9}"
+        f"{'speed-up':>10}{'(mean)':>8}"
+    )
     for name, s in summary.items():
-        sp = summary["straightforward"]["median_us"] / s["median_us"]
+        sp, sp_mean = base["median_us"] / s["median_us"], base["mean_us"] / s["mean_us"]
         print(
-            f"{name:<18}{s['median_us']:>11.1f}{s['p99_us']:>10.1f}"
-            f"{s['steps_per_s']:>10.0f}{sp:>9.1f}x"
+            f"{name:<17}{s['median_us']:>10.1f}{s['p99_us']:>9.1f}{s['mean_us']:>9.1f}"
+            f"{s['steps_per_s']:>9.0f}{sp:>9.1f}x{sp_mean:>7.1f}x"
         )
+    print("(steps/s = 1e6 / median; speed-up of the median, then of the mean)")
     print("\nbreakdown of optimised+rec (instrumented run, µs per step; nested items overlap)")
-    for k, v in parts.items():
-        print(f"  {k:<58}{v:>8.2f}")
+    for label, us in parts.items():
+        print(f"  {label:<58}{us:>8.2f}")
     print("\nFK throughput (configurations/s)")
-    for k, v in fk.items():
-        print(f"  {k:<20}{v:>12.0f}")
+    for label, rate in fk.items():
+        print(f"  {label:<20}{rate:>12.0f}")
 
 
 if __name__ == "__main__":

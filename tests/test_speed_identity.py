@@ -23,6 +23,13 @@ CASES = {
         "antenna_from_tracking": True,
         "duration": 1.0,
     },
+    "point-at-joint-limit-small-antennae": {  # plans whose points are clipped
+        "traj": "point",
+        "c1": 0.0005,
+        "q0": [0.0, 0.0, 0.0, 0.0, 0.0, 2.0939, 0.0],
+        "duration": 1.0,
+    },
+    "circle-two-iterations": {"traj": "circle", "iterations": 2, "duration": 1.0},
     "circle-lambda0-unconstrained": {
         "traj": "circle",
         "lambda": 0.0,

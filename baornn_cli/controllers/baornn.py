@@ -252,9 +252,11 @@ class Baornn:
         """:meth:`_iterate` with decisions from rigorous bounds: the same result, bit for bit.
 
         Every comparison of the plain path is decided from bounds that enclose the exact
-        values (:meth:`Objective.value_bounds`, :meth:`Objective.feasibility`) and made
-        exact only where the bounds overlap; every number that is returned or feeds the
-        next step (``g_k``, the accepted state and its objective) is exact.
+        values and made exact only where the bounds overlap: first the plan's local-model
+        bounds (:meth:`_decide_local`), else bounded nearby states
+        (:meth:`Objective.value_bounds`, :meth:`Objective.feasibility`). Every number that
+        is returned or feeds the next step (``g_k``, the accepted state and its objective)
+        is exact.
         """
         obj = self.objective
         g_k, lam, delta, b = self._antennae(state, x_ref)
