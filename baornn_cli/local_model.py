@@ -71,15 +71,14 @@ class LinkConstants:
     Attributes:
         moves: Which joints move the end effector (row 0) and each link, shape (1 + L, m).
         W: Remainder forms of the end effector (0) and each link's hull, shape (1 + L, m, m).
-        rate: Largest point speed of each link per unit ``|Δ|_1`` [m/rad], shape (L,).
-        spread: ``rate * D_CAP`` plus twice the slack: how far each link's computed
-            distance can move for a step within reach [m], L floats.
+        spread: How far each link's computed distance can move for a step within reach
+            [m], L floats: its largest point speed per unit ``|Δ|_1`` [m/rad] times
+            :data:`D_CAP`, plus twice the slack.
         hulls_h: Padded homogeneous link hulls, link frame, shape (L, 4, V).
     """
 
     moves: np.ndarray
     W: np.ndarray
-    rate: np.ndarray
     spread: list[float]
     hulls_h: np.ndarray
 
@@ -107,7 +106,7 @@ def link_constants(
     rate = ((reach[frames] + radius[:, None]) * moves[frames]).max(axis=1)
     spread = (rate * D_CAP + 2 * _SLACK).tolist()
     W = remainder_forms(reach[rows], moves[rows], rad)
-    return LinkConstants(moves[rows].astype(float), W, rate, spread, hulls_h)
+    return LinkConstants(moves[rows].astype(float), W, spread, hulls_h)
 
 
 @dataclass(frozen=True, slots=True)
@@ -185,8 +184,8 @@ def build_model(
     cl = [i for i, (di, si) in enumerate(zip(dl, spread, strict=True)) if di - si <= top]
     others = [di - si for di, si in zip(dl, spread, strict=True) if di - si > top]
     floor = min(others, default=math.inf)
-    cont = np.array(cl)
-    mv = k.moves[[0, *(i + 1 for i in cl)]]  # (1 + C, m)
+    cont, rows = np.array(cl), [0, *(i + 1 for i in cl)]  # rows: ee, then the contenders
+    mv = k.moves[rows]  # (1 + C, m)
     # Cross products with the joint axes, in one product: the end effector's and the
     # contenders' witness points (point Jacobians), and the slab normals u (u × w_j).
     u = w.normal[cont]
@@ -196,7 +195,7 @@ def build_model(
     uw = -X[:, 1 + C :].reshape(m, 3, -1).transpose(2, 0, 1) * mv[1:, :, None]  # (C, m, 3)
     # Supports u·v of the hull vertices along u, and their derivatives
     # u·(w_j × (v − o_j)) = (v − o_j)·(u × w_j). A vertex whose support is more than
-    # 2 rate D_CAP below the maximum cannot become the maximum: it is left out.
+    # twice the spread below the maximum cannot become the maximum: it is left out.
     Vh = T[cont, :3, :] @ k.hulls_h[cont]  # (C, 3, V) world vertices
     s0 = (u[:, None, :] @ Vh)[:, 0]  # (C, V)
     keep = s0 >= s0.max(axis=1, keepdims=True) - 2 * np.array(spread)[cont, None]
@@ -207,7 +206,7 @@ def build_model(
     M = np.concatenate([-J.reshape(-1, m), G_k])
     starts = np.searchsorted(ci, np.arange(len(cont)))
     obs_min = tuple(w.obs_min[cont].tolist())
-    return LocalModel(q0, c0, M, C, cont, starts, obs_min, k.W[[0, *(i + 1 for i in cl)]], floor)
+    return LocalModel(q0, c0, M, C, cont, starts, obs_min, k.W[rows], floor)
 
 
 @dataclass(frozen=True, slots=True)

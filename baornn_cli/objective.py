@@ -251,8 +251,8 @@ class Objective:
     def exact_state(self, q: np.ndarray) -> State:
         """The exact state of ``q`` with every link's distance and witnesses (cached).
 
-        What :meth:`accept` makes of a bounded state, for a configuration decided without
-        one (:meth:`local_bounds`): one FK, one all-link query.
+        What :meth:`accept` makes of a bounded state, for a configuration bounded by a
+        local model instead (:meth:`local_columns`): one FK, one all-link query.
         """
         key = q.tobytes()
         hit = self._lookup(key)
@@ -290,11 +290,7 @@ class Objective:
         e_lo, e_hi, d_lo, d_hi = cols.bounds(n, x_ref)
         if not self._needs_distance:
             return e_lo, e_hi, True
-        p = self.params
-        if not p.dmin_constraint or d_lo > p.dmin:
-            feasible: bool | None = True
-        else:
-            feasible = False if d_hi <= p.dmin else None
+        p, feasible = self.params, self._feasible_within(d_lo, d_hi)
         if p.Lambda > 0.0:
             p_lo, p_hi = penalty_bounds(d_lo, d_hi, p.Lambda, p.beta)
             return e_lo + p_lo, e_hi + p_hi, feasible
@@ -439,15 +435,14 @@ class Objective:
 
     def feasibility(self, s: State) -> bool | None:
         """Whether ``s`` satisfies the distance constraint; None if its bounds cannot tell."""
-        if s.exact:
-            return s.feasible
+        return s.feasible if s.exact else self._feasible_within(*s.d_range)
+
+    def _feasible_within(self, d_lo: float, d_hi: float) -> bool | None:
+        """Feasibility of a minimum distance known to lie in ``[d_lo, d_hi]`` (None: unsure)."""
         p = self.params
-        if not p.dmin_constraint:
+        if not p.dmin_constraint or d_lo > p.dmin:
             return True
-        lo, hi = s.d_range
-        if lo > p.dmin:
-            return True
-        return False if hi <= p.dmin else None
+        return False if d_hi <= p.dmin else None
 
     def value_bounds(self, s: State, x_ref: np.ndarray) -> tuple[float, float]:
         """Bounds of :meth:`value` (both equal to it for an exact state)."""
