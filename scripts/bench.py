@@ -206,7 +206,7 @@ def breakdown(steps: int, tmp: Path) -> dict[str, float]:
         (chain_cls, "fk_batch", "FK: chain.fk_batch (exact antennae, large steps)"),
         (chain_cls, "fk", "FK: chain.fk (accepted states)"),
         (world_cls, "_exact_pairs", "distance: exact fcl + certificate"),
-        (Baornn, "_make_plan", "plans: coming steps bounded at once"),
+        (Baornn, "_make_plan", "plans: coming steps bounded (incl. local models)"),
         (Objective, "local_model", "local model of a new state"),
         (Objective, "exact_state", "accepted state: FK + all-link distances"),
         (Objective, "near_states", "exact antennae where the bounds overlap"),
