@@ -142,27 +142,76 @@ def segment_segment_distance(
     return np.asarray(np.linalg.norm(r + d1 * s[..., None] - d2 * t[..., None], axis=-1))
 
 
+def _dot(a: tuple[float, ...], b: tuple[float, ...]) -> float:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _affine_nearest(
+    s: list[tuple[float, ...]],
+) -> tuple[list[float], tuple[float, float, float]] | None:
+    """Weights and position of the point of aff(s) nearest the origin (``len(s)`` ≤ 4).
+
+    None if ``s`` is affinely degenerate.
+
+    Solves the Gram system ``G mu = -D s_0`` (``D`` the edges ``s_i - s_0``) by Cramer's
+    rule in Python floats: a few hundred times faster than numpy on these 1×1 to 3×3
+    systems.
+    """
+    s0 = s[0]
+    d = [(p[0] - s0[0], p[1] - s0[1], p[2] - s0[2]) for p in s[1:]]
+    r = [-_dot(di, s0) for di in d]
+    n = len(d)
+    if n == 0:
+        return [1.0], (s0[0], s0[1], s0[2])
+    if n == 1:
+        g = _dot(d[0], d[0])
+        if abs(g) <= 1e-24 * max(g, 1e-300):
+            return None
+        mu = [r[0] / g]
+    elif n == 2:
+        a, b, c = _dot(d[0], d[0]), _dot(d[0], d[1]), _dot(d[1], d[1])
+        det = a * c - b * b
+        if abs(det) <= 1e-24 * max((a + c) ** 2, 1e-300):
+            return None
+        mu = [(r[0] * c - b * r[1]) / det, (a * r[1] - b * r[0]) / det]
+    else:
+        g00, g01, g02 = _dot(d[0], d[0]), _dot(d[0], d[1]), _dot(d[0], d[2])
+        g11, g12, g22 = _dot(d[1], d[1]), _dot(d[1], d[2]), _dot(d[2], d[2])
+        c00, c01, c02 = g11 * g22 - g12 * g12, g02 * g12 - g01 * g22, g01 * g12 - g02 * g11
+        det = g00 * c00 + g01 * c01 + g02 * c02
+        if abs(det) <= 1e-24 * max((g00 + g11 + g22) ** 3, 1e-300):
+            return None
+        c11, c12, c22 = g00 * g22 - g02 * g02, g01 * g02 - g00 * g12, g00 * g11 - g01 * g01
+        mu = [  # the symmetric inverse (cofactors / det) times r
+            (c00 * r[0] + c01 * r[1] + c02 * r[2]) / det,
+            (c01 * r[0] + c11 * r[1] + c12 * r[2]) / det,
+            (c02 * r[0] + c12 * r[1] + c22 * r[2]) / det,
+        ]
+    x = [s0[0], s0[1], s0[2]]
+    for m_i, d_i in zip(mu, d, strict=True):
+        x[0] += m_i * d_i[0]
+        x[1] += m_i * d_i[1]
+        x[2] += m_i * d_i[2]
+    return [1.0 - sum(mu), *mu], (x[0], x[1], x[2])
+
+
 def _nearest_on_simplex(w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Barycentric weights of the point of conv(w) nearest the origin (w: (k, 3), k ≤ 4)."""
-    best, best_lam = np.inf, np.zeros(len(w))
-    for size in range(1, len(w) + 1):
-        for subset in itertools.combinations(range(len(w)), size):
-            s = w[list(subset)]
-            d = s[1:] - s[0]
-            if size > 1:
-                g = d @ d.T
-                if abs(np.linalg.det(g)) < 1e-24 * max(float(np.trace(g)) ** (size - 1), 1e-300):
-                    continue
-                mu = np.linalg.solve(g, -d @ s[0])
-                lam = np.concatenate([[1 - mu.sum()], mu])
-            else:
-                lam = np.ones(1)
-            if lam.min() < -1e-12:
+    """Barycentric weights of the point of conv(w) nearest the origin (w: (k, 3), k ≤ 4).
+
+    Every face of the simplex (every subset of its points) is tried: the nearest point of
+    the affine hull of a face, if it lies in the face, is a candidate; the nearest wins.
+    """
+    pts = [tuple(p) for p in w.tolist()]
+    best, best_lam = np.inf, np.zeros(len(pts))
+    for size in range(1, len(pts) + 1):
+        for subset in itertools.combinations(range(len(pts)), size):
+            found = _affine_nearest([pts[i] for i in subset])
+            if found is None or min(found[0]) < -1e-12:
                 continue
-            x = lam @ s
-            n = float(x @ x)
+            lam, x = found
+            n = x[0] * x[0] + x[1] * x[1] + x[2] * x[2]
             if n < best:
-                best, best_lam = n, np.zeros(len(w))
+                best, best_lam = n, np.zeros(len(pts))
                 best_lam[list(subset)] = lam
     return best_lam, best_lam @ w
 

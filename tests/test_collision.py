@@ -311,3 +311,34 @@ def test_iiwa14_home_is_clear_of_the_default_obstacle():
     d, _ = world.min_distance(T)
     assert d > 0.05
     assert d == pytest.approx(world.link_distances(T).min(), abs=1e-12)
+
+
+def test_nearest_point_of_a_simplex_matches_a_qp_solver():
+    """GJK's subalgorithm (every face tried, Cramer's rule) against scipy's SLSQP on the weights,
+    including degenerate simplices (collinear, coplanar, repeated points)."""
+    from scipy.optimize import minimize
+
+    from baornn_cli.convex import _nearest_on_simplex
+
+    rng = np.random.default_rng(7)
+    for k in range(300):
+        n = int(rng.integers(1, 5))
+        w = rng.normal(size=(n, 3)) * rng.choice([1e-3, 1.0, 10.0]) + rng.normal(size=3)
+        if n >= 3 and k % 5 == 0:
+            w[2] = w[0] + 0.3 * (w[1] - w[0])  # collinear (or coplanar for n = 4)
+        if n >= 2 and k % 7 == 0:
+            w[1] = w[0]  # a repeated point
+        lam, v = _nearest_on_simplex(w)
+        assert lam.min() >= -1e-12 and abs(lam.sum() - 1) < 1e-12
+        assert np.allclose(lam @ w, v)
+        ref = minimize(
+            lambda x, w=w: float((x @ w) @ (x @ w)),
+            np.full(n, 1 / n),
+            jac=lambda x, w=w: 2 * w @ (x @ w),
+            bounds=[(0, 1)] * n,
+            constraints=[{"type": "eq", "fun": lambda x: x.sum() - 1}],
+            method="SLSQP",
+            options={"ftol": 1e-16, "maxiter": 500},
+        )
+        scale = np.abs(w).max()
+        assert np.linalg.norm(v) <= np.linalg.norm(ref.x @ w) + 1e-9 * scale, k
