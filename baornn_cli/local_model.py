@@ -150,18 +150,17 @@ def build_model(
     axes: tuple[np.ndarray, np.ndarray],
     x_ee: np.ndarray,
     k: LinkConstants,
-    links: tuple[np.ndarray, np.ndarray, Witnesses] | None,
+    links: tuple[np.ndarray, np.ndarray, Witnesses],
 ) -> LocalModel | None:
-    """The local model of a base state (its end effector, and its links if distances matter).
+    """The local model of a base state: its end effector and its links.
 
     Args:
         q0: Base configuration, shape (m,).
         axes: :meth:`KinematicChain.joint_axes` at the base, ``(w, o)`` each (m, 3).
         x_ee: End-effector position [m], shape (3,).
         k: The robot's and world's :class:`LinkConstants`.
-        links: None if no distance is needed, else ``(T_links (L, 4, 4), d (L,), witnesses)``:
-            the links' base poses, computed distances [m] and witnesses (one obstacle
-            without radius).
+        links: ``(T_links (L, 4, 4), d (L,), witnesses)``: the links' base poses, computed
+            distances [m] and witnesses (one obstacle without radius).
 
     Returns:
         The model, or None if a link touches the obstacle at the base.
@@ -170,10 +169,6 @@ def build_model(
     m = len(q0)
     K = (wj @ _SKEW).reshape(m, 3, 3)  # w_j × p = K_j p
     Ks, kc = K.reshape(3 * m, 3), (K @ oj[:, :, None]).reshape(3 * m, 1)
-    if links is None:
-        J = (Ks @ x_ee[:, None] - kc).reshape(m, 3).T * k.moves[0]
-        none = np.zeros(0, np.intp)
-        return LocalModel(q0, -x_ee, -J, 0, none, none, (), k.W[:1], math.inf)
     T, d, w = links
     if not (d > 0).all():
         return None
@@ -240,8 +235,7 @@ class Columns:
         """``(e_lo, e_hi, d_lo, d_hi)`` of column n against reference ``x_ref`` [m].
 
         The computed tracking term and the computed minimum link distance lie in these
-        intervals (``d_lo`` is -inf where contact cannot be excluded; both d bounds are inf
-        if the model has no links).
+        intervals (``d_lo`` is -inf where contact cannot be excluded).
         """
         ee, quad, s2, g = self.ee, self.quad, self.scale2[n], n // self.per_group
         e0, e1, e2 = x_ref[0] + ee[0][n], x_ref[1] + ee[1][n], x_ref[2] + ee[2][n]
@@ -249,8 +243,6 @@ class Columns:
         r = quad[0][g] * s2 + BOUND_EPS
         e_lo, e_hi = max(e - r, 0.0), e + r
         m = self.model
-        if not m.n_contenders:
-            return e_lo, e_hi, math.inf, math.inf
         lo, hi, norms, support = m.floor, math.inf, self.norms, self.support
         for c, om in enumerate(m.obs_min):
             r = quad[c + 1][g] * s2 + _SLACK
@@ -276,8 +268,8 @@ def local_columns(model: LocalModel, Q: np.ndarray, a: np.ndarray, scale: np.nda
     Z = model.M @ (Q - model.q0).T  # (R, N)
     Z += model.c0[:, None]
     g = Z[3 : 3 * (1 + C)]
-    norms = np.sqrt((g * g).reshape(C, 3, -1).sum(axis=1)).tolist() if C else []
+    norms = np.sqrt((g * g).reshape(C, 3, -1).sum(axis=1)).tolist()
     quad = ((a @ model.W) * a).sum(axis=2).tolist()  # (1 + C, G)
-    support = np.maximum.reduceat(Z[3 * (1 + C) :], model.starts, axis=0).tolist() if C else []
+    support = np.maximum.reduceat(Z[3 * (1 + C) :], model.starts, axis=0).tolist()
     s2 = (scale * scale).tolist()
     return Columns(model, Z[:3].tolist(), norms, support, quad, s2, len(Q) // len(a))

@@ -136,7 +136,8 @@ class Objective:
         self._local = (
             self.optimised
             and robot.chain.revolute_only
-            and (world.single_plain_obstacle or not self._needs_distance)
+            and world.single_plain_obstacle
+            and self._needs_distance  # else one batched FK is as cheap as a model
         )
         self._model: LocalModel | None = None
         self._model_base: State | None = None
@@ -288,8 +289,6 @@ class Objective:
         None if the bounds cannot tell.
         """
         e_lo, e_hi, d_lo, d_hi = cols.bounds(n, x_ref)
-        if not self._needs_distance:
-            return e_lo, e_hi, True
         p, feasible = self.params, self._feasible_within(d_lo, d_hi)
         if p.Lambda > 0.0:
             p_lo, p_hi = penalty_bounds(d_lo, d_hi, p.Lambda, p.beta)
@@ -313,11 +312,9 @@ class Objective:
         assert model is not None
         poses, x_ee = self.robot.fk_batch(Q)
         cont = model.contenders
-        d = None
-        if self._needs_distance:
-            T = poses[:, self._frames[cont]].reshape(-1, 4, 4)
-            d = self.world.pair_distances(T[:, :3, :3], T[:, :3, 3], np.tile(cont, len(Q)))
-            d = d.reshape(len(Q), -1)
+        T = poses[:, self._frames[cont]].reshape(-1, 4, 4)
+        d = self.world.pair_distances(T[:, :3, :3], T[:, :3, 3], np.tile(cont, len(Q)))
+        d = d.reshape(len(Q), -1)
         out = []
         for j, q in enumerate(Q):
             hit = self._lookup(q.tobytes())
@@ -326,14 +323,11 @@ class Objective:
                 out.append(hit)
                 continue
             s = State(q.copy(), poses[j], x_ee[j], math.nan, -1, math.nan, False)
-            if d is None:
-                self._set_distance(s, math.nan, -1)
+            k = int(np.argmin(d[j]))
+            if d[j, k] <= model.floor:
+                self._set_distance(s, float(d[j, k]), int(cont[k]))
             else:
-                k = int(np.argmin(d[j]))
-                if d[j, k] <= model.floor:
-                    self._set_distance(s, float(d[j, k]), int(cont[k]))
-                else:
-                    self._set_distance(s, *self.world.min_distance(poses[j][self._frames]))
+                self._set_distance(s, *self.world.min_distance(poses[j][self._frames]))
             out.append(self._remember(s.q.tobytes(), s))
         return out
 
@@ -342,11 +336,9 @@ class Objective:
         if not self._local:
             return None
         if base is not self._model_base:
-            links = None
-            if self._needs_distance:
-                self._complete(base)
-                assert base.witnesses is not None and base.link_distances is not None
-                links = (base.poses[self._frame_sel], base.link_distances, base.witnesses)
+            self._complete(base)
+            assert base.witnesses is not None and base.link_distances is not None
+            links = (base.poses[self._frame_sel], base.link_distances, base.witnesses)
             axes = self.robot.chain.joint_axes(base.poses)
             self._model = build_model(base.q, axes, base.x_ee, self._consts, links)
             self._model_base = base

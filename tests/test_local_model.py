@@ -184,4 +184,4 @@ def test_optimised_run_decides_most_steps_without_fk():
     accepted = int(sink.column("accepted")[late:].sum())
     assert 0.1 * steps < accepted < 0.5 * steps
     assert calls["fk"] <= 1.05 * accepted  # the accepted states (and few others)
-    assert calls["fk_batch"] < 0.1 * steps  # antennae the bounds could not order
+    assert calls["fk_batch"] < 0.2 * steps  # exact antennae, bursts of accepted steps

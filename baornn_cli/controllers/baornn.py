@@ -50,6 +50,9 @@ class BaornnGains:
 
 #: Control steps a plan bounds at once (a plan ends earlier when the state moves).
 PLAN_STEPS = 6
+#: Running acceptance rate above which steps skip the local models: when most steps move,
+#: a new state's model and plan are rarely used, and one batched FK costs less.
+PLAN_MAX_ACCEPTANCE = 0.5
 
 
 @dataclass(slots=True)
@@ -109,6 +112,7 @@ class Baornn:
         self._plan: _Plan | None = None
         self._upcoming = np.zeros((0, 3))
         self._dirs: deque[np.ndarray] = deque()  # directions drawn ahead, in draw order
+        self._acceptance = 0.0  # running mean of accepted iterations (over ~32)
 
     def lookahead(self, x_refs: np.ndarray) -> None:
         """Give the references of the steps after the next :meth:`step` (any number).
@@ -263,7 +267,8 @@ class Baornn:
         q_k = state.q
         # The antennae and both possible candidates (direction +-1), bounded in one batch:
         # from the plan (local model, no FK), else from nearby exact states.
-        planned = self._planned(state, x_ref, g_k, lam, delta, b)
+        planning = self._acceptance < PLAN_MAX_ACCEPTANCE
+        planned = self._planned(state, x_ref, g_k, lam, delta, b) if planning else None
         if planned is not None:
             plan, j = planned
             Q = plan.Q[4 * j : 4 * j + 4]
@@ -334,7 +339,7 @@ class Baornn:
         if not (cand.feasible and g_c < g_k):
             return reject
         obj.accept(cand)  # the next base; its plan is part of moving there
-        if self._ahead and len(self._upcoming):
+        if self._ahead and len(self._upcoming) and self._acceptance < PLAN_MAX_ACCEPTANCE:
             X = self._upcoming[:PLAN_STEPS]
             self._plan = self._make_plan(cand, X, self._peek(len(X)))
         return cand, True, g_c, lam, delta
@@ -418,6 +423,7 @@ class Baornn:
         for _ in range(self.gains.iterations):
             state, moved, g, lam, delta = self._iterate(state, x_ref)
             accepted |= moved
+            self._acceptance += (moved - self._acceptance) / 32
         return StepOutput(
             q=state.q if accepted else q,
             accepted=accepted,
