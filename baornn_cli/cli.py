@@ -32,7 +32,6 @@ if TYPE_CHECKING:
 app = typer.Typer(
     name="baornn",
     help="Batch experiments with the BAORNN tracking and obstacle-avoidance controller.",
-    no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
     rich_markup_mode=None,
@@ -289,15 +288,13 @@ def report(
 
     if not math.isfinite(settle_tol) or settle_tol <= 0:
         raise ConfigError(f"--settle-tol: {settle_tol} is out of range (allowed: finite > 0)")
-    text = render_report(runs, fmt, settle_tol, group_by)
+    text = render_report(runs, fmt, settle_tol, group_by)  # plain text in every format
+    text = text if text.endswith("\n") else text + "\n"
     if output is None:
-        if fmt == "table":
-            out_console.print(text, end="", highlight=False, markup=False, soft_wrap=True)
-        else:
-            sys.stdout.write(text if text.endswith("\n") else text + "\n")
+        sys.stdout.write(text)
         return
     output.parent.mkdir(parents=True, exist_ok=True)
-    output.write_text(text if text.endswith("\n") else text + "\n")
+    output.write_text(text)
     err_console.print(f"wrote {output}")
 
 
@@ -340,6 +337,39 @@ def repair(
     err_console.print(f"recovered {steps} steps into {out}")
 
 
+@contextmanager
+def _sweep_progress(enabled: bool) -> Iterator[Callable[[int, int, str, str], None] | None]:
+    """A rich progress bar of a sweep's runs on stderr; yields its update callback."""
+    if not enabled:
+        yield None
+        return
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    with Progress(
+        TextColumn("[bold]sweep"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("{task.fields[last]}"),
+        TimeElapsedColumn(),
+        TextColumn("ETA"),
+        TimeRemainingColumn(),
+        console=err_console,
+    ) as bar:
+        task = bar.add_task("sweep", total=None, last="")
+
+        def update(done: int, total: int, name: str, outcome: str) -> None:
+            bar.update(task, completed=done, total=total, last=f"{outcome}: {name}")
+
+        yield update
+
+
 @app.command()
 def sweep(
     sweep_file: Annotated[
@@ -375,39 +405,14 @@ def sweep(
 ) -> None:
     """Run a parameter grid (x seeds) on a process pool or a Dask cluster; write results tables."""
     import polars as pl
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
 
-    from baornn_cli.sweep import run_sweep
+    from baornn_cli.sweep import run_points
     from baornn_cli.sweep_plot import plot_tradeoff
-    from baornn_cli.sweep_spec import load_sweep
+    from baornn_cli.sweep_spec import expand, load_sweep
 
-    load_sweep(sweep_file)  # a bad sweep file fails here, before any progress bar
-    if quiet:
-        result = run_sweep(sweep_file, workers, scheduler, None, resume=not rerun)
-    else:
-        with Progress(
-            TextColumn("[bold]sweep"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TextColumn("{task.fields[last]}"),
-            TimeElapsedColumn(),
-            TextColumn("ETA"),
-            TimeRemainingColumn(),
-            console=err_console,
-        ) as bar:
-            task = bar.add_task("sweep", total=None, last="")
-
-            def progress(done: int, total: int, name: str, outcome: str) -> None:
-                bar.update(task, completed=done, total=total, last=f"{outcome}: {name}")
-
-            result = run_sweep(sweep_file, workers, scheduler, progress, resume=not rerun)
+    spec = load_sweep(sweep_file)  # a bad sweep file fails here, before any progress bar
+    with _sweep_progress(not quiet) as progress:
+        result = run_points(spec, expand(spec), workers, scheduler, progress, resume=not rerun)
     if plot:
         plot_tradeoff(result.results, result.spec.out / "tradeoff.png")
     if not quiet:
@@ -508,13 +513,9 @@ def main() -> None:
     except (KeyboardInterrupt, typer.Abort):
         _fail("interrupted", EXIT_INTERRUPTED)
     except TyperException as exc:  # usage errors: bad option, missing file, wrong type
-        if type(exc).__name__ == "NoArgsIsHelpError":  # bare `baornn`: the help, not an error
-            sys.stdout.write(exc.format_message() + "\n")
-            sys.exit(0)
         ctx = getattr(exc, "ctx", None)
         hint = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
-        message = exc.format_message() if hasattr(exc, "format_message") else str(exc)
-        _fail(message.replace("\n", " ") + hint, getattr(exc, "exit_code", 2))
+        _fail(exc.format_message().replace("\n", " ") + hint, exc.exit_code)
     except Exception as exc:  # a bug: still one line for the user
         if os.environ.get("BAORNN_DEBUG"):
             raise
@@ -528,8 +529,12 @@ def main() -> None:
 
 @app.callback(invoke_without_command=True)
 def _root(
+    ctx: typer.Context,
     version: Annotated[bool, typer.Option("--version", help="Print the version and exit.")] = False,
 ) -> None:
     if version:
         typer.echo(f"baornn {__version__}")
+        raise typer.Exit(0)
+    if ctx.invoked_subcommand is None:  # bare `baornn`: the help, not an error
+        typer.echo(ctx.get_help())
         raise typer.Exit(0)

@@ -133,9 +133,8 @@ class CollisionWorld:
         self._padded = np.array(
             [np.vstack([v, np.repeat(v[:1], vmax - len(v), axis=0)]) for v in self.link_hulls]
         ).reshape(-1, vmax, 3)
-        self._padded_t = np.ascontiguousarray(self._padded.transpose(0, 2, 1))  # (L, 3, V)
         self._padded_h = np.concatenate(  # homogeneous, (L, 4, V)
-            [self._padded_t, np.ones((len(self._padded_t), 1, vmax))], axis=1
+            [self._padded.transpose(0, 2, 1), np.ones((len(self._padded), 1, vmax))], axis=1
         )
 
         self._obs_core: list[np.ndarray] = []

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import polars as pl
 
-from baornn_cli.report import DEFAULT_SETTLE_TOL, report_table
+from baornn_cli.report import DEFAULT_SETTLE_TOL, group_runs, report_table
 from baornn_cli.runlog import read_run
 
 # (report column, heading, scale to display units, digits)
@@ -27,22 +27,17 @@ COLUMNS: tuple[tuple[str, str, float, int], ...] = (
 )
 
 
-def comparison_table(paths: Sequence[Path], settle_tol: float = DEFAULT_SETTLE_TOL) -> pl.DataFrame:
+def comparison_table(paths: Sequence[Path]) -> pl.DataFrame:
     """Per (trajectory, controller): number of runs, and mean and std of each column.
 
     Args:
         paths: Run logs.
-        settle_tol: Convergence band of the error [m].
     """
     logs = [read_run(p) for p in paths]
-    table = report_table(logs, [p.stem for p in paths], settle_tol)
-    aggs: list[pl.Expr] = [pl.len().alias("runs")]
-    for col, _, _, _ in COLUMNS:
-        x = pl.col(col).cast(pl.Float64)
-        aggs += [x.mean().alias(f"{col}_mean"), x.std().alias(f"{col}_std")]
+    table = report_table(logs, [p.stem for p in paths], DEFAULT_SETTLE_TOL)
     return (
-        table.group_by("trajectory", "controller", maintain_order=True)
-        .agg(aggs)
+        group_runs(table, ["trajectory", "controller"])
+        .rename({"n_runs": "runs"})
         .sort("trajectory", "controller")
     )
 
@@ -70,8 +65,8 @@ def comparison_markdown(table: pl.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_comparison(paths: Sequence[Path], out_md: Path) -> str:
-    """Write the comparison Markdown (with a short legend) to ``out_md`` and return it."""
+def write_comparison(paths: Sequence[Path], out_md: Path) -> None:
+    """Write the comparison Markdown (with a short legend) to ``out_md``."""
     text = (
         "# Controller comparison\n\n"
         "Default iiwa14 and scene, Ts = 1 ms, d_min = 0.02 m, start at home, full paths; "
@@ -84,4 +79,3 @@ def write_comparison(paths: Sequence[Path], out_md: Path) -> str:
     )
     out_md.parent.mkdir(parents=True, exist_ok=True)
     out_md.write_text(text)
-    return text

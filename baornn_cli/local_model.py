@@ -119,8 +119,7 @@ class LocalModel:
             support ``u·v`` of each contender's hull vertices that can be its maximum,
             shape (R,).
         M: Row derivatives, shape (R, m).
-        n_contenders: Number C of contender links.
-        contenders: Their link indices, shape (C,).
+        contenders: Link indices of the C contender links, shape (C,).
         starts: First support row of each contender (relative to the support rows), (C,).
         obs_min: Obstacle support ``min u·x`` of each contender's slab, C floats.
         W: Remainder forms of the end effector and each contender, shape (1 + C, m, m).
@@ -131,12 +130,16 @@ class LocalModel:
     q0: np.ndarray
     c0: np.ndarray
     M: np.ndarray
-    n_contenders: int
     contenders: np.ndarray
     starts: np.ndarray
     obs_min: tuple[float, ...]
     W: np.ndarray
     floor: float
+
+    @property
+    def n_contenders(self) -> int:
+        """Number C of contender links."""
+        return len(self.contenders)
 
 
 #: ``skew(w).ravel() == w @ _SKEW``: the cross-product matrix of a vector.
@@ -201,7 +204,7 @@ def build_model(
     M = np.concatenate([-J.reshape(-1, m), G_k])
     starts = np.searchsorted(ci, np.arange(len(cont)))
     obs_min = tuple(w.obs_min[cont].tolist())
-    return LocalModel(q0, c0, M, C, cont, starts, obs_min, k.W[rows], floor)
+    return LocalModel(q0, c0, M, cont, starts, obs_min, k.W[rows], floor)
 
 
 @dataclass(frozen=True, slots=True)

@@ -255,18 +255,12 @@ class Objective:
         What :meth:`accept` makes of a bounded state, for a configuration bounded by a
         local model instead (:meth:`local_columns`): one FK, one all-link query.
         """
-        key = q.tobytes()
-        hit = self._lookup(key)
-        if hit is not None:
-            self._complete(hit)
-            return hit
-        poses, x_ee = self.robot.fk(q)
-        s = State(q.copy(), poses, x_ee, math.nan, -1, math.nan, False, exact=False)
-        if self._needs_distance:
-            self._refine_full(s)
-        else:
-            self._set_distance(s, math.nan, -1)
-        return self._remember(key, s)
+        s = self._lookup(q.tobytes())
+        if s is None:
+            poses, x_ee = self.robot.fk(q)
+            s = State(q.copy(), poses, x_ee, math.nan, -1, math.nan, False, exact=False)
+        self.accept(s)
+        return s
 
     def local_columns(
         self, base: State, Q: np.ndarray, a: np.ndarray, scale: np.ndarray

@@ -161,12 +161,13 @@ def _constraints(t: pl.DataFrame) -> Claim:
 
 def _monotone(t: pl.DataFrame) -> Claim:
     runs = t.filter(pl.col("trajectory") == FIXED_REFERENCE)
-    ev = [
-        f"{r['run']}: objective increased in {r['objective_increases']} of {r['steps']} steps "
-        f"(final error {_mm(r['error_final_m'])})"
-        for r in runs.iter_rows(named=True)
-    ]
-    ok = [r["objective_increases"] == 0 for r in runs.iter_rows(named=True)]
+    ev, ok = [], []
+    for r in runs.iter_rows(named=True):
+        ev.append(
+            f"{r['run']}: objective increased in {r['objective_increases']} of {r['steps']} "
+            f"steps (final error {_mm(r['error_final_m'])})"
+        )
+        ok.append(r["objective_increases"] == 0)
     return Claim(
         f"g is monotone for a fixed reference (Theorem 1; the `{FIXED_REFERENCE}` run)",
         _verdict(ok),

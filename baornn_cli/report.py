@@ -24,7 +24,7 @@ from typing import Any, Protocol
 import numpy as np
 import polars as pl
 
-from baornn_cli.runparams import PARAM_COLUMNS, joint_limits, run_config, run_params
+from baornn_cli.runparams import PARAM_COLUMNS, joint_limits, run_params
 
 __all__ = [
     "DEFAULT_SETTLE_TOL",
@@ -35,13 +35,10 @@ __all__ = [
     "episodes",
     "group_runs",
     "joint_limit_metrics",
-    "joint_limits",
     "link_table",
     "list_width",
     "report_table",
-    "run_config",
     "run_metrics",
-    "run_params",
     "run_row",
     "settle_index",
     "step_period",

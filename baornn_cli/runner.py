@@ -74,6 +74,26 @@ def attachments(exp: Experiment) -> list[Path]:
     return [Path(f) for f in files if f is not None and Path(f).is_file()]
 
 
+def open_recorder(
+    exp: Experiment, out: Path, command_line: Sequence[str], overwrite: bool = False
+) -> Recorder:
+    """The recorder of a run of ``exp`` into ``out``: its metadata, scene and attachments.
+
+    Args:
+        exp: The prepared experiment.
+        out: Output log path (its directory must exist).
+        command_line: Recorded in the metadata.
+        overwrite: Replace an existing file.
+    """
+    return Recorder(
+        out,
+        run_metadata(exp, command_line),
+        static_scene(exp),
+        attachments(exp),
+        overwrite=overwrite,
+    )
+
+
 def record_run(
     exp: Experiment,
     out: Path,
@@ -99,8 +119,7 @@ def record_run(
     if out.exists() and not force:
         raise OutputExistsError(f"{out}: exists already (allowed: a new path, or --force)")
     out.parent.mkdir(parents=True, exist_ok=True)
-    meta = run_metadata(exp, sys.argv if command_line is None else command_line)
-    recorder = Recorder(out, meta, static_scene(exp), attachments(exp), overwrite=force)
+    recorder = open_recorder(exp, out, sys.argv if command_line is None else command_line, force)
     try:
         result = simulate(exp, recorder, progress=progress, should_stop=should_stop)
     except BaseException as exc:

@@ -46,7 +46,7 @@ class RunStats:
     last_error: float = math.nan
     _late_sum_sq: float = 0.0
     _late_steps: int = 0
-    late_max: float = math.nan
+    _late_max: float = 0.0
 
     def add(
         self,
@@ -73,7 +73,7 @@ class RunStats:
         if t >= self.late_from:
             self._late_sum_sq += error * error
             self._late_steps += 1
-            self.late_max = error if self._late_steps == 1 else max(self.late_max, error)
+            self._late_max = max(self._late_max, error)
         if error > self.settle_tol:
             # Any excursion restarts the settled part after this step.
             self.settle_time = math.nan
@@ -111,6 +111,11 @@ class RunStats:
     def steady_max(self) -> float:
         """Max error over the settled part [m] (nan if not converged)."""
         return self._settled_max if self._settled_steps else math.nan
+
+    @property
+    def late_max(self) -> float:
+        """Max error from ``late_from`` on [m], nan if none."""
+        return self._late_max if self._late_steps else math.nan
 
     @property
     def late_rms(self) -> float:

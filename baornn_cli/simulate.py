@@ -228,16 +228,17 @@ def simulate(
         if should_stop():
             status = "interrupted"
             break
-        if k % REFERENCE_CHUNK == 0:  # sampled in chunks: memory does not grow with steps
+        i = k % REFERENCE_CHUNK
+        if i == 0:  # sampled in chunks: memory does not grow with steps
             chunk = exp.times[k : k + REFERENCE_CHUNK]
             x_ref_all = exp.trajectory.sample(chunk)
             xdot_ref_all = exp.trajectory.velocity(chunk)
         t = float(exp.times[k])
-        x_ref = x_ref_all[k % REFERENCE_CHUNK]
+        x_ref = x_ref_all[i]
         c0 = perf()
         if lookahead is not None:
-            lookahead(x_ref_all[k % REFERENCE_CHUNK + 1 :])
-        out = controller.step(q, x_ref, xdot_ref_all[k % REFERENCE_CHUNK])
+            lookahead(x_ref_all[i + 1 :])
+        out = controller.step(q, x_ref, xdot_ref_all[i])
         compute_us = (perf() - c0) * 1e-3
         q = out.q
         state = objective.state(q)

@@ -57,7 +57,7 @@ from baornn_cli.sweep_spec import SweepPoint, SweepSpec, expand, load_sweep
 from baornn_cli.sweep_table import extra_keys, results_table, summarize, write_tables
 from baornn_cli.sweep_worker import execute_point, failed_row
 
-__all__ = ["CONNECT_TIMEOUT", "Progress", "SweepResult", "execute_point", "run_points", "run_sweep"]
+__all__ = ["CONNECT_TIMEOUT", "Progress", "SweepResult", "run_points", "run_sweep"]
 
 CONNECT_TIMEOUT = "20s"
 """How long to wait for the Dask scheduler before giving up."""

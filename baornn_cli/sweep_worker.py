@@ -37,11 +37,14 @@ def complete_log(point: SweepPoint) -> Any | None:
     have = log.meta.get("config")
     if not isinstance(have, dict):
         return None
-    if {k: v for k, v in have.items() if k != "out"} != {
-        k: v for k, v in want.items() if k != "out"
-    }:
+    if _sans_out(have) != _sans_out(want):
         return None
     return log
+
+
+def _sans_out(config: dict[str, Any]) -> dict[str, Any]:
+    """A run's config without its output path (the same run may be written elsewhere)."""
+    return {k: v for k, v in config.items() if k != "out"}
 
 
 def _row_from_log(point: SweepPoint, log: Any, extra: Sequence[str]) -> dict[str, Any]:

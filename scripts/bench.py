@@ -44,7 +44,7 @@ from baornn_cli.config import load_run_config
 from baornn_cli.controllers.baornn import Baornn
 from baornn_cli.objective import Objective
 from baornn_cli.recording import Recorder
-from baornn_cli.runner import attachments, run_metadata, static_scene
+from baornn_cli.runner import open_recorder
 from baornn_cli.simulate import Experiment, NullSink, StepSink, prepare, simulate
 
 
@@ -85,9 +85,7 @@ def run_simulate(exp: Experiment, optimised: bool, record: bool, tmp: Path) -> n
         simulate(exp, sink, optimised=optimised)
         return sink.step_us()
     out = tmp / "bench.mcap"
-    rec = Recorder(
-        out, run_metadata(exp, ["bench"]), static_scene(exp), attachments(exp), overwrite=True
-    )
+    rec = open_recorder(exp, out, ["bench"], overwrite=True)
     sink = TimingSink(rec, n)
     try:
         simulate(exp, sink, optimised=optimised)
@@ -148,7 +146,7 @@ class Straightforward:
             t0 = time.perf_counter_ns()
             x_ref = x_refs[k]
             g_k, _, d, _ = self.g(q, x_ref)
-            lam = 0.002 * math.sqrt(g_k)
+            lam = self.p.c1 * math.sqrt(g_k)
             b = rng.standard_normal(len(q))
             b /= np.linalg.norm(b)
             g_l, f_l, _, _ = self.g(np.clip(q + lam * b, lo, hi), x_ref)
@@ -156,7 +154,7 @@ class Straightforward:
             g_l, g_r = (g_l if f_l else g_k), (g_r if f_r else g_k)
             direction = float(np.sign(g_l - g_r))
             if direction != 0.0:
-                cand = np.clip(q - 2.0 * lam * direction * b, lo, hi)
+                cand = np.clip(q - self.p.c2 * lam * direction * b, lo, hi)
                 g_c, f_c, d_c, _ = self.g(cand, x_ref)
                 if f_c and g_c < g_k:
                     q, d = cand, d_c  # the log's distances: the candidate's
@@ -202,29 +200,23 @@ def breakdown(steps: int, tmp: Path) -> dict[str, float]:
     exp = _experiment(steps)
     tm = _Timer()
     chain_cls, world_cls = type(exp.robot.chain), type(exp.world)
-    wrapped = [
-        (chain_cls, "fk_batch", "FK: chain.fk_batch (exact antennae, large steps)"),
-        (chain_cls, "fk", "FK: chain.fk (accepted states)"),
-        (world_cls, "_exact_pairs", "distance: exact fcl + certificate"),
-        (Baornn, "_make_plan", "plans: coming steps bounded (incl. local models)"),
-        (Objective, "local_model", "local model of a new state"),
-        (Objective, "exact_state", "accepted state: FK + all-link distances"),
-        (Objective, "near_states", "exact antennae where the bounds overlap"),
-        (Objective, "nearby", "steps beyond the local model (FK, witness bounds)"),
-        (Recorder, "write_step", "recorder.write_step (all)"),
-        (Recorder, "_write_frame", "recorder frames (/tf, scene; 50 Hz)"),
+    pairs = lambda self, R, t, links: len(links)  # noqa: E731 - exact pairs per call
+    wrapped: list[tuple[Any, str, str, Callable[..., int] | None]] = [
+        (chain_cls, "fk_batch", "FK: chain.fk_batch (exact antennae, large steps)", None),
+        (chain_cls, "fk", "FK: chain.fk (accepted states)", None),
+        (world_cls, "_exact_pairs", "distance: exact fcl + certificate", pairs),
+        (Baornn, "_make_plan", "plans: coming steps bounded (incl. local models)", None),
+        (Objective, "local_model", "local model of a new state", None),
+        (Objective, "exact_state", "accepted state: FK + all-link distances", None),
+        (Objective, "near_states", "exact antennae where the bounds overlap", None),
+        (Objective, "nearby", "steps beyond the local model (FK, witness bounds)", None),
+        (Recorder, "write_step", "recorder.write_step (all)", None),
+        (Recorder, "_write_frame", "recorder frames (/tf, scene; 50 Hz)", None),
     ]
-    saved = [(cls, name, cls.__dict__[name]) for cls, name, _ in wrapped]
-    for cls, name, label in wrapped:
-        count = (lambda self, R, t, links: len(links)) if name == "_exact_pairs" else None
+    saved = [(cls, name, cls.__dict__[name]) for cls, name, _, _ in wrapped]
+    for cls, name, label, count in wrapped:
         tm.wrap(cls, name, label, count)
-    rec = Recorder(
-        tmp / "b.mcap",
-        run_metadata(exp, ["bench"]),
-        static_scene(exp),
-        attachments(exp),
-        overwrite=True,
-    )
+    rec = open_recorder(exp, tmp / "b.mcap", ["bench"], overwrite=True)
     sink = TimingSink(rec, len(exp.times))
     t0 = time.perf_counter_ns()
     try:
@@ -304,7 +296,7 @@ def main() -> None:
             "median": base["median_us"] / summary[k]["median_us"],
             "mean": base["mean_us"] / summary[k]["mean_us"],
         }
-        for k in ("optimised", "optimised+rec", "plain+rec")
+        for k in summary
     }
     result = {
         "steps": args.steps,
@@ -323,7 +315,7 @@ def main() -> None:
         f"{'speed-up':>10}{'(mean)':>8}"
     )
     for name, s in summary.items():
-        sp, sp_mean = base["median_us"] / s["median_us"], base["mean_us"] / s["mean_us"]
+        sp, sp_mean = ratio[name]["median"], ratio[name]["mean"]
         print(
             f"{name:<17}{s['median_us']:>10.1f}{s['p99_us']:>9.1f}{s['mean_us']:>9.1f}"
             f"{s['steps_per_s']:>9.0f}{sp:>9.1f}x{sp_mean:>7.1f}x"

@@ -15,7 +15,7 @@ from synthetic_run import write_run
 
 from baornn_cli import report
 from baornn_cli.errors import ConfigError, RunLogError
-from baornn_cli.report_render import JSON_KEYS, render_report, render_tables
+from baornn_cli.report_render import JSON_KEYS, json_keys_markdown, render_report, render_tables
 
 TS = 1e-3
 N = 5000
@@ -329,10 +329,6 @@ def test_bad_format_and_group_by_are_config_errors(tmp_path: Path) -> None:
 
 def test_readme_documents_every_json_key():
     """The README's JSON key table is exactly the one generated from JSON_KEYS."""
-    from pathlib import Path
-
-    from baornn_cli.report_render import json_keys_markdown
-
     readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
     start = readme.index("<!-- json-keys:start")
     block = readme[readme.index("\n", start) + 1 : readme.index("<!-- json-keys:end -->")]

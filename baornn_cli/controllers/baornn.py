@@ -62,13 +62,13 @@ class _Plan:
     Most steps are rejected and leave the state as it is; so when the controller arrives
     at a state it bounds the next :data:`PLAN_STEPS` steps' four points each (one local
     model evaluation, :meth:`Objective.local_columns`), as if the state stayed. A step uses
-    its entry only if its state, reference, direction and ``g_k``, ``lambda_k``,
-    ``delta_k`` (recomputed as always) are the planned ones.
+    its entry only if its state, reference and direction are the planned ones (its
+    ``g_k``, ``lambda_k`` and ``delta_k`` are then the planned ones too: the same function
+    of the same numbers, :meth:`Baornn._step_law`).
 
     Attributes:
         base: The state the plan starts from.
         keys: Each step's reference (bytes).
-        g: Each step's ``g_k``; ``lam``, ``delta``: its ``lambda_k`` and ``delta_k``.
         dirs: Each step's direction ``b`` (the objects the steps will draw).
         Q: Per step the antennae, then the candidates for direction +1 and -1, (4K, m).
         cols: The local model at the rows of ``Q``.
@@ -77,9 +77,6 @@ class _Plan:
 
     base: State
     keys: list[bytes]
-    g: list[float]
-    lam: list[float]
-    delta: list[float]
     dirs: list[np.ndarray]
     Q: np.ndarray
     cols: Columns
@@ -133,9 +130,9 @@ class Baornn:
         """``clip(q_k + s b)`` for each step s, shape (len(steps), m).
 
         ``s = lambda, -lambda`` are the antennae (eq. 15), ``s = -delta * direction`` the
-        candidate (eq. 18).
+        candidate (eq. 18). ``b`` is one direction (m,) or one per step (len(steps), m).
         """
-        Q = np.multiply.outer(steps, b)
+        Q = np.asarray(steps)[:, None] * b
         Q += q_k
         return self._clipped(Q)
 
@@ -146,13 +143,16 @@ class Baornn:
 
     def _antennae(self, state: State, x_ref: np.ndarray) -> tuple[float, float, float, np.ndarray]:
         """``g_k``, ``lambda_k``, ``delta_k`` (eqs. 22, 23) and the unit direction ``b``."""
-        obj = self.objective
-        g_k = obj.value(state, x_ref)
-        size = obj.tracking(state, x_ref) if self.gains.antenna_from_tracking else g_k
-        lam = self.gains.c1 * math.sqrt(size) if math.isfinite(size) else 0.0
-        delta = self.gains.c2 * lam
         b = self._dirs.popleft() if self._dirs else self._draw()
-        return g_k, lam, delta, b
+        return (*self._step_law(state, x_ref), b)
+
+    def _step_law(self, state: State, x_ref: np.ndarray) -> tuple[float, float, float]:
+        """``g_k = value(state)``, ``lambda_k = c1 sqrt(g_k)`` and ``delta_k = c2 lambda_k``."""
+        e = self.objective.tracking(state, x_ref)
+        g_k = e + state.penalty  # Objective.value
+        size = e if self.gains.antenna_from_tracking else g_k
+        lam = self.gains.c1 * math.sqrt(size) if math.isfinite(size) else 0.0
+        return g_k, lam, self.gains.c2 * lam
 
     def _draw(self) -> np.ndarray:
         """A unit direction from the generator (one draw of m normals)."""
@@ -169,54 +169,31 @@ class Baornn:
     def _make_plan(self, base: State, X: np.ndarray, dirs: list[np.ndarray]) -> _Plan | None:
         """Bound the coming steps from ``base`` (references X (K, 3), directions ``dirs``).
 
-        ``g_k``, ``lambda_k``, ``delta_k`` are computed as :meth:`_antennae` does (the same
-        IEEE operations), the points as :meth:`_points`. The plan ends before the first
-        step beyond the local model's reach; None if that is the first.
+        The plan ends before the first step beyond the local model's reach; None if that
+        is the first.
         """
-        gains, obj = self.gains, self.objective
-        c1, c2, from_tracking, pen = gains.c1, gains.c2, gains.antenna_from_tracking, base.penalty
-        x0, x1, x2 = base.x_ee.tolist()
         B = np.array(dirs)
         a = np.abs(B)
-        keys, g, lam, delta, steps = [], [], [], [], []
+        keys, steps = [], []
         for x, l1 in zip(X, a.sum(axis=1).tolist(), strict=True):
-            r0, r1, r2 = x.tolist()
-            e0, e1, e2 = r0 - x0, r1 - x1, r2 - x2
-            e = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)  # Objective.tracking
-            g_j = e + pen
-            size = e if from_tracking else g_j
-            lam_j = c1 * math.sqrt(size) if math.isfinite(size) else 0.0
-            delta_j = c2 * lam_j
-            if max(lam_j, delta_j) * l1 > D_CAP:
+            _, lam, delta = self._step_law(base, x)
+            if max(lam, delta) * l1 > D_CAP:
                 break
             keys.append(x.tobytes())
-            g.append(g_j)
-            lam.append(lam_j)
-            delta.append(delta_j)
-            steps += [lam_j, -lam_j, -delta_j, delta_j]
+            steps += [lam, -lam, -delta, delta]
         K = len(keys)
         if not K:
             return None
-        S = np.array(steps)
-        Q = S[:, None] * np.repeat(B[:K], 4, axis=0)
-        Q += base.q
-        cols = obj.local_columns(base, self._clipped(Q), a[:K], np.abs(S))
-        return None if cols is None else _Plan(base, keys, g, lam, delta, dirs[:K], Q, cols)
+        Q = self._points(base.q, np.repeat(B[:K], 4, axis=0), steps)
+        cols = self.objective.local_columns(base, Q, a[:K], np.abs(steps))
+        return None if cols is None else _Plan(base, keys, dirs[:K], Q, cols)
 
-    def _planned(
-        self, state: State, x_ref: np.ndarray, g_k: float, lam: float, delta: float, b: np.ndarray
-    ) -> tuple[_Plan, int] | None:
+    def _planned(self, state: State, x_ref: np.ndarray, b: np.ndarray) -> tuple[_Plan, int] | None:
         """This step's entry in the current plan (a new plan if it has none), or None."""
         plan = self._plan
         if plan is not None and plan.base is state and plan.next < len(plan.keys):
             j = plan.next
-            if (
-                plan.dirs[j] is b
-                and plan.g[j] == g_k
-                and plan.lam[j] == lam
-                and plan.delta[j] == delta
-                and plan.keys[j] == x_ref.tobytes()
-            ):
+            if plan.dirs[j] is b and plan.keys[j] == x_ref.tobytes():
                 plan.next = j + 1
                 return plan, j
         upcoming = self._upcoming[: PLAN_STEPS - 1] if self._ahead else self._upcoming[:0]
@@ -268,7 +245,7 @@ class Baornn:
         # The antennae and both possible candidates (direction +-1), bounded in one batch:
         # from the plan (local model, no FK), else from nearby exact states.
         planning = self._acceptance < PLAN_MAX_ACCEPTANCE
-        planned = self._planned(state, x_ref, g_k, lam, delta, b) if planning else None
+        planned = self._planned(state, x_ref, b) if planning else None
         if planned is not None:
             plan, j = planned
             Q = plan.Q[4 * j : 4 * j + 4]
@@ -338,7 +315,7 @@ class Baornn:
         g_c = obj.value(cand, x_ref)
         if not (cand.feasible and g_c < g_k):
             return reject
-        obj.accept(cand)  # the next base; its plan is part of moving there
+        # The next base (exact_state accepted it); its plan is part of moving there.
         if self._ahead and len(self._upcoming) and self._acceptance < PLAN_MAX_ACCEPTANCE:
             X = self._upcoming[:PLAN_STEPS]
             self._plan = self._make_plan(cand, X, self._peek(len(X)))

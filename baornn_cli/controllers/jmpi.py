@@ -39,6 +39,7 @@ import numpy as np
 from baornn_cli.controllers.base import StepOutput
 from baornn_cli.controllers.gains import check_ranges
 from baornn_cli.controllers.velocity import (
+    adaptive_damping,
     integrate,
     pseudoinverse,
     scale_to_limits,
@@ -153,7 +154,8 @@ class Jmpi:
         while True:
             Ja = J * active
             pinv, null = self._pinv(Ja)
-            null *= active[:, None] & active[None, :]
+            if not active.all():  # joints clamped at a limit leave the null space
+                null *= active[:, None] & active[None, :]
             qdot = self._avoid(fixed + pinv @ (v - J @ fixed), null, row)
             q_next = q + ts * qdot
             over = active & ((q_next > upper) | (q_next < lower))
@@ -218,9 +220,5 @@ class JmpiNullspace(Jmpi):
         if deficit <= 0.0 or norm2 == 0.0:
             return qdot
         # (J_n N)⁺ as damped least squares, same adaptive rule as for J: bounded as N J_nᵀ → 0.
-        g = self.ns
-        sigma = math.sqrt(norm2)
-        lam2 = 0.0
-        if sigma < g.epsilon:
-            lam2 = g.damping * g.damping * (1.0 - (sigma / g.epsilon) ** 2)
+        lam2 = adaptive_damping(math.sqrt(norm2), self.ns.damping, self.ns.epsilon)
         return qdot + a * JnN * (deficit / (norm2 + lam2))

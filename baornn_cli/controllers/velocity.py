@@ -49,12 +49,23 @@ class Pseudoinverse:
         pinv: ``J⁺``, shape (m, n).
         null: ``I - V_r V_rᵀ``, the exact projector onto the null space of the rank-r part of
             ``J`` (singular values above the cutoff), shape (m, m).
-        sigma_min: Smallest singular value of ``J``.
     """
 
     pinv: np.ndarray
     null: np.ndarray
-    sigma_min: float
+
+
+def adaptive_damping(sigma: float, damping: float, epsilon: float) -> float:
+    """``λ² = damping² (1 - (σ/ε)²)`` for ``σ < ε``, else 0 (Maciejewski and Klein 1988).
+
+    Args:
+        sigma: Smallest singular value [m/rad].
+        damping: Maximum damping factor λ_max [m/rad] (0: none).
+        epsilon: Singular value below which damping starts [m/rad].
+    """
+    if damping > 0.0 and sigma < epsilon:
+        return damping * damping * (1.0 - (sigma / epsilon) ** 2)
+    return 0.0
 
 
 def pseudoinverse(
@@ -75,10 +86,7 @@ def pseudoinverse(
     """
     U, s, Vt = np.linalg.svd(J)
     n = len(s)
-    s_min = float(s[-1])
-    lam2 = 0.0
-    if damping > 0.0 and s_min < epsilon:
-        lam2 = damping * damping * (1.0 - (s_min / epsilon) ** 2)
+    lam2 = adaptive_damping(float(s[-1]), damping, epsilon)
     keep = s > cutoff
     w = np.zeros(n)
     w[keep] = s[keep] / (s[keep] ** 2 + lam2)
@@ -88,7 +96,7 @@ def pseudoinverse(
     pinv = (V * w) @ U.T
     Vr = Vt[: int(keep.sum())]
     null = np.eye(J.shape[1]) - Vr.T @ Vr
-    return Pseudoinverse(pinv, null, s_min)
+    return Pseudoinverse(pinv, null)
 
 
 def scale_to_limits(qdot: np.ndarray, velocity: np.ndarray) -> np.ndarray:
