@@ -62,6 +62,14 @@ RunLogsArg = Annotated[
     list[Path],
     typer.Argument(metavar="RUN.mcap", help="Run logs (.mcap).", exists=True, dir_okay=False),
 ]
+EngineOpt = Annotated[
+    str | None,
+    typer.Option(
+        "--engine",
+        metavar="coal|fcl",
+        help="Geometry engine: coal (pinocchio + coal, default) or fcl (certified python-fcl).",
+    ),
+]
 PkgOpt = Annotated[
     list[Path] | None,
     typer.Option(
@@ -132,6 +140,7 @@ def run(
             help="Controller gain NAME=VALUE (baselines; repeatable).",
         ),
     ] = None,
+    engine: EngineOpt = None,
     dmin_constraint: Annotated[
         bool | None,
         typer.Option(
@@ -203,6 +212,7 @@ def run(
         "package_paths": package_path,
         "controller": controller,
         "gains": gain,
+        "engine": engine,
         "dmin_constraint": dmin_constraint,
         "duration": duration,
         "iterations": iterations,
@@ -399,6 +409,7 @@ def sweep(
     rerun: Annotated[
         bool, typer.Option("--rerun", help="Ignore complete MCAPs; run every point again.")
     ] = False,
+    engine: EngineOpt = None,
     quiet: Annotated[
         bool, typer.Option("--quiet", "-q", help="No progress bar or summary.")
     ] = False,
@@ -410,7 +421,7 @@ def sweep(
     from baornn_cli.sweep_plot import plot_tradeoff
     from baornn_cli.sweep_spec import expand, load_sweep
 
-    spec = load_sweep(sweep_file)  # a bad sweep file fails here, before any progress bar
+    spec = load_sweep(sweep_file, engine)  # a bad sweep file fails here, before any progress bar
     with _sweep_progress(not quiet) as progress:
         result = run_points(spec, expand(spec), workers, scheduler, progress, resume=not rerun)
     if plot:
@@ -477,6 +488,7 @@ def inspect(
     geometry: Annotated[
         bool, typer.Option("--geometry", help="With --json: world-frame hull vertices.")
     ] = False,
+    engine: EngineOpt = None,
 ) -> None:
     """Check a robot model and scene: joints, links, end effector and distances at q."""
     from baornn_cli.inspection import inspect_model
@@ -488,12 +500,23 @@ def inspect(
         tuple(package_path or ()),
         _parse_floats(q, "--q") if q is not None else None,
         geometry,
+        _engine(engine),
     )
     if as_json:
         typer.echo(json.dumps(info))
         return
     for renderable in inspection_tables(info):
         out_console.print(renderable)
+
+
+def _engine(name: str | None) -> str:
+    from baornn_cli.config import ENGINES
+
+    if name is None:
+        return ENGINES[0]
+    if name not in ENGINES:
+        raise ConfigError(f"--engine: unknown {name!r} (allowed: {', '.join(ENGINES)})")
+    return name
 
 
 def _fail(message: str, code: int) -> None:

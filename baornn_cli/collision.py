@@ -11,15 +11,9 @@ fcl's GJK also stops early on ties (parallel faces, aligned edges: e.g. a point
 2 m from a unit cube's face centre gives 1.658 instead of 1.5). So every fcl
 answer is *certified*: its witness points give an upper bound, the slab between
 the two support planes normal to their difference a lower bound; the answer is
-accepted when the bounds agree to :data:`EXACT_TOL` (1 µm), and otherwise
-recomputed by a slow but robust GJK in numpy. Distances are therefore exact to
-1 µm whenever they are positive — including every ``link_distances`` value in a run
-log, which comes from this same function (:meth:`CollisionWorld.pair_witnesses`).
-
-**Determinism**: the value of a (link, pose) pair is a function of that pair alone,
-bit for bit, whichever other pairs share the query (the certificate's arithmetic is per
-pair; tested). The optimised control path queries only the links that can matter and
-relies on this to reproduce the plain path exactly.
+accepted when the bounds agree to :data:`EXACT_TOL`, and otherwise recomputed by
+a slow but robust GJK in numpy. Distances are therefore exact to that tolerance
+whenever they are positive.
 
 **Penetration convention**: a distance ``<= 0`` means contact. Its negative
 value is minus the penetration depth as estimated by fcl's EPA (approximate,
@@ -31,7 +25,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import fcl
 import numpy as np
@@ -76,25 +69,6 @@ def _segment_hits(hull: Hull, p: np.ndarray, q: np.ndarray, tol: float = 1e-9) -
     return lo <= hi + 1e-12
 
 
-@dataclass(frozen=True, slots=True)
-class Witnesses:
-    """Exact distances of (link, pose) pairs with what certified them, world frame.
-
-    Attributes:
-        d: Distances [m], shape (k,).
-        p_link: Witness points on the links [m], shape (k, 3).
-        p_obs: Witness points on the obstacle [m], shape (k, 3).
-        normal: Unit normal of the certificate's slab, shape (k, 3).
-        obs_min: The obstacle's support ``min u.x`` along ``normal`` [m], shape (k,).
-    """
-
-    d: np.ndarray
-    p_link: np.ndarray
-    p_obs: np.ndarray
-    normal: np.ndarray
-    obs_min: np.ndarray
-
-
 class CollisionWorld:
     """Convex hulls of robot links and obstacles, and the exact distances between them.
 
@@ -133,9 +107,6 @@ class CollisionWorld:
         self._padded = np.array(
             [np.vstack([v, np.repeat(v[:1], vmax - len(v), axis=0)]) for v in self.link_hulls]
         ).reshape(-1, vmax, 3)
-        self._padded_h = np.concatenate(  # homogeneous, (L, 4, V)
-            [self._padded.transpose(0, 2, 1), np.ones((len(self._padded), 1, vmax))], axis=1
-        )
 
         self._obs_core: list[np.ndarray] = []
         self._obs_hull: list[Hull | None] = []
@@ -161,11 +132,6 @@ class CollisionWorld:
             self._obs_core_t.append(np.ascontiguousarray(core.T))
             self._obs_hull.append(hull)
             self._obs_radius.append(float(o.radius))
-        #: Largest distance of a hull vertex from its link frame's origin [m], shape (L,):
-        #: a pose change (dR, dt) moves every point of link i by <= |dt| + |dR|_2 r_i.
-        self.link_radius = np.array(
-            [float(np.sqrt((v * v).sum(axis=1)).max()) for v in self.link_hulls]
-        )
         self._req = fcl.DistanceRequest(enable_nearest_points=True, enable_signed_distance=True)
 
     # ---------------------------------------------------------------- bounds
@@ -203,18 +169,12 @@ class CollisionWorld:
         self, T_links: np.ndarray, links: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Exact distance of each link in ``links`` to its nearest obstacle, with witnesses."""
-        return self._exact_pairs(T_links[links, :3, :3], T_links[links, :3, 3], links)[:3]
+        return self._exact_pairs(T_links[links, :3, :3], T_links[links, :3, 3], links)
 
     def _exact_pairs(
         self, R: np.ndarray, t: np.ndarray, links: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Exact distance of link ``links[i]`` at pose ``(R[i], t[i])`` to its nearest obstacle.
-
-        The value of each pair is a deterministic function of that pair alone (the
-        same pose gives the same bits whatever else is in the batch): fcl's GJK keeps
-        no state between queries, the certificate's arithmetic is per pair (scalar,
-        or numpy products stacked per pair), and its fallback sees only that pair.
-        The optimised control path relies on this to reproduce the plain one.
 
         Args:
             R: Link rotations, shape (k, 3, 3).
@@ -222,13 +182,11 @@ class CollisionWorld:
             links: Link index of each pair, shape (k,); repeats allowed.
 
         Returns:
-            ``(d (k,), p_link (k, 3), p_obstacle (k, 3), u (k, 3), obs_min (k,))`` [m],
-            world frame; ``u`` is the certificate's slab normal and ``obs_min`` the
-            obstacle's support ``min u.x`` (for the nearest obstacle).
+            ``(d (k,), p_link (k, 3), p_obstacle (k, 3))`` [m], world frame.
         """
         objs = [self._link_objs[li] for li in links]
         req, distance, result = self._req, fcl.distance, fcl.DistanceResult
-        best = best_a = best_b = best_u = best_om = np.zeros(0)
+        best = best_a = best_b = np.zeros(0)
         for j, oobj in enumerate(self._obs_objs):
             dl: list[float] = []
             wl: list[np.ndarray] = []
@@ -239,7 +197,7 @@ class CollisionWorld:
                 dl.append(distance(obj, oobj, req, res))
                 wl.extend(res.nearest_points)
             w = np.array(wl).reshape(-1, 2, 3)
-            d, pa, pb, u, om = self._certify(j, links, R, t, dl, w)
+            d, pa, pb = self._certify(j, links, R, t, dl, w)
             r = self._obs_radius[j]
             if r > 0:  # move the obstacle witness from the core to the surface
                 gap = pa - pb
@@ -247,12 +205,11 @@ class CollisionWorld:
                 pb = np.where(d[:, None] > 0, pb + gap * (r / np.where(norm > 0, norm, 1.0)), pb)
                 d = d - r
             if j == 0:
-                best, best_a, best_b, best_u, best_om = d, pa, pb, u, om
+                best, best_a, best_b = d, pa, pb
                 continue
             better = d < best
             best[better], best_a[better], best_b[better] = d[better], pa[better], pb[better]
-            best_u[better], best_om[better] = u[better], om[better]
-        return best, best_a, best_b, best_u, best_om
+        return best, best_a, best_b
 
     def _certify(
         self,
@@ -262,7 +219,7 @@ class CollisionWorld:
         t: np.ndarray,
         d_fcl: list[float],
         w: np.ndarray,
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Accept fcl's core distances that a separating slab proves; redo the others.
 
         For fcl's witnesses ``pa`` (link) and ``pb`` (obstacle core), ``u = (pb - pa)/|pb - pa|``:
@@ -279,8 +236,7 @@ class CollisionWorld:
             w: fcl's witnesses ``(pa, pb)`` [m], shape (k, 2, 3).
 
         Returns:
-            ``(d (k,), pa (k, 3), pb (k, 3))``, certified (or recomputed) [m], and the
-            slab's ``u`` (k, 3) and ``min u.x`` over the obstacle (k,) [m].
+            ``(d (k,), pa (k, 3), pb (k, 3))``, certified (or recomputed) [m].
         """
         tol, sqrt = EXACT_TOL, math.sqrt
         n = (w[:, 1] - w[:, 0]).tolist()
@@ -331,7 +287,7 @@ class CollisionWorld:
                     d[i], pa[i], pb[i] = 0.0, a, b
                     continue
             d[i] = min(d[i], 0.0)
-        return d, pa, pb, ua, om_a
+        return d, pa, pb
 
     def _verified_contact(
         self, j: int, li: int, R: np.ndarray, t: np.ndarray, pa: np.ndarray, pb: np.ndarray
@@ -358,48 +314,6 @@ class CollisionWorld:
         if not self._obs_objs or not self.n_links:
             return np.full(self.n_links, np.inf)
         return self._exact(np.asarray(T_links, float), np.arange(self.n_links))[0]
-
-    def pair_distances(self, R: np.ndarray, t: np.ndarray, links: np.ndarray) -> np.ndarray:
-        """Exact distance of link ``links[i]`` posed at ``(R[i], t[i])`` to its nearest obstacle.
-
-        Each value equals, bit for bit, what :meth:`link_distances` gives that link at
-        that pose (whatever the other pairs are), so callers may query any subset.
-
-        Args:
-            R: World rotations of the links, shape (k, 3, 3).
-            t: World positions of the link frames [m], shape (k, 3).
-            links: Link index of each pair, shape (k,) int; repeats allowed.
-
-        Returns:
-            Distances [m], shape (k,); +inf if there are no obstacles.
-        """
-        links = np.asarray(links, dtype=np.intp)
-        if not self._obs_objs or not len(links):
-            return np.full(len(links), np.inf)
-        return self._exact_pairs(R, t, links)[0]
-
-    def pair_witnesses(self, R: np.ndarray, t: np.ndarray, links: np.ndarray) -> Witnesses:
-        """:meth:`pair_distances` with witness points and certificate slabs, world frame."""
-        links = np.asarray(links, dtype=np.intp)
-        if not self._obs_objs or not len(links):
-            nan = np.full((len(links), 3), np.nan)
-            inf = np.full(len(links), np.inf)
-            return Witnesses(inf, nan, nan, nan, inf.copy())
-        return Witnesses(*self._exact_pairs(R, t, links))
-
-    @property
-    def single_plain_obstacle(self) -> bool:
-        """Whether the scene is one obstacle without radius (witness bounds then apply)."""
-        return len(self._obs_objs) == 1 and self._obs_radius[0] == 0
-
-    @property
-    def padded_link_hulls_h(self) -> np.ndarray:
-        """Link hull vertices, link frame, homogeneous, shape (L, 4, V) [m].
-
-        Padded to a common count V by repeating a vertex; ``T[:3] @ padded`` are the world
-        vertices of a link at pose ``T``.
-        """
-        return self._padded_h
 
     def min_distance(self, T_links: np.ndarray) -> tuple[float, int]:
         """Exact minimum link–obstacle distance and its link, skipping links that cannot win.

@@ -26,6 +26,9 @@ from baornn_cli.userfiles import as_bool, as_int, as_mapping, as_number, as_str,
 CONTROLLERS: tuple[str, ...] = ("baornn", "jmpi", "jmpi-nullspace", "qp")
 """Controller names ``RunConfig.controller`` may take."""
 
+ENGINES: tuple[str, ...] = ("coal", "fcl")
+"""Geometry engines ``RunConfig.engine`` may take (:mod:`baornn_cli.engine`); coal first."""
+
 
 class _RangeError(ConfigError):
     """A value outside its range; carries the field so loaders can name the file key."""
@@ -46,7 +49,7 @@ _RANGES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "iterations": (lambda v: v >= 1, "integer ≥ 1"),
     "ts": (lambda v: v > 0, "ts > 0 [s]"),
     "seed": (lambda v: v >= 0, "integer ≥ 0"),
-    "duration": (lambda v: v is None or v > 0, "duration > 0 [s], or null for the whole path"),
+    "duration": (lambda v: v is None or v >= 0, "duration ≥ 0 [s], or null for the whole path"),
 }
 
 
@@ -118,10 +121,12 @@ class RunConfig:
         seed: Seed of the controller's random generator, ≥ 0.
         q0: Start configuration [rad or m], shape (m,); None = home. Its length
             is checked against the robot by the run, not here.
-        duration: Run only the first ``duration`` seconds [s] (> 0); None = whole path.
+        duration: Run only the first ``duration`` seconds [s] (≥ 0; 0 runs step 0 only);
+            None = whole path.
         out: Output MCAP; None = :func:`default_output`.
         gains: Controller-specific gains by name (baseline controllers; see
             ``baornn_cli.controllers.registry.GAIN_NAMES``).
+        engine: Geometry engine, one of :data:`ENGINES`.
 
     """
 
@@ -138,6 +143,7 @@ class RunConfig:
     duration: float | None = None
     out: Path | None = None
     gains: Mapping[str, float] = field(default_factory=dict)
+    engine: str = "coal"
 
     def __post_init__(self) -> None:
         if not isinstance(self.traj, str) or not self.traj.strip():
@@ -147,6 +153,10 @@ class RunConfig:
                 "RunConfig",
                 "controller",
                 f"unknown {self.controller!r} (allowed: {', '.join(CONTROLLERS)})",
+            )
+        if self.engine not in ENGINES:
+            raise _RangeError(
+                "RunConfig", "engine", f"unknown {self.engine!r} (allowed: {', '.join(ENGINES)})"
             )
         if self.q0 is not None:
             q0 = tuple(self.q0)
@@ -278,6 +288,7 @@ def _key_table() -> dict[str, tuple[str, _Parse]]:
             "duration": ("duration", parse["float"]),
             "out": ("out", _as_path),
             "gains": ("gains", _as_gains),
+            "engine": ("engine", _scalar(as_str)),
         }
     )
     return keys

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from baornn_cli.collision import CollisionWorld
+from baornn_cli.engine import make_engine
 from baornn_cli.errors import ConfigError
 from baornn_cli.robot import load_robot
 from baornn_cli.scene import load_scene
@@ -26,6 +26,7 @@ def inspect_model(
     package_paths: Sequence[Path] = (),
     q: Sequence[float] | None = None,
     geometry: bool = False,
+    engine: str = "coal",
 ) -> dict[str, Any]:
     """Describe a robot and scene at configuration ``q`` (JSON-able dict; keys in the README).
 
@@ -36,10 +37,11 @@ def inspect_model(
         package_paths: Directories searched for ``package://`` meshes.
         q: Joint positions [rad or m] (None: home).
         geometry: Also return world-frame hull vertices of links and obstacles.
+        engine: Geometry engine that computes the distances (``coal`` or ``fcl``).
     """
     robot = load_robot(urdf, ee_link, package_paths)
     world_scene = load_scene(scene)
-    world = CollisionWorld([link.points for link in robot.collision_links], world_scene)
+    eng = make_engine(engine, robot, world_scene)
     m = len(robot.joints)
     qv = robot.home.copy() if q is None else np.asarray(q, dtype=float)
     if qv.shape != (m,):
@@ -47,9 +49,10 @@ def inspect_model(
             f"--q: has {qv.size} values, the robot has {m} joints "
             f"({', '.join(j.name for j in robot.joints)})"
         )
-    poses, x_ee = robot.fk(qv)
+    poses = eng.poses(qv)
+    x_ee = eng.ee_position(qv)
     T_links = poses[robot.collision_frames]
-    d = world.link_distances(T_links) if world.n_links else np.zeros(0)
+    d = eng.link_distances(qv)
     names = [link.name for link in robot.collision_links]
     info: dict[str, Any] = {
         "robot": robot.name,
@@ -67,9 +70,10 @@ def inspect_model(
         "links": names,
         "link_counts": {
             link.name: {"vertices": len(link.points), "hull_vertices": len(hull)}
-            for link, hull in zip(robot.collision_links, world.link_hulls, strict=True)
+            for link, hull in zip(robot.collision_links, eng.link_hulls, strict=True)
         },
         "ee_link": robot.ee_link,
+        "engine": eng.name,
         "q": qv.tolist(),
         "ee_position": x_ee.tolist(),
         "link_poses": {n: poses[i].tolist() for i, n in enumerate(robot.frame_names)},
@@ -80,10 +84,10 @@ def inspect_model(
     if geometry:
         info["link_hulls"] = {
             n: (hull @ T[:3, :3].T + T[:3, 3]).tolist()
-            for n, hull, T in zip(names, world.link_hulls, T_links, strict=True)
+            for n, hull, T in zip(names, eng.link_hulls, T_links, strict=True)
         }
         info["obstacle_hulls"] = {
             o.name: h.tolist()
-            for o, h in zip(world_scene.obstacles, world.obstacle_hulls, strict=True)
+            for o, h in zip(world_scene.obstacles, eng.obstacle_hulls(), strict=True)
         }
     return info

@@ -170,44 +170,28 @@ class KinematicChain:
                 mm(P[p].reshape(4 * n, 4), const[i], out=P[i].reshape(4 * n, 4))
         return P.transpose(1, 0, 2, 3)
 
+    def links(self) -> list[tuple[int, int, int, np.ndarray]]:
+        """Each non-root frame as ``(frame, parent, joint, T)``, topological order.
+
+        ``joint`` is the actuated joint moving the frame (-1 if fixed or held) and ``T`` its
+        joint origin ``T_o`` (actuated) or its constant local transform, shape (4, 4). With
+        :attr:`axes` and :attr:`prismatic` this is the whole model (the coal engine builds
+        its pinocchio model from it).
+        """
+        return [
+            (i, p, j, (self._ABC[j, 0].reshape(4, 4) if j >= 0 else self._const[i]).copy())
+            for i, p, j in self._pairs
+        ]
+
     @property
-    def revolute_only(self) -> bool:
-        """Whether every actuated joint is revolute (or continuous)."""
-        return not self._pris_idx.size
+    def axes(self) -> np.ndarray:
+        """Unit axis of each actuated joint in its frame, shape (m, 3)."""
+        return self._axes
 
-    def joint_reach(self) -> np.ndarray:
-        """Configuration-independent bounds on how far each frame is from each joint's axis point.
-
-        ``reach[f, j]`` bounds ``|o_f - o_j|`` over all configurations, where ``o_f`` is frame
-        f's origin and ``o_j`` the origin of joint j's frame (a point on its axis): the sum of
-        the offset lengths along the tree from joint j's frame to f (each frame's origin is a
-        fixed offset from its parent's, for revolute and fixed joints). 0 where joint j does
-        not move frame f. Only for revolute chains (a prismatic offset is unbounded).
-
-        Returns:
-            Bounds [m], shape (F, m).
-        """
-        if not self.revolute_only:
-            raise ValueError("joint reach is bounded only for revolute chains")
-        reach = np.zeros((self.n_frames, self.n_joints))
-        for i, p, j in self._pairs:
-            offset = (self._ABC[j, 0] if j >= 0 else self._const[i].ravel())[[3, 7, 11]]
-            reach[i] = (reach[p] + np.linalg.norm(offset)) * self.ancestors[p]
-            if j >= 0:
-                reach[i, j] = 0.0
-        return reach
-
-    def joint_axes(self, poses: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """World axis ``w_j`` and axis point ``o_j`` (joint frame origin) of each joint.
-
-        Args:
-            poses: Frame poses at the configuration, from :meth:`fk`, shape (F, 4, 4).
-
-        Returns:
-            ``(w, o)``, each shape (m, 3).
-        """
-        jf = poses[self._joint_frames]
-        return (jf[:, :3, :3] @ self._axes[:, :, None])[..., 0], jf[:, :3, 3]
+    @property
+    def prismatic(self) -> np.ndarray:
+        """Whether each actuated joint is prismatic, shape (m,)."""
+        return self._prismatic
 
     def point_jacobian(self, poses: np.ndarray, frame: int, p_world: np.ndarray) -> np.ndarray:
         """Return the position Jacobian of a point rigidly attached to ``frame``.

@@ -15,10 +15,12 @@ A scene file is a YAML list of obstacles, or a mapping with the key
 
 World point = R (scale * v) + position. The collision geometry of an obstacle is
 the convex hull of its vertices (a non-convex mesh is replaced by its hull, the
-paper's choice) grown by a radius: spheres and capsules are exactly a point or a
-segment plus a radius; a box is its 8 corners; a cylinder is the prism of a
-regular 32-gon *circumscribing* its circle (conservative: distances are at most
-``radius * (1/cos(pi/32) - 1)`` ≈ 0.5 % of the radius too small).
+paper's choice) or an exact primitive. The coal engine (the default) uses the
+primitives exactly (``Obstacle.dims``). The fcl engine uses ``core`` grown by
+``radius``: spheres and capsules are exactly a point or a segment plus a radius; a
+box is its 8 corners; a cylinder is the prism of a regular 32-gon *circumscribing*
+its circle (conservative: distances are at most ``radius * (1/cos(pi/32) - 1)``
+≈ 0.5 % of the radius too small).
 """
 
 from __future__ import annotations
@@ -73,6 +75,8 @@ class Obstacle:
             geometry is conv(core) grown by ``radius`` (C = 1 sphere, 2 capsule).
         radius: Growth radius of the core [m] (0 for polytopes).
         source: The mesh file for kind "mesh", else None.
+        dims: Exact primitive dimensions, scaled [m]: box ``(x, y, z)`` (full sizes),
+            sphere ``(r,)``, cylinder and capsule ``(r, length)``; ``()`` for meshes.
     """
 
     name: str
@@ -83,6 +87,7 @@ class Obstacle:
     core: np.ndarray
     radius: float
     source: Path | None = None
+    dims: tuple[float, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
@@ -233,7 +238,8 @@ def _obstacle(src: Path, i: int, item: Any) -> Obstacle:
         scale = np.full(3, _positive(src, f"{at}.scale", raw_scale))
     pose = np.eye(4)
     pose[:3, :3], pose[:3, 3] = rot, position
-    verts, faces, core, radius, mesh_path = _shape(src, f"{at}.{kind}", kind, item[kind], scale)
+    shape = _shape(src, f"{at}.{kind}", kind, item[kind], scale)
+    verts, faces, core, radius, mesh_path, dims = shape
     if kind == "mesh":
         try:
             convex_hull(core * scale)
@@ -251,15 +257,19 @@ def _obstacle(src: Path, i: int, item: Any) -> Obstacle:
         core @ to_world.T + position,
         radius,
         mesh_path,
+        dims,
     )
 
 
 def _shape(
     src: Path, at: str, kind: str, spec: Any, scale: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, Path | None]:
-    """Return display (vertices, faces), core and radius in the (scaled) obstacle frame."""
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, Path | None, tuple[float, ...]]:
+    """Return display (vertices, faces), core, radius, mesh file and exact dimensions.
+
+    Everything in the (scaled) obstacle frame.
+    """
     if kind == "mesh":
-        return _mesh(src, at, spec)
+        return (*_mesh(src, at, spec), ())
     if not isinstance(spec, dict):
         raise SceneError(f"{where(src, at)}: expected a mapping with {', '.join(_SHAPES[kind])}")
     for key in spec:
@@ -275,7 +285,8 @@ def _shape(
         if (size <= 0).any():
             raise SceneError(f"{where(src, f'{at}.size')}: must be > 0, got {spec['size']!r}")
         box = trimesh.creation.box(extents=size * scale)
-        return box.vertices, box.faces, box.vertices.copy(), 0.0, None
+        dims = tuple(float(v) for v in size * scale)
+        return box.vertices, box.faces, box.vertices.copy(), 0.0, None, dims
     radius = _positive(src, f"{at}.radius", spec["radius"])
     if kind == "sphere":
         if np.ptp(scale) > 0:
@@ -284,21 +295,21 @@ def _shape(
             )
         r = radius * scale[0]
         ball = trimesh.creation.icosphere(subdivisions=3, radius=r)
-        return ball.vertices, ball.faces, np.zeros((1, 3)), r, None
+        return ball.vertices, ball.faces, np.zeros((1, 3)), r, None, (float(r),)
     if scale[0] != scale[1]:
         raise SceneError(f"{where(src, at)}: a {kind} needs scale x == y, got {scale.tolist()}")
     r, length = radius * scale[0], _positive(src, f"{at}.length", spec["length"]) * scale[2]
     if kind == "capsule":
         cap = trimesh.creation.capsule(height=length, radius=r, count=[32, 32])
         core = np.array([[0.0, 0.0, -length / 2], [0.0, 0.0, length / 2]])
-        return cap.vertices, cap.faces, core, r, None
+        return cap.vertices, cap.faces, core, r, None, (float(r), float(length))
     cyl = trimesh.creation.cylinder(radius=r, height=length, sections=64)
     t = (np.arange(CYLINDER_SIDES) + 0.5) * 2 * np.pi / CYLINDER_SIDES
     ring = np.c_[np.cos(t), np.sin(t)] * (r / math.cos(math.pi / CYLINDER_SIDES))
     core = np.vstack(
         [np.c_[ring, np.full(len(t), -length / 2)], np.c_[ring, np.full(len(t), length / 2)]]
     )
-    return cyl.vertices, cyl.faces, core, 0.0, None
+    return cyl.vertices, cyl.faces, core, 0.0, None, (float(r), float(length))
 
 
 def _mesh(

@@ -15,12 +15,12 @@ from typing import Protocol
 
 import numpy as np
 
-from baornn_cli.collision import CollisionWorld
 from baornn_cli.config import RunConfig
 from baornn_cli.controllers.base import Controller
 from baornn_cli.controllers.registry import check_gains, make_controller
+from baornn_cli.engine import Engine, make_engine
 from baornn_cli.errors import ConfigError, InfeasibleError
-from baornn_cli.objective import Objective, ObjectiveParams, State
+from baornn_cli.objective import Objective, ObjectiveParams
 from baornn_cli.robot import Robot, load_robot
 from baornn_cli.runstats import RunStats
 from baornn_cli.scene import Scene, load_scene
@@ -77,7 +77,7 @@ class Experiment:
         config: The resolved run configuration.
         robot: Kinematic model.
         scene: Obstacles.
-        world: Collision world of robot links and obstacles.
+        engine: Geometry engine of robot and scene (``config.engine``).
         trajectory: Reference path.
         q0: Start configuration, shape (m,).
         times: Control-step times ``t_k = k * Ts`` [s], shape (K,).
@@ -86,24 +86,15 @@ class Experiment:
     config: RunConfig
     robot: Robot
     scene: Scene
-    world: CollisionWorld
+    engine: Engine
     trajectory: Trajectory
     q0: np.ndarray
     times: np.ndarray
 
-    def objective(self, optimised: bool = True) -> Objective:
-        """A fresh objective bound to this experiment's robot, world and weights.
-
-        Args:
-            optimised: Allow the fast path (identical results; see :mod:`baornn_cli.objective`).
-        """
+    def objective(self) -> Objective:
+        """The objective of this experiment: its engine and weights."""
         p = self.config.params
-        return Objective(
-            self.robot,
-            self.world,
-            ObjectiveParams(p.Lambda, p.beta, p.dmin, p.dmin_constraint),
-            optimised=optimised,
-        )
+        return Objective(self.engine, ObjectiveParams(p.Lambda, p.beta, p.dmin, p.dmin_constraint))
 
 
 def _start_configuration(config: RunConfig, robot: Robot) -> np.ndarray:
@@ -139,23 +130,22 @@ def prepare(config: RunConfig) -> Experiment:
     check_gains(config.controller, config.gains)
     robot = load_robot(config.urdf, config.ee_link, config.package_paths)
     scene = load_scene(config.scene)
-    world = CollisionWorld([link.points for link in robot.collision_links], scene)
+    engine = make_engine(config.engine, robot, scene)
     trajectory = load_trajectory(config.traj)
     check_reach(trajectory, robot.shoulder, robot.reach, trajectory.source or config.traj)
     q0 = _start_configuration(config, robot)
     duration = trajectory.duration if config.duration is None else config.duration
     n_steps = math.floor(duration / config.ts + 1e-9) + 1
     times = np.arange(n_steps) * config.ts
-    exp = Experiment(config, robot, scene, world, trajectory, q0, times)
+    exp = Experiment(config, robot, scene, engine, trajectory, q0, times)
     _check_start(exp)
     return exp
 
 
 def _check_start(exp: Experiment) -> None:
-    if not exp.world.n_links or not exp.scene.obstacles:
+    if not exp.engine.n_links or not exp.scene.obstacles:
         return
-    poses, _ = exp.robot.fk(exp.q0)
-    d = exp.world.link_distances(poses[exp.robot.collision_frames])
+    d = exp.engine.link_distances(exp.q0)
     i = int(np.argmin(d))
     link = exp.robot.collision_links[i].name
     p = exp.config.params
@@ -197,7 +187,6 @@ def simulate(
     progress: Callable[[int, int], None] | None = None,
     should_stop: Callable[[], bool] = lambda: False,
     progress_every: int = 1000,
-    optimised: bool = True,
 ) -> RunResult:
     """Run the controller along the trajectory, sending every step to ``sink``.
 
@@ -208,10 +197,9 @@ def simulate(
         progress: Called as ``progress(done, total)`` every ``progress_every`` steps.
         should_stop: Polled every step; True ends the run as "interrupted".
         progress_every: Steps between progress calls.
-        optimised: Run the optimised path (bit-identical ``q``; False = the plain path,
-            for tests and benchmarks). Ignored when ``controller`` is given.
     """
-    objective = exp.objective(optimised)
+    objective = exp.objective()
+    engine = exp.engine
     if controller is None:
         controller = make_controller(exp, objective)
     x_ref_all = xdot_ref_all = np.zeros((0, 3))
@@ -220,8 +208,8 @@ def simulate(
     total = len(exp.times)
     status = "complete"
     perf = time.perf_counter_ns
-    last: State | None = None
-    lookahead = getattr(controller, "lookahead", None)  # optional: coming references
+    moved = True  # the state's x_ee and distances are computed for the first step
+    state = objective.state(q)
     d_links, link, d_min = np.zeros(0), -1, math.inf
     wall0 = time.perf_counter()
     for k in range(total):
@@ -236,23 +224,22 @@ def simulate(
         t = float(exp.times[k])
         x_ref = x_ref_all[i]
         c0 = perf()
-        if lookahead is not None:
-            lookahead(x_ref_all[i + 1 :])
         out = controller.step(q, x_ref, xdot_ref_all[i])
         compute_us = (perf() - c0) * 1e-3
-        q = out.q
-        state = objective.state(q)
-        if state is not last:  # a rejected step keeps the state and its distances
-            last = state
-            d_links = objective.link_distances(state)
+        if out.q is not q:  # a step that did not move keeps its state and distances
+            q, moved = out.q, True
+            state = out.state if out.state is not None else objective.state(q)
+        if moved:
+            moved = False
+            d_links = engine.link_distances(q)
             link = int(d_links.argmin()) if d_links.size else -1
             d_min = float(d_links[link]) if link >= 0 else math.inf
         err = objective.tracking(state, x_ref)
         poses = closest = None
         if sink.frame_due(t):
-            poses = state.poses
-            if link >= 0:
-                closest = objective.closest_points(state, link)
+            poses = engine.poses(q)
+            if link >= 0 and math.isfinite(d_min):
+                closest = engine.closest_points(q, link)[:2]
         sink.write_step(
             step=k,
             t=t,

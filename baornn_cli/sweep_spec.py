@@ -19,6 +19,7 @@ The name is stable (it depends only on the values) and filesystem-safe.
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import re
 from collections.abc import Mapping, Sequence
@@ -152,9 +153,19 @@ def parse_sweep(data: Any, path: Path) -> SweepSpec:
     )
 
 
-def load_sweep(path: Path) -> SweepSpec:
-    """Read and check a sweep YAML file (see the module docstring for its keys)."""
-    return parse_sweep(read_yaml(path, ConfigError), path)
+def load_sweep(path: Path, engine: str | None = None) -> SweepSpec:
+    """Read and check a sweep YAML file (see the module docstring for its keys).
+
+    Args:
+        path: The sweep file.
+        engine: Geometry engine for every run (``--engine``), overriding the file's ``base``.
+    """
+    spec = parse_sweep(read_yaml(path, ConfigError), path)
+    if engine is None:
+        return spec
+    if "engine" in spec.grid:
+        raise ConfigError(f"--engine: {path} varies engine in its grid (allowed: one or the other)")
+    return dataclasses.replace(spec, base={**spec.base, "engine": engine})
 
 
 def name_part(value: Any) -> str:

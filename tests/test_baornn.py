@@ -141,7 +141,7 @@ def test_theorem1_monotone_on_the_arm_with_fixed_reference():
     """On the iiwa14 with obstacle penalty and a single-waypoint path, g never increases."""
     exp = short_experiment(**{"lambda": 0.005, "duration": 0.3})
     fixed = waypoints([0.0], [[0.1, 0.5, 0.6]], duration=0.3, name="point")
-    exp = type(exp)(exp.config, exp.robot, exp.scene, exp.world, fixed, exp.q0, exp.times)
+    exp = type(exp)(exp.config, exp.robot, exp.scene, exp.engine, fixed, exp.q0, exp.times)
     sink = MemorySink()
     simulate(exp, sink)
     g = sink.column("objective")

@@ -113,12 +113,12 @@ def test_damper_normal_gives_the_distance_rate(default_rectangle: Experiment) ->
     rng = np.random.default_rng(0)
     q = exp.q0 + np.array([0.3, 0.6, 0.4, -0.9, 0.1, 0.6, 0.0])  # a link near the obstacle
     state = obj.state(q)
-    link = int(np.argmin(obj.link_distances(state)))
+    link = int(np.argmin(obj.engine.link_distances(q)))
     w = witness(obj, state, link)
     assert w is not None and w.distance > 0
     for _ in range(5):
         dq = rng.normal(size=7) * 1e-5
-        d_next = obj.link_distances(obj.state(q + dq))[link]
+        d_next = obj.engine.link_distances(q + dq)[link]
         np.testing.assert_allclose(d_next - w.distance, w.normal @ w.jacobian @ dq, atol=2e-8)
 
 

@@ -98,7 +98,7 @@ def test_boundary_values_are_accepted_and_ints_become_floats() -> None:
     [
         ({"ts": 0.0}, "ts", "ts > 0"),
         ({"seed": -1}, "seed", "integer ≥ 0"),
-        ({"duration": -2.0}, "duration", "duration > 0"),
+        ({"duration": -2.0}, "duration", "duration ≥ 0"),
         ({"controller": "pid"}, "controller", "allowed: baornn"),
         ({"traj": ""}, "traj", "trajectory name or file path"),
         ({"q0": ()}, "q0", "non-empty"),

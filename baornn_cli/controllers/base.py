@@ -2,15 +2,15 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 import numpy as np
 
+from baornn_cli.objective import State
 
-@dataclass(frozen=True, slots=True)
-class StepOutput:
-    """Result of one control step.
+
+class StepOutput(NamedTuple):
+    """Result of one control step (a named tuple: one per step, made faster than a dataclass).
 
     Attributes:
         q: Joint positions after the step, shape (m,). The same object as the input ``q``
@@ -19,6 +19,8 @@ class StepOutput:
         objective: Objective value after the step (0 for controllers without one).
         antenna_length: BAORNN antenna length ``lambda_k`` (0 where it does not apply).
         step_size: BAORNN step size ``delta_k``; for velocity controllers ``||qdot|| * Ts``.
+        state: The objective's state of ``q`` when the controller has it (the run loop then
+            needs no query of its own), else None.
     """
 
     q: np.ndarray
@@ -26,6 +28,7 @@ class StepOutput:
     objective: float
     antenna_length: float
     step_size: float
+    state: State | None = None
 
 
 class Controller(Protocol):

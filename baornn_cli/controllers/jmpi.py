@@ -163,7 +163,7 @@ class Jmpi:
                 break
             fixed[over] = (np.clip(q_next[over], lower[over], upper[over]) - q[over]) / ts
             active &= ~over
-        qdot = scale_to_limits(qdot, obj.robot.velocity)
+        qdot = scale_to_limits(qdot, obj.engine.robot.velocity)
         return integrate(obj, q, qdot, ts, err)
 
 
@@ -198,7 +198,7 @@ class JmpiNullspace(Jmpi):
 
     def _distance_row(self, state: State) -> tuple[float, np.ndarray] | None:
         obj = self.objective
-        d_links = obj.link_distances(state)
+        d_links = obj.engine.link_distances(state.q)
         if d_links.size == 0:
             return None
         link = int(np.argmin(d_links))

@@ -107,7 +107,7 @@ class Qp:
         self.solver = solver
         self.d_s = objective.params.dmin + gains.margin
         self._span = max(gains.d_influence - self.d_s, 1e-9)
-        m = objective.robot.n_joints
+        m = objective.engine.robot.n_joints
         self._rho_I = gains.rho * np.eye(m)
         self.failures = 0
         """Steps on which the solver found no solution (the arm held still)."""
@@ -122,7 +122,7 @@ class Qp:
             ``(G, h)`` of shapes (p, m) and (p,), one row per link within ``d_influence``.
         """
         obj = self.objective
-        d_links = obj.link_distances(state)
+        d_links = obj.engine.link_distances(state.q)
         near = np.flatnonzero(d_links < self.gains.d_influence)
         rows, rhs = [], []
         for link in near:
@@ -146,7 +146,7 @@ class Qp:
         obj, g, ts = self.objective, self.gains, self.ts
         state = obj.state(q)
         J, v, err = task_velocity(obj, state, x_ref, xdot_ref, g.K)
-        vmax = obj.robot.velocity
+        vmax = obj.engine.robot.velocity
         lb = np.maximum(-vmax, g.limit_gain * (obj.lower - q) / ts)
         ub = np.minimum(vmax, g.limit_gain * (obj.upper - q) / ts)
         lb, ub = np.maximum(lb, -_UNBOUNDED), np.minimum(ub, _UNBOUNDED)  # continuous joints

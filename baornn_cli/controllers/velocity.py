@@ -3,9 +3,8 @@
 The baselines (:mod:`~baornn_cli.controllers.jmpi`, :mod:`~baornn_cli.controllers.qp`) are
 resolved-rate controllers: each step they compute a joint velocity ``qdot`` [rad/s or m/s]
 from the end-effector position Jacobian of our own kinematics and integrate it over one
-sampling period, ``q_{k+1} = clip(q_k + Ts qdot, q-, q+)``. Geometry (FK, link distances,
-witness points) comes through the :class:`~baornn_cli.objective.Objective`, whose per-``q``
-cache is shared with the run loop's logging, exactly as for BAORNN.
+sampling period, ``q_{k+1} = clip(q_k + Ts qdot, q-, q+)``. Geometry (the end effector, link
+distances, witness points, Jacobians) comes from the objective's engine, as for BAORNN.
 """
 
 from __future__ import annotations
@@ -35,8 +34,7 @@ def task_velocity(
         ``(J, v, error)``: Jacobian d x_ee / d q, shape (3, m); ``v = xdot_ref + K e`` [m/s],
         shape (3,); ``error = ||e||`` with ``e = x_ref - f(q)`` [m].
     """
-    robot = objective.robot
-    J = robot.point_jacobian(state.q, robot.ee_frame, state.x_ee, poses=state.poses)
+    J = objective.engine.ee_jacobian(state.q)
     e = x_ref - state.x_ee
     return J, xdot_ref + K * e, math.sqrt(float(e @ e))
 
@@ -165,14 +163,13 @@ def witness(objective: Objective, state: State, link: int) -> Witness | None:
         state: Geometry at the current configuration.
         link: Collision-link index.
     """
-    robot = objective.robot
-    frames = robot.collision_frames
-    p_link, p_obs, d = objective.world.closest_points(state.poses[frames], link)
+    engine = objective.engine
+    p_link, p_obs, d = engine.closest_points(state.q, link)
     diff = np.asarray(p_link, dtype=float) - np.asarray(p_obs, dtype=float)
     norm = math.sqrt(float(diff @ diff))
     if norm < 1e-9:
         return None
     if d < 0.0:  # penetrating: the witness points are the deepest ones, the pair is reversed
         diff = -diff
-    Jp = robot.point_jacobian(state.q, int(frames[link]), p_link, poses=state.poses)
+    Jp = engine.link_point_jacobian(state.q, link, p_link)
     return Witness(link, float(d), diff / norm, Jp)
