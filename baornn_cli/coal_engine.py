@@ -16,7 +16,7 @@ One collision pair per link × obstacle part, link-major, so one ``computeDistan
 does FK, geometry placements and every pair in C++. GJK runs to an absolute tolerance of
 1e-12 m (no slower than 1e-9 here; its distances then match a brute-force reference to
 ~1e-14 m). ``computeDistances`` returns the index of the closest pair, so the minimum costs
-one result read; all link distances (for the log) cost one read per pair.
+one result read; all link distances (for the log) cost one read per pair (~0.1 µs each).
 """
 
 from __future__ import annotations
@@ -27,7 +27,6 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from baornn_cli.convex import convex_hull
 from baornn_cli.engine import Engine
 from baornn_cli.robot import Robot
 from baornn_cli.scene import Obstacle, Scene
@@ -40,16 +39,12 @@ def _se3(T: np.ndarray) -> pin.SE3:
     return pin.SE3(np.array(T[:3, :3]), np.array(T[:3, 3]))
 
 
-def _convex(points: np.ndarray) -> coal.Convex:
-    """A coal convex polytope from the hull of ``points`` [m], shape (N, 3)."""
-    hull = convex_hull(points)
+def _convex(points: np.ndarray) -> coal.ConvexBase:
+    """A coal convex polytope: the hull of ``points`` [m], shape (N, 3), by coal's qhull."""
     vertices = coal.StdVec_Vec3s()
-    for v in hull.vertices:
-        vertices.append(v)
-    triangles = coal.StdVec_Triangle()
-    for a, b, c in hull.faces.tolist():
-        triangles.append(coal.Triangle(a, b, c))
-    return coal.Convex(vertices, triangles)
+    for p in np.asarray(points, float):
+        vertices.append(p)
+    return coal.Convex.convexHull(vertices, True, "Qt")  # keep triangles: faces for GJK
 
 
 def _obstacle_shape(o: Obstacle) -> coal.CollisionGeometry:
@@ -101,14 +96,16 @@ class CoalEngine(Engine):
     def __init__(self, robot: Robot, scene: Scene) -> None:
         super().__init__(robot, scene)
         model, joint, placement = build_model(robot)
-        ee = robot.ee_frame
-        self._ee = model.addFrame(
-            pin.Frame("baornn_ee", joint[ee], placement[ee], pin.FrameType.OP_FRAME)
-        )
+        # One pinocchio frame per robot frame (poses for the log), and the end effector.
+        frames = [
+            model.addFrame(pin.Frame(f"frame:{name}", j, M, pin.FrameType.OP_FRAME))
+            for name, j, M in zip(robot.frame_names, joint, placement, strict=True)
+        ]
+        self._ee = frames[robot.ee_frame]
         geometry = pin.GeometryModel()
         links = [
             geometry.addGeometryObject(
-                pin.GeometryObject(f"link:{g.name}", joint[f], placement[f], _convex(g.points))
+                pin.GeometryObject(f"link:{g.name}", joint[f], placement[f], _convex(g.hull))
             )
             for g, f in zip(robot.collision_links, robot.collision_frames.tolist(), strict=True)
         ]
@@ -125,16 +122,28 @@ class CoalEngine(Engine):
                 pair_link.append(li)
         self.model, self.geometry = model, geometry
         self._data = model.createData()
+        self._frames_oMf = [self._data.oMf[f] for f in frames]  # live proxies, as below
         self._gdata = pin.GeometryData(geometry)
         for req in self._gdata.distanceRequests:
             req.gjk_tolerance = GJK_TOLERANCE
             req.gjk_convergence_criterion_type = coal.GJKConvergenceCriterionType.Absolute
-        self._results = self._gdata.distanceResults
+        # Proxies of each pair's result, held in a list: they stay live (each query updates
+        # them in place), and reading them costs a tenth of indexing the bound vector.
+        self._results = list(self._gdata.distanceResults)
         self._pair_link = pair_link
         self._n_parts = len(parts)
         self._starts = np.arange(self.n_links) * self._n_parts  # first pair of each link
-        # Frame poses: data.oMi[joint[f]] * placement[f].
-        self._frame_joint, self._frame_placement = joint, placement
+        # A link on the base (pinocchio's universe) and a static obstacle never move: their
+        # distance is computed once, here, and the pair is left out of every query (its
+        # result keeps that value). ``_static`` is the smallest such (distance, link).
+        self._static = (math.inf, -1)
+        if pair_link:
+            self._query(robot.home)
+            base_links = {i for i, f in enumerate(robot.collision_frames.tolist()) if not joint[f]}
+            for i, li in enumerate(pair_link):
+                if li in base_links:
+                    self._gdata.deactivateCollisionPair(i)
+                    self._static = min(self._static, (self._results[i].min_distance, li))
 
     def _query(self, q: np.ndarray) -> int:
         """FK, placements and every pair's distance at ``q``; the closest pair's index."""
@@ -145,12 +154,14 @@ class CoalEngine(Engine):
         return pin.updateFramePlacement(self.model, self._data, self._ee).translation
 
     def evaluate(self, q: np.ndarray) -> tuple[np.ndarray, float, int]:  # noqa: D102
-        if not self._pair_link:
-            return self.ee_position(q), math.inf, -1
-        # The hot path (three calls a control step): one C++ call, two reads.
+        # The hot path (three calls a control step): one C++ call and two reads.
         k = pin.computeDistances(self.model, self._data, self.geometry, self._gdata, q)
         x_ee = pin.updateFramePlacement(self.model, self._data, self._ee).translation
-        return x_ee, self._results[k].min_distance, self._pair_link[k]
+        if k < len(self._pair_link):  # else no moving pair: every pair is static
+            d = self._results[k].min_distance
+            if d <= self._static[0]:
+                return x_ee, d, self._pair_link[k]
+        return x_ee, *self._static
 
     def link_distances(self, q: np.ndarray) -> np.ndarray:  # noqa: D102
         if not self._pair_link:
@@ -172,16 +183,10 @@ class CoalEngine(Engine):
         best = min(pairs, key=lambda r: r.min_distance)
         return best.getNearestPoint1(), best.getNearestPoint2(), best.min_distance
 
-    def frame_poses(self, q: np.ndarray) -> np.ndarray:
+    def poses(self, q: np.ndarray) -> np.ndarray:
         """World pose of every robot frame from pinocchio's FK, shape (F, 4, 4).
 
-        The same poses as :meth:`poses` (our compiled FK) to rounding; tested.
+        The same poses as our compiled FK (:meth:`Engine.poses`) to rounding; tested.
         """
-        pin.forwardKinematics(self.model, self._data, q)
-        oMi = self._data.oMi
-        return np.array(
-            [
-                (oMi[j] * M).homogeneous
-                for j, M in zip(self._frame_joint, self._frame_placement, strict=True)
-            ]
-        )
+        pin.framesForwardKinematics(self.model, self._data, q)
+        return np.array([M.homogeneous for M in self._frames_oMf])

@@ -12,10 +12,9 @@ import itertools
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial import ConvexHull, QhullError
 
 #: Gap between upper and lower distance bounds accepted as exact [m].
-EXACT_TOL = 1e-6
+EXACT_TOL = 1e-10
 
 
 @dataclass(frozen=True, slots=True)
@@ -44,6 +43,8 @@ def convex_hull(points: np.ndarray) -> Hull:
     Raises:
         ValueError: If the points are fewer than 4, not finite, or (nearly) coplanar.
     """
+    from scipy.spatial import ConvexHull, QhullError  # deferred: ~0.3 s to import
+
     pts = np.asarray(points, dtype=float).reshape(-1, 3)
     if len(pts) < 4 or not np.isfinite(pts).all():
         raise ValueError(f"need at least 4 finite points for a hull, got {len(pts)}")

@@ -11,7 +11,6 @@ from dataclasses import dataclass
 from typing import Any, Protocol
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 
 class Curve(Protocol):
@@ -125,6 +124,8 @@ class Spline:
                 (zero velocity at the ends) or ``"periodic"`` (first point == last).
 
         """
+        from scipy.interpolate import CubicSpline  # deferred: only cubic paths need scipy
+
         spline = CubicSpline(times, points, axis=0, bc_type=boundary)
         return cls(spline, spline.derivative(), float(times[0]), float(times[-1]))
 

@@ -25,26 +25,11 @@ import numpy as np
 
 from baornn_cli.config import ENGINES
 from baornn_cli.convex import convex_hull
-from baornn_cli.errors import ConfigError, ModelError
+from baornn_cli.errors import ConfigError
 from baornn_cli.robot import Robot
 from baornn_cli.scene import Obstacle, Scene
 
-__all__ = ["ENGINES", "Engine", "link_hulls", "make_engine", "obstacle_hull"]
-
-
-def link_hulls(robot: Robot) -> list[np.ndarray]:
-    """Hull vertices of each collision link, link frame [m], each (V, 3).
-
-    Raises:
-        ModelError: A link whose collision points span no volume.
-    """
-    out = []
-    for link in robot.collision_links:
-        try:
-            out.append(convex_hull(link.points).vertices)
-        except ValueError as exc:
-            raise ModelError(f"{robot.urdf_path}: collision link '{link.name}': {exc}") from None
-    return out
+__all__ = ["ENGINES", "Engine", "make_engine", "obstacle_hull"]
 
 
 def obstacle_hull(o: Obstacle) -> np.ndarray:
@@ -79,7 +64,7 @@ class Engine(ABC):
         self.robot = robot
         self.scene = scene
         self.n_links = len(robot.collision_links)
-        self.link_hulls = link_hulls(robot)
+        self.link_hulls = [link.hull for link in robot.collision_links]
         self._frames = np.asarray(robot.collision_frames, dtype=np.intp)
 
     @abstractmethod
@@ -141,7 +126,6 @@ def make_engine(name: str, robot: Robot, scene: Scene) -> Engine:
 
     Raises:
         ConfigError: Unknown engine name.
-        ModelError: A link whose collision points span no volume.
     """
     if name == "coal":
         from baornn_cli.coal_engine import CoalEngine

@@ -13,11 +13,16 @@ from dataclasses import dataclass
 from pathlib import Path
 from urllib.parse import unquote, urlparse
 
-import numpy as np
-import trimesh
+from typing import TYPE_CHECKING
 
+import numpy as np
+
+from baornn_cli.convex import convex_hull
 from baornn_cli.errors import ModelError
 from baornn_cli.urdf_loader import GeometrySpec
+
+if TYPE_CHECKING:
+    import trimesh
 
 CYLINDER_SECTIONS = 32
 SPHERE_SUBDIVISIONS = 2
@@ -30,12 +35,14 @@ class LinkGeometry:
     Attributes:
         name: URDF link name.
         points: All collision vertices of the link [m], shape (V, 3).
+        hull: Vertices of their convex hull [m], shape (H, 3): the link's collision shape.
         vertices: Display mesh vertices [m], shape (V', 3).
         faces: Display mesh triangles (indices into ``vertices``), shape (F, 3).
     """
 
     name: str
     points: np.ndarray
+    hull: np.ndarray
     vertices: np.ndarray
     faces: np.ndarray
 
@@ -87,6 +94,8 @@ def resolve_mesh(filename: str, urdf: Path, package_paths: Sequence[Path]) -> Pa
 
 
 def _load_mesh(path: Path, urdf: Path) -> trimesh.Trimesh:
+    import trimesh  # deferred: a cached robot needs no mesh loading
+
     try:
         mesh = trimesh.load(str(path), force="mesh", process=False)
     except Exception as exc:  # trimesh raises many types for unreadable files
@@ -97,6 +106,8 @@ def _load_mesh(path: Path, urdf: Path) -> trimesh.Trimesh:
 
 
 def _circumscribed_cylinder(radius: float, length: float) -> trimesh.Trimesh:
+    import trimesh
+
     grow = 1.0 / np.cos(np.pi / CYLINDER_SECTIONS)  # polygon edges touch the circle
     return trimesh.creation.cylinder(
         radius=radius * grow, height=length, sections=CYLINDER_SECTIONS
@@ -104,6 +115,8 @@ def _circumscribed_cylinder(radius: float, length: float) -> trimesh.Trimesh:
 
 
 def _circumscribed_sphere(radius: float) -> trimesh.Trimesh:
+    import trimesh
+
     s = trimesh.creation.icosphere(subdivisions=SPHERE_SUBDIVISIONS, radius=1.0)
     inradius = float(np.min(np.einsum("ij,ij->i", s.face_normals, s.triangles[:, 0])))
     return trimesh.Trimesh(s.vertices * (radius / inradius), s.faces, process=False)
@@ -117,6 +130,8 @@ def geometry_mesh(
     ``points`` is what distances use: a box's 8 corners, a primitive's circumscribed
     tessellation, or the mesh vertices; ``vertices``/``faces`` is a display mesh.
     """
+    import trimesh
+
     if spec.kind == "mesh":
         mesh = _load_mesh(resolve_mesh(spec.filename, urdf, package_paths), urdf)
         verts = np.asarray(mesh.vertices, dtype=float) * spec.scale
@@ -150,9 +165,15 @@ def link_geometry(
         verts.append(v)
         faces.append(f + offset)
         offset += len(v)
+    merged = np.vstack(points)
+    try:
+        hull = convex_hull(merged).vertices
+    except ValueError as exc:
+        raise ModelError(f"{urdf}: collision link '{name}': {exc}") from None
     return LinkGeometry(
         name=name,
-        points=np.vstack(points),
+        points=merged,
+        hull=hull,
         vertices=np.vstack(verts),
         faces=np.vstack(faces),
     )

@@ -8,6 +8,7 @@ off that chain are held at 0 (clipped into their limits) and folded into constan
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -15,9 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
+from baornn_cli.cache import cached
 from baornn_cli.errors import ModelError
 from baornn_cli.kinematics import KinematicChain
-from baornn_cli.link_geometry import LinkGeometry, link_geometry
+from baornn_cli.link_geometry import LinkGeometry, link_geometry, resolve_mesh
 from baornn_cli.resources import default_urdf
 from baornn_cli.urdf_loader import JointSpec, UrdfSpec, read_urdf
 
@@ -277,9 +279,24 @@ def load_robot(
             chain (most actuated joints from the root; ties: the deepest link).
         package_paths: Extra directories searched for ``package://NAME/...`` meshes.
 
+    The compiled robot is kept in the load cache (:mod:`baornn_cli.cache`), keyed by the
+    arguments and validated by the URDF's and meshes' sizes and modification times.
+
     Raises:
         ModelError: The URDF or one of its meshes cannot be used; one line naming
             the file and the reason.
     """
     path = Path(urdf) if urdf is not None else default_urdf()
-    return compile_robot(read_urdf(path), ee_link, package_paths)
+
+    def build() -> tuple[Robot, list[Path]]:
+        spec = read_urdf(path)
+        meshes = [
+            resolve_mesh(g.filename, path, package_paths)
+            for specs in spec.collisions
+            for g in specs
+            if g.kind == "mesh"
+        ]
+        return compile_robot(spec, ee_link, package_paths), [path, *meshes]
+
+    args = (str(path.resolve()), ee_link, tuple(str(Path(p).resolve()) for p in package_paths))
+    return dataclasses.replace(cached("robot", args, build), urdf_path=path)

@@ -40,8 +40,8 @@ class RunStats:
     collision_steps: int = 0
     collision_episodes: int = 0
     _in_collision: bool = False
-    _hist: np.ndarray = field(
-        default_factory=lambda: np.zeros(int((_LOG_MAX - _LOG_MIN) * _BINS_PER_DECADE) + 1)
+    _hist: list[int] = field(  # a list: one increment per step costs less than on an array
+        default_factory=lambda: [0] * (int((_LOG_MAX - _LOG_MIN) * _BINS_PER_DECADE) + 1)
     )
     last_error: float = math.nan
     _late_sum_sq: float = 0.0
@@ -95,7 +95,7 @@ class RunStats:
         self.collision_episodes += collided and not self._in_collision
         self._in_collision = collided
         b = (math.log10(max(compute_us, 1e-1)) - _LOG_MIN) * _BINS_PER_DECADE
-        self._hist[min(int(b), self._hist.size - 1)] += 1
+        self._hist[min(int(b), len(self._hist) - 1)] += 1
 
     @property
     def converged(self) -> bool:
@@ -129,7 +129,7 @@ class RunStats:
 
     def compute_quantile(self, p: float) -> float:
         """Quantile ``p`` of the step compute time [µs], to the histogram's ~1 % resolution."""
-        total = self._hist.sum()
+        total = sum(self._hist)
         if total == 0:
             return math.nan
         i = int(np.searchsorted(np.cumsum(self._hist), p * total))

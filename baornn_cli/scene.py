@@ -25,15 +25,16 @@ its circle (conservative: distances are at most ``radius * (1/cos(pi/32) - 1)``
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-import trimesh
 import yaml
 
+from baornn_cli.cache import cached
 from baornn_cli.convex import convex_hull
 from baornn_cli.errors import SceneError, where
 from baornn_cli.resources import default_scene
@@ -141,12 +142,25 @@ def load_scene(path: Path | None = None) -> Scene:
     Args:
         path: Scene YAML; None loads the shipped default scene.
 
+    The loaded scene is kept in the load cache (:mod:`baornn_cli.cache`), validated by the
+    scene's and meshes' sizes and modification times.
+
     Raises:
         SceneError: One line naming the file and field of the first problem.
     """
     path = default_scene() if path is None else Path(path)
     if not path.is_file():
         raise SceneError(f"{path.resolve()}: scene file not found")
+
+    def build() -> tuple[Scene, list[Path]]:
+        scene = _read_scene(path)
+        return scene, [path, *(o.source for o in scene.obstacles if o.source is not None)]
+
+    return dataclasses.replace(cached("scene", (str(path.resolve()),), build), path=path)
+
+
+def _read_scene(path: Path) -> Scene:
+    """Parse and validate a scene file (see :func:`load_scene`)."""
     try:
         data = yaml.safe_load(path.read_text())
     except (yaml.YAMLError, UnicodeDecodeError) as exc:
@@ -268,6 +282,8 @@ def _shape(
 
     Everything in the (scaled) obstacle frame.
     """
+    import trimesh  # deferred: a cached scene needs no mesh library
+
     if kind == "mesh":
         return (*_mesh(src, at, spec), ())
     if not isinstance(spec, dict):
@@ -324,6 +340,8 @@ def _mesh(
         )
     if not mesh_path.is_file():
         raise SceneError(f"{where(src, at)}: mesh file not found: {mesh_path}")
+    import trimesh
+
     try:
         mesh = trimesh.load(mesh_path, force="mesh")
     except Exception as exc:  # trimesh raises many kinds on bad files

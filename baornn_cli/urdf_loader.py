@@ -11,11 +11,14 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import yourdfpy
-from lxml import etree
 
 from baornn_cli.errors import ModelError
+
+if TYPE_CHECKING:
+    import yourdfpy
 
 SUPPORTED_JOINTS = ("revolute", "continuous", "prismatic", "fixed")
 GEOMETRIES = ("mesh", "box", "cylinder", "sphere")
@@ -157,6 +160,9 @@ def read_urdf(path: Path) -> UrdfSpec:
         ModelError: Unreadable file, malformed XML (with line number), unsupported
             joint or geometry type, or a link structure that is not one tree.
     """
+    import yourdfpy  # deferred, as trimesh below: a cached robot needs neither
+    from lxml import etree
+
     try:
         tree = etree.parse(str(path))
     except OSError as exc:

@@ -213,8 +213,8 @@ def test_inspect_third_party_urdf_with_package_paths():
 def test_signal_mid_run_gives_valid_interrupted_log(tmp_path: Path, sig: int):
     """Ctrl-C or SIGTERM mid-run: exit 130 and a valid indexed log with status interrupted."""
     out = tmp_path / "int.mcap"
-    proc = subprocess.Popen(
-        [*BAORNN, "run", "--traj", "circle", "--out", str(out), "--quiet"],
+    proc = subprocess.Popen(  # 500,001 steps (~20 s): still running at the signal
+        [*BAORNN, "run", "--traj", "circle", "--ts", "0.0001", "--out", str(out), "--quiet"],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
@@ -229,7 +229,7 @@ def test_signal_mid_run_gives_valid_interrupted_log(tmp_path: Path, sig: int):
     assert "Traceback" not in err
     log = read_run(out)
     assert log.status == "interrupted"
-    assert 0 < len(log.steps) < 50_001
+    assert 0 < len(log.steps) < 500_001
     with out.open("rb") as f:
         summary = make_reader(f).get_summary()
     assert summary is not None and summary.statistics.message_count > 0
@@ -241,7 +241,8 @@ def test_sigkill_then_repair(tmp_path: Path):
     That a kill loses at most about 1 s of steps is measured in test_recording."""
     out = tmp_path / "killed.mcap"
     proc = subprocess.Popen(
-        [*BAORNN, "run", "--traj", "circle", "--out", str(out), "--quiet"],
+        # 500,001 steps (~20 s): still running when it is killed.
+        [*BAORNN, "run", "--traj", "circle", "--ts", "0.0001", "--out", str(out), "--quiet"],
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )

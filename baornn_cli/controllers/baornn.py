@@ -69,6 +69,7 @@ class Baornn:
         self.gains = gains
         self.rng = rng
         self._state: State | None = None  # the current configuration's state
+        self._directions = np.zeros((0, len(objective.lower)))  # drawn ahead, in draw order
 
     def step(self, q: np.ndarray, x_ref: np.ndarray, xdot_ref: np.ndarray) -> StepOutput:
         """Run ``iterations`` search iterations against the reference of this step.
@@ -99,8 +100,9 @@ class Baornn:
         antenna = lam * b
         left = self._project(state, state.q + antenna)
         right = self._project(state, state.q - antenna)
-        direction = float(np.sign(obj.value(left, x_ref) - obj.value(right, x_ref)))
-        if lam == 0.0 or direction not in (1.0, -1.0):  # a tie, or both antennae in contact
+        g_l, g_r = obj.value(left, x_ref), obj.value(right, x_ref)
+        direction = 1.0 if g_l > g_r else -1.0 if g_l < g_r else 0.0  # sign(g_L - g_R)
+        if lam == 0.0 or direction == 0.0:  # no step, a tie, or both antennae in contact
             return state, False, g_k, lam, delta
         candidate = self._project(state, state.q - (delta * direction) * b)
         g_c = obj.value(candidate, x_ref)
@@ -109,9 +111,16 @@ class Baornn:
         return state, False, g_k, lam, delta
 
     def _direction(self) -> np.ndarray:
-        """A random unit direction in joint space (one draw of m standard normals)."""
-        b = self.rng.standard_normal(len(self.objective.lower))
-        return b / math.sqrt(b.dot(b))
+        """A random unit direction in joint space: m standard normals, normalised.
+
+        Drawn 256 at a time (the generator gives the same numbers in the same order as 256
+        draws of m; one call costs about what one draw does).
+        """
+        if not len(self._directions):
+            B = self.rng.standard_normal((256, self._directions.shape[1]))
+            self._directions = B / np.sqrt(np.einsum("ij,ij->i", B, B))[:, None]
+        b, self._directions = self._directions[0], self._directions[1:]
+        return b
 
     def _project(self, state: State, q: np.ndarray) -> State:
         """P_Omega (eq. 16): clip ``q`` to the joint limits; infeasible points give ``state``."""
