@@ -173,7 +173,7 @@ class CollisionWorld:
 
     def _exact_pairs(
         self, R: np.ndarray, t: np.ndarray, links: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Exact distance of link ``links[i]`` at pose ``(R[i], t[i])`` to its nearest obstacle.
 
         Args:
@@ -219,7 +219,7 @@ class CollisionWorld:
         t: np.ndarray,
         d_fcl: list[float],
         w: np.ndarray,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Accept fcl's core distances that a separating slab proves; redo the others.
 
         For fcl's witnesses ``pa`` (link) and ``pb`` (obstacle core), ``u = (pb - pa)/|pb - pa|``:
