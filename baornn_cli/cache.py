@@ -77,7 +77,7 @@ def cached(kind: str, args: Sequence[object], build: Callable[[], tuple[T, list[
         with entry.open("rb") as f:
             stamps, obj = pickle.load(f)
         if all(_stamp(Path(p)) == (p, size, mtime) for p, size, mtime in stamps):
-            return obj  # type: ignore[no-any-return]
+            return obj
     except Exception:  # a miss: absent, stale, unreadable or from other code
         pass
     obj, files = build()
