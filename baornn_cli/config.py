@@ -4,7 +4,7 @@ Values come from a run YAML file (``--config``) whose keys are the command-line
 flag names with underscores (``lambda``, ``dmin``, ``ee_link``, ...), then from
 command-line overrides, which win. Relative paths in a run file are relative to
 that file, except ``traj`` when it is a built-in name such as ``circle``.
-Defaults are the paper's and our decisions in PAPER.md.
+Defaults are the paper's, and our choices where it is silent (README, "Defaults").
 
 To add a controller: append its name to :data:`CONTROLLERS`; to add a gain:
 add a field with a default to :class:`ControllerParams`, a range check in

@@ -1,4 +1,4 @@
-"""Write a run log: one Foxglove-ready MCAP file per run (DESIGN.md "The run log").
+"""Write a run log: one Foxglove-ready MCAP file per run (README, "The run log").
 
 Topics:
 

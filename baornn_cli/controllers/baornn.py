@@ -10,8 +10,8 @@ Each iteration, at the current configuration ``q_k`` against the reference ``x_r
 
 ``P`` is the projection onto the feasible set (16): clip to the joint limits; a point that
 violates the distance constraint collapses to ``q_k``. ``g_k`` is re-evaluated every step
-against the moving reference (docs/method.md); its distance part is reused while ``q_k`` is
-unchanged, so it costs only the tracking term.
+against the moving reference (a stale ``g_k`` from the last step freezes the arm); its distance
+part is reused while ``q_k`` is unchanged, so it costs only the tracking term.
 """
 
 from __future__ import annotations
