@@ -199,10 +199,11 @@ class CollisionWorld:
             w = np.array(wl).reshape(-1, 2, 3)
             d, pa, pb = self._certify(j, links, R, t, dl, w)
             r = self._obs_radius[j]
-            if r > 0:  # move the obstacle witness from the core to the surface
-                gap = pa - pb
+            if r > 0:  # move the obstacle witness from the core to the surface:
+                gap = pa - pb  # towards the link, or away from it in contact
                 norm = np.linalg.norm(gap, axis=1, keepdims=True)
-                pb = np.where(d[:, None] > 0, pb + gap * (r / np.where(norm > 0, norm, 1.0)), pb)
+                side = np.where(d[:, None] > 0, 1.0, -1.0)
+                pb = pb + side * gap * (r / np.where(norm > 0, norm, 1.0))
                 d = d - r
             if j == 0:
                 best, best_a, best_b = d, pa, pb

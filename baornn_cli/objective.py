@@ -11,6 +11,7 @@ reference needs only the tracking term (:meth:`Objective.value` on the same stat
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -44,7 +45,8 @@ class State(NamedTuple):
 
     Attributes:
         q: Joint positions [rad or m], shape (m,).
-        x_ee: End-effector position [m], shape (3,).
+        x_ee: End-effector position [m], three floats (a tuple: the tracking term is then
+            one ``math.dist``).
         min_distance: Minimum link–obstacle distance [m] (nan when the objective needs no
             distances: ``Lambda = 0`` without the constraint).
         closest_link: Collision-link index of that minimum, -1 if unknown.
@@ -53,7 +55,7 @@ class State(NamedTuple):
     """
 
     q: np.ndarray
-    x_ee: np.ndarray
+    x_ee: tuple[float, ...]
     min_distance: float
     closest_link: int
     penalty: float
@@ -76,6 +78,8 @@ class Objective:
         self.lower = engine.robot.lower
         self.upper = engine.robot.upper
         self._needs_distance = params.Lambda > 0.0 or params.dmin_constraint
+        self._Lambda, self._beta, self._dmin = params.Lambda, params.beta, params.dmin
+        self._constraint = params.dmin_constraint
 
     def state(self, q: np.ndarray) -> State:
         """Evaluate configuration ``q`` (one engine query).
@@ -83,22 +87,26 @@ class Objective:
         Args:
             q: Joint positions, shape (m,); kept by reference (do not modify it later).
         """
-        p = self.params
         if not self._needs_distance:
-            return State(q, self.engine.ee_position(q), math.nan, -1, 0.0, True)
+            return State(q, tuple(self.engine.ee_position(q).tolist()), math.nan, -1, 0.0, True)
         x_ee, d, link = self.engine.evaluate(q)
-        if p.Lambda > 0.0:
-            penalty = p.Lambda / d**p.beta if d > 0.0 else math.inf
+        if self._Lambda > 0.0:
+            penalty = self._Lambda / d**self._beta if d > 0.0 else math.inf
         else:
             penalty = 0.0
-        return State(q, x_ee, d, link, penalty, not p.dmin_constraint or d > p.dmin)
+        feasible = not self._constraint or d > self._dmin
+        return State(q, tuple(x_ee.tolist()), d, link, penalty, feasible)
 
     @staticmethod
-    def tracking(state: State, x_ref: np.ndarray) -> float:
-        """Tracking term ``||x_ref - f(q)||`` [m]."""
-        e0, e1, e2 = (x_ref - state.x_ee).tolist()
-        return math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
+    def tracking(state: State, x_ref: Sequence[float]) -> float:
+        """Tracking term ``||x_ref - f(q)||`` [m].
 
-    def value(self, state: State, x_ref: np.ndarray) -> float:
+        Args:
+            state: The configuration's state.
+            x_ref: Reference position [m], three floats (a list or tuple is fastest).
+        """
+        return math.dist(x_ref, state.x_ee)
+
+    def value(self, state: State, x_ref: Sequence[float]) -> float:
         """Objective ``g`` of ``state`` against reference ``x_ref`` (eq. 13)."""
-        return self.tracking(state, x_ref) + state.penalty
+        return math.dist(x_ref, state.x_ee) + state.penalty

@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import json
 import struct
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -148,7 +148,7 @@ class StepEncoder:
         t: float,
         q: list[float],
         x_ref: list[float],
-        x_ee: list[float],
+        x_ee: Sequence[float],
         error: float,
         min_distance: float,
         link_distances: list[float],

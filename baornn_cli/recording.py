@@ -225,7 +225,7 @@ class Recorder:
         t: float,
         q: np.ndarray,
         x_ref: np.ndarray,
-        x_ee: np.ndarray,
+        x_ee: Sequence[float],
         error: float,
         min_distance: float,
         link_distances: np.ndarray,
@@ -263,7 +263,7 @@ class Recorder:
             enc = self._encoder = StepEncoder(len(q), len(link_distances))
         ns = self.t0_ns + round(step * self._ts_ns)
         self._step_ch.log(
-            enc.encode(step, t, q.tolist(), x_ref.tolist(), x_ee.tolist(), error,
+            enc.encode(step, t, q.tolist(), x_ref.tolist(), x_ee, error,
                        min_distance, link_distances.tolist(), objective, accepted,
                        antenna_length, step_size, compute_us),
             log_time=ns,
@@ -279,11 +279,11 @@ class Recorder:
                 self._writer.flush()
                 self._next_flush = now + self._flush_interval
 
-    def _write_frame(self, ns: int, t: float, poses: np.ndarray, x_ee: np.ndarray,
+    def _write_frame(self, ns: int, t: float, poses: np.ndarray, x_ee: Sequence[float],
                      closest: tuple[np.ndarray, np.ndarray] | None, d: float) -> None:  # fmt: skip
         self._next_frame = (int(t * self.frame_rate_hz + 1e-6) + 1) * self._frame_dt
         self._tf_ch.log(self._tf.encode(ns, poses), log_time=ns)
-        self._trail.append(foxwire.point3(5, x_ee.tolist()))
+        self._trail.append(foxwire.point3(5, x_ee))
         parent = self._static.parent_frame
         path = foxwire.line(b"".join(self._trail), _PATH_RGBA, 3.0)
         live = [foxwire.entity(ns, parent, "ee_path", lines=[path])]

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -43,7 +43,7 @@ class StepSink(Protocol):
         t: float,
         q: np.ndarray,
         x_ref: np.ndarray,
-        x_ee: np.ndarray,
+        x_ee: Sequence[float],
         error: float,
         min_distance: float,
         link_distances: np.ndarray,
@@ -234,7 +234,7 @@ def simulate(
             d_links = engine.link_distances(q)
             link = int(d_links.argmin()) if d_links.size else -1
             d_min = float(d_links[link]) if link >= 0 else math.inf
-        err = objective.tracking(state, x_ref)
+        err = objective.tracking(state, x_ref.tolist())
         poses = closest = None
         if sink.frame_due(t):
             poses = engine.poses(q)

@@ -83,13 +83,14 @@ class Baornn:
         if state is None or state.q is not q:  # the one cache: an unchanged configuration
             state = self.objective.state(q)
         accepted, g, lam, delta = False, 0.0, 0.0, 0.0
+        x = x_ref.tolist()  # three floats: the objective's tracking term is one math.dist
         for _ in range(self.gains.iterations):
-            state, moved, g, lam, delta = self._iterate(state, x_ref)
+            state, moved, g, lam, delta = self._iterate(state, x)
             accepted |= moved
         self._state = state
         return StepOutput(state.q if accepted else q, accepted, g, lam, delta, state)
 
-    def _iterate(self, state: State, x_ref: np.ndarray) -> tuple[State, bool, float, float, float]:
+    def _iterate(self, state: State, x_ref: list[float]) -> tuple[State, bool, float, float, float]:
         """One search iteration (eqs. 14–21): ``(state, moved, g, lambda_k, delta_k)``."""
         obj = self.objective
         g_k = obj.value(state, x_ref)

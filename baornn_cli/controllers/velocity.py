@@ -35,7 +35,7 @@ def task_velocity(
         shape (3,); ``error = ||e||`` with ``e = x_ref - f(q)`` [m].
     """
     J = objective.engine.ee_jacobian(state.q)
-    e = x_ref - state.x_ee
+    e = x_ref - np.array(state.x_ee)
     return J, xdot_ref + K * e, math.sqrt(float(e @ e))
 
 
