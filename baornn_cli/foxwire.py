@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 import struct
 from collections.abc import Iterable, Sequence
+from functools import lru_cache
 
 import numpy as np
 
@@ -64,7 +65,8 @@ def point3(field: int, p: Sequence[float]) -> bytes:
     return bytes(((field << 3) | 2, 27)) + _VEC3(9, p[0], 17, p[1], 25, p[2])
 
 
-def color(field: int, rgba: Sequence[float]) -> bytes:
+@lru_cache(maxsize=64)  # a handful of colours, written at every frame
+def color(field: int, rgba: tuple[float, ...]) -> bytes:
     """Return a ``Color`` field (r, g, b, a in [0, 1])."""
     return ld(field, b"".join(f64(i + 1, c) for i, c in enumerate(rgba)))
 
@@ -74,13 +76,13 @@ _POSE_IDENTITY = ld(
 )  # Pose field 1 of the primitives we use (explicit: a zero quaternion is not a rotation)
 
 
-def triangle_list(vertices: np.ndarray, faces: np.ndarray, rgba: Sequence[float]) -> bytes:
+def triangle_list(vertices: np.ndarray, faces: np.ndarray, rgba: tuple[float, ...]) -> bytes:
     """Return a ``TriangleListPrimitive`` body: indexed mesh, identity pose."""
     idx = np.ascontiguousarray(faces, dtype="<u4").tobytes()
     return _POSE_IDENTITY + points3(2, vertices) + color(3, rgba) + ld(5, idx)
 
 
-def line(points: np.ndarray | bytes, rgba: Sequence[float], thickness: float,
+def line(points: np.ndarray | bytes, rgba: tuple[float, ...], thickness: float,
          kind: int = LINE_STRIP) -> bytes:  # fmt: skip
     """Return a ``LinePrimitive`` body; ``points`` (N,3) or pre-encoded field-5 Point3 bytes.
 
@@ -91,7 +93,7 @@ def line(points: np.ndarray | bytes, rgba: Sequence[float], thickness: float,
     return b"\x08" + varint(kind) + pose + f64(3, thickness) + b"\x20\x01" + pts + color(6, rgba)
 
 
-def sphere(center: Sequence[float], diameter: float, rgba: Sequence[float]) -> bytes:
+def sphere(center: Sequence[float], diameter: float, rgba: tuple[float, ...]) -> bytes:
     """Return a ``SpherePrimitive`` body at ``center`` (world) of ``diameter`` [m]."""
     pose = ld(1, point3(1, center) + ld(2, f64(4, 1.0)))
     return pose + point3(2, (diameter, diameter, diameter)) + color(3, rgba)

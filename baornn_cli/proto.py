@@ -163,6 +163,8 @@ class StepEncoder:
             head = bytes((0x08, step))
         elif 0 <= step < 0x4000:
             head = bytes((0x08, (step & 0x7F) | 0x80, step >> 7))
+        elif 0 <= step < 0x200000:  # up to 35 min at 1 kHz
+            head = bytes((0x08, (step & 0x7F) | 0x80, ((step >> 7) & 0x7F) | 0x80, step >> 14))
         else:
             head = b"\x08" + varint(step)
         return head + self._pack(

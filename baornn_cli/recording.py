@@ -41,7 +41,7 @@ import shlex
 import sys
 import time
 from collections import deque
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import TracebackType
@@ -164,11 +164,11 @@ class Recorder:
         self._writer = foxglove.open_mcap(
             self.path, allow_overwrite=overwrite, context=self._ctx, writer_options=opts
         )
-        self._step_ch = self._channel(STEP_TOPIC, SCHEMA_NAME, step_schema_data())
+        self._log_step = self._channel(STEP_TOPIC, SCHEMA_NAME, step_schema_data())
         fs, ss = FrameTransforms.get_schema(), SceneUpdate.get_schema()
-        self._tf_ch = self._channel(TF_TOPIC, fs.name, fs.data)
-        self._scene_ch = self._channel(SCENE_TOPIC, ss.name, ss.data)
-        self._live_ch = self._channel(LIVE_TOPIC, ss.name, ss.data)
+        self._log_tf = self._channel(TF_TOPIC, fs.name, fs.data)
+        self._log_scene = self._channel(SCENE_TOPIC, ss.name, ss.data)
+        self._log_live = self._channel(LIVE_TOPIC, ss.name, ss.data)
 
         meta = dict(run_meta)
         meta.setdefault("version", __version__)
@@ -185,11 +185,18 @@ class Recorder:
         self._write_static(self.t0_ns)
         self._writer.flush()
 
-    def _channel(self, topic: str, schema: str, data: bytes) -> foxglove.Channel:
-        return foxglove.Channel(
+    def _channel(self, topic: str, schema: str, data: bytes) -> Callable[[bytes, int], None]:
+        """A protobuf channel's ``log(message, log_time)``.
+
+        The SDK channel's own ``BaseChannel.log``: ``Channel.log`` only checks the message
+        type on its way there (~1.5 µs a message, i.e. of the step message's 2.2 µs).
+        """
+        ch = foxglove.Channel(
             topic, schema=foxglove.Schema(name=schema, encoding="protobuf", data=data),
             message_encoding="protobuf", context=self._ctx,
         )  # fmt: skip
+        base_log = ch.base.log
+        return lambda msg, log_time: base_log(msg, log_time, None)
 
     @staticmethod
     def _static_entity_bodies(static: StaticScene) -> list[tuple[str, str, bool, bytes]]:
@@ -213,7 +220,7 @@ class Recorder:
             foxwire.entity(ns, frame, eid, frame_locked=locked) + body
             for frame, eid, locked, body in self._static_meshes
         ]
-        self._scene_ch.log(foxwire.scene_update(entities), log_time=ns)
+        self._log_scene(foxwire.scene_update(entities), ns)
 
     def frame_due(self, t: float) -> bool:
         """Return whether a step at sim time ``t`` [s] writes ``/tf`` and the live scene."""
@@ -262,11 +269,11 @@ class Recorder:
         if enc is None:
             enc = self._encoder = StepEncoder(len(q), len(link_distances))
         ns = self.t0_ns + round(step * self._ts_ns)
-        self._step_ch.log(
+        self._log_step(
             enc.encode(step, t, q.tolist(), x_ref.tolist(), x_ee, error,
                        min_distance, link_distances.tolist(), objective, accepted,
                        antenna_length, step_size, compute_us),
-            log_time=ns,
+            ns,
         )  # fmt: skip
         self.steps += 1
         if poses is not None and t >= self._next_frame - 1e-9:
@@ -282,7 +289,7 @@ class Recorder:
     def _write_frame(self, ns: int, t: float, poses: np.ndarray, x_ee: Sequence[float],
                      closest: tuple[np.ndarray, np.ndarray] | None, d: float) -> None:  # fmt: skip
         self._next_frame = (int(t * self.frame_rate_hz + 1e-6) + 1) * self._frame_dt
-        self._tf_ch.log(self._tf.encode(ns, poses), log_time=ns)
+        self._log_tf(self._tf.encode(ns, poses), ns)
         self._trail.append(foxwire.point3(5, x_ee))
         parent = self._static.parent_frame
         path = foxwire.line(b"".join(self._trail), _PATH_RGBA, 3.0)
@@ -295,7 +302,7 @@ class Recorder:
                 lines=[foxwire.line(foxwire.point3(5, a) + foxwire.point3(5, b), rgba, 2.0)],
                 spheres=[foxwire.sphere(a, 0.01, rgba), foxwire.sphere(b, 0.01, rgba)],
             ))  # fmt: skip
-        self._live_ch.log(foxwire.scene_update(live), log_time=ns)
+        self._log_live(foxwire.scene_update(live), ns)
         if t >= self._next_static - 1e-9:
             self._next_static += self._static_period
             self._write_static(ns)

@@ -111,7 +111,7 @@ def record_run(
         force: Overwrite an existing file.
         command_line: Recorded in the metadata (default: ``sys.argv``).
         progress: Progress callback ``(done, total)``.
-        should_stop: Polled every step; True ends the run as "interrupted".
+        should_stop: Polled every few steps; True ends the run as "interrupted".
 
     Raises:
         OutputExistsError: ``out`` exists and ``force`` is False.

@@ -28,6 +28,8 @@ from baornn_cli.trajectory import Trajectory, check_reach, load_trajectory
 
 #: Control steps whose reference is sampled at once (bounded memory on long runs).
 REFERENCE_CHUNK = 4096
+#: Steps between polls of ``should_stop`` (a stop request ends the run within ~16 ms of sim).
+STOP_POLL = 16
 
 
 class StepSink(Protocol):
@@ -195,7 +197,7 @@ def simulate(
         sink: Receives every control step (and frames when it asks for them).
         controller: Controller to run; by default the one the config names.
         progress: Called as ``progress(done, total)`` every ``progress_every`` steps.
-        should_stop: Polled every step; True ends the run as "interrupted".
+        should_stop: Polled every :data:`STOP_POLL` steps; True ends the run as "interrupted".
         progress_every: Steps between progress calls.
     """
     objective = exp.objective()
@@ -203,6 +205,8 @@ def simulate(
     if controller is None:
         controller = make_controller(exp, objective)
     x_ref_all = xdot_ref_all = np.zeros((0, 3))
+    t_all: list[float] = []
+    x_list: list[list[float]] = []
     q = exp.q0.copy()
     stats = RunStats(late_from=float(exp.times[-1]) / 2)
     total = len(exp.times)
@@ -213,16 +217,16 @@ def simulate(
     d_links, link, d_min = np.zeros(0), -1, math.inf
     wall0 = time.perf_counter()
     for k in range(total):
-        if should_stop():
-            status = "interrupted"
-            break
         i = k % REFERENCE_CHUNK
         if i == 0:  # sampled in chunks: memory does not grow with steps
             chunk = exp.times[k : k + REFERENCE_CHUNK]
             x_ref_all = exp.trajectory.sample(chunk)
             xdot_ref_all = exp.trajectory.velocity(chunk)
-        t = float(exp.times[k])
-        x_ref = x_ref_all[i]
+            t_all, x_list = chunk.tolist(), x_ref_all.tolist()
+        if k % STOP_POLL == 0 and should_stop():
+            status = "interrupted"
+            break
+        t, x_ref = t_all[i], x_ref_all[i]
         c0 = perf()
         out = controller.step(q, x_ref, xdot_ref_all[i])
         compute_us = (perf() - c0) * 1e-3
@@ -234,7 +238,7 @@ def simulate(
             d_links = engine.link_distances(q)
             link = int(d_links.argmin()) if d_links.size else -1
             d_min = float(d_links[link]) if link >= 0 else math.inf
-        err = objective.tracking(state, x_ref.tolist())
+        err = objective.tracking(state, x_list[i])
         poses = closest = None
         if sink.frame_due(t):
             poses = engine.poses(q)
