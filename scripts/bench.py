@@ -25,11 +25,12 @@ Variants, run interleaved in one process (one run of each per repeat and world):
   rounding (coal's distances depend on the order of queries at ~1e-16 m, so not bitwise;
   the largest difference of the final configurations to ``coal``'s is printed).
 
-Per-step time = wall time between successive steps reaching the sink (a :class:`TimingSink`
-around it; the straightforward loop stamps each iteration). Reported per variant: mean,
-median and p99 per run, the median of each over the repeats, steps/s = 1e6 / mean, and the
-mean relative to the straightforward loop's in the same world. The breakdown ("where the
-time goes", default world, coal) is measured apart with ``timeit`` (best of 5).
+Per-step time = wall time from one step to the next: the loop, controller and recorder (a
+:class:`TimingSink` stamps each step; the straightforward loop stamps each iteration).
+Reported per variant: mean, median and p99 per run, the median of each over the repeats,
+steps/s = 1e6 / mean, and the mean relative to the straightforward loop's in the same world.
+The breakdown ("where the time goes", default world, coal) is measured apart with ``timeit``
+(best of 5).
 """
 
 from __future__ import annotations
@@ -43,7 +44,6 @@ import time
 import timeit
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -66,25 +66,27 @@ VARIANTS = ("coal", "coal+rec", "fcl+rec", "straightforward")
 
 
 class TimingSink:
-    """Forwards to a sink and stamps the wall time of every step [ns]."""
+    """A sink that stamps the wall time of every step [ns] and forwards to another sink.
+
+    The loop calls ``frame_due`` once per step, so the stamp is taken there; ``write_step``
+    is the inner sink's own bound method (no forwarding call, which would cost about
+    a microsecond of keyword re-packing per step and be charged to the recorder).
+    """
 
     def __init__(self, inner: StepSink, n: int) -> None:
         self.inner = inner
+        self.write_step = inner.write_step
         self.stamps = np.zeros(n + 1, dtype=np.int64)
         self.k = 0
-        self.stamps[0] = time.perf_counter_ns()
 
     def frame_due(self, t: float) -> bool:
+        self.stamps[self.k] = time.perf_counter_ns()
+        self.k += 1
         return self.inner.frame_due(t)
 
-    def write_step(self, *args: Any, **fields: Any) -> None:
-        self.inner.write_step(*args, **fields)
-        self.k += 1
-        self.stamps[self.k] = time.perf_counter_ns()
-
     def step_us(self) -> np.ndarray:
-        """Per-step wall times [µs], shape (steps,)."""
-        return np.diff(self.stamps[: self.k + 1]) * 1e-3
+        """Per-step wall times [µs], shape (steps - 1,): from one step's stamp to the next."""
+        return np.diff(self.stamps[: self.k]) * 1e-3
 
 
 def experiment(world: str, engine: str, steps: int) -> Experiment:

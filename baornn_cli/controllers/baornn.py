@@ -70,6 +70,7 @@ class Baornn:
         self.rng = rng
         self._state: State | None = None  # the current configuration's state
         self._directions = np.zeros((0, len(objective.lower)))  # drawn ahead, in draw order
+        self._margin: tuple[State | None, float] = (None, 0.0)  # a state's distance to a limit
 
     def step(self, q: np.ndarray, x_ref: np.ndarray, xdot_ref: np.ndarray) -> StepOutput:
         """Run ``iterations`` search iterations against the reference of this step.
@@ -98,18 +99,29 @@ class Baornn:
         lam = self.gains.c1 * math.sqrt(size) if math.isfinite(size) else 0.0
         delta = self.gains.c2 * lam
         b = self._direction()
+        clip = self._limit_within(state, max(lam, delta))
         antenna = lam * b
-        left = self._project(state, state.q + antenna)
-        right = self._project(state, state.q - antenna)
+        left = self._project(state, state.q + antenna, clip)
+        right = self._project(state, state.q - antenna, clip)
         g_l, g_r = obj.value(left, x_ref), obj.value(right, x_ref)
         direction = 1.0 if g_l > g_r else -1.0 if g_l < g_r else 0.0  # sign(g_L - g_R)
         if lam == 0.0 or direction == 0.0:  # no step, a tie, or both antennae in contact
             return state, False, g_k, lam, delta
-        candidate = self._project(state, state.q - (delta * direction) * b)
+        candidate = self._project(state, state.q - (delta * direction) * b, clip)
         g_c = obj.value(candidate, x_ref)
         if candidate is not state and g_c < g_k:
             return candidate, True, g_c, lam, delta
         return state, False, g_k, lam, delta
+
+    def _limit_within(self, state: State, step: float) -> bool:
+        """Whether a joint limit lies within ``step`` (+1 nm for rounding) of ``state.q``.
+
+        If not, no point ``q_k + s b`` with ``|s| <= step`` needs clipping (``|b_i| <= 1``).
+        """
+        if self._margin[0] is not state:
+            q, lower, upper = state.q, self.objective.lower, self.objective.upper
+            self._margin = state, float(min((q - lower).min(), (upper - q).min()))
+        return step + 1e-9 >= self._margin[1]
 
     def _direction(self) -> np.ndarray:
         """A random unit direction in joint space: m standard normals, normalised.
@@ -123,9 +135,13 @@ class Baornn:
         b, self._directions = self._directions[0], self._directions[1:]
         return b
 
-    def _project(self, state: State, q: np.ndarray) -> State:
-        """P_Omega (eq. 16): clip ``q`` to the joint limits; infeasible points give ``state``."""
-        np.maximum(q, self.objective.lower, out=q)
-        np.minimum(q, self.objective.upper, out=q)
+    def _project(self, state: State, q: np.ndarray, clip: bool) -> State:
+        """P_Omega (eq. 16): clip ``q`` to the joint limits; infeasible points give ``state``.
+
+        ``clip`` False: ``q`` is known to be inside the limits (:meth:`_limit_within`).
+        """
+        if clip:
+            np.maximum(q, self.objective.lower, out=q)
+            np.minimum(q, self.objective.upper, out=q)
         s = self.objective.state(q)
         return s if s.feasible else state
