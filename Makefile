@@ -36,7 +36,7 @@ lint: $(STAMP)  ## ruff + mypy
 	$(BIN)/ruff format --check baornn_cli tests scripts
 	$(BIN)/mypy
 
-bench: $(STAMP)  ## Control-loop benchmark: BAORNN step time (median, p99, mean), breakdown, vs a plain loop (~4 min)
+bench: $(STAMP)  ## Control-loop benchmark: coal, coal+rec, fcl+rec, a plain loop on three worlds (~3 min)
 	$(BIN)/python scripts/bench.py
 
 clean:  ## Remove the venv and build outputs

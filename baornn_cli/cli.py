@@ -223,6 +223,8 @@ def run(
     cfg = load_run_config(config, overrides)  # flags not given (None) are ignored there
     exp = prepare(cfg)
     path = cfg.out if cfg.out is not None else default_output(exp)
+    for line in exp.warnings:
+        _warn(line)
 
     stop = threading.Event()  # Ctrl-C / SIGTERM: the loop ends at the next step, log intact
     previous = {s: signal.signal(s, lambda *_: stop.set()) for s in (signal.SIGINT, signal.SIGTERM)}
@@ -517,6 +519,11 @@ def _engine(name: str | None) -> str:
     if name not in ENGINES:
         raise ConfigError(f"--engine: unknown {name!r} (allowed: {', '.join(ENGINES)})")
     return name
+
+
+def _warn(message: str) -> None:
+    # Like errors: plain stderr, one line, whatever --quiet says.
+    sys.stderr.write(f"warning: {message}\n")
 
 
 def _fail(message: str, code: int) -> None:

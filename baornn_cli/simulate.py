@@ -83,6 +83,8 @@ class Experiment:
         trajectory: Reference path.
         q0: Start configuration, shape (m,).
         times: Control-step times ``t_k = k * Ts`` [s], shape (K,).
+        warnings: Things the user should know before the run starts (one line each, no
+            "warning:" prefix): the run goes ahead; the command line prints them.
     """
 
     config: RunConfig
@@ -92,6 +94,7 @@ class Experiment:
     trajectory: Trajectory
     q0: np.ndarray
     times: np.ndarray
+    warnings: tuple[str, ...] = ()
 
     def objective(self) -> Objective:
         """The objective of this experiment: its engine and weights."""
@@ -130,6 +133,7 @@ def prepare(config: RunConfig) -> Experiment:
         InfeasibleError: The start pose collides or is closer than ``dmin``.
     """
     check_gains(config.controller, config.gains)
+    warnings: list[str] = []  # checks that do not stop the run append one line each
     robot = load_robot(config.urdf, config.ee_link, config.package_paths)
     scene = load_scene(config.scene)
     engine = make_engine(config.engine, robot, scene)
@@ -139,7 +143,7 @@ def prepare(config: RunConfig) -> Experiment:
     duration = trajectory.duration if config.duration is None else config.duration
     n_steps = math.floor(duration / config.ts + 1e-9) + 1
     times = np.arange(n_steps) * config.ts
-    exp = Experiment(config, robot, scene, engine, trajectory, q0, times)
+    exp = Experiment(config, robot, scene, engine, trajectory, q0, times, tuple(warnings))
     _check_start(exp)
     return exp
 
