@@ -23,7 +23,7 @@ install: $(STAMP)  ## Create .venv and install baornn with its dev tools
 
 demo: $(STAMP)  ## Run a short default experiment (circle, first 10 s), print its summary, plot it
 	$(BIN)/baornn run --traj circle --lambda 0.005 --duration 10 --out runs/demo-circle.mcap --force
-	$(BIN)/baornn plot runs/demo-circle.mcap -o runs/demo-circle.png
+	$(BIN)/baornn plot runs/demo-circle.mcap -o runs/demo-circle.png --force
 	@echo "Replay runs/demo-circle.mcap in Foxglove with the layout from 'baornn layout -o baornn-layout.json'."
 
 test: $(STAMP)  ## Run the test suite (lint included)

@@ -23,13 +23,13 @@ $(PAPER_DIR)/%.mcap: experiments/paper/%.yaml $(STAMP)
 	mv -f $(@:.mcap=.part.mcap) $@
 
 $(PAPER_DIR)/%.png: $(PAPER_DIR)/%.mcap
-	$(BIN)/baornn plot $< -o $@
+	$(BIN)/baornn plot $< -o $@ --force
 
 $(PAPER_DIR)/fig4-overlay.png: $(PAPER_DIR)/fig4-rect-a.mcap $(PAPER_DIR)/fig4-rect-f.mcap
-	$(BIN)/baornn plot $^ -o $@
+	$(BIN)/baornn plot $^ -o $@ --force
 
 $(PAPER_DIR)/fig5-overlay.png: $(PAPER_DIR)/fig5-circle-a.mcap $(PAPER_DIR)/fig5-circle-f.mcap
-	$(BIN)/baornn plot $^ -o $@
+	$(BIN)/baornn plot $^ -o $@ --force
 
 $(PAPER_DIR)/REPORT.md: $(PAPER_MCAP)
 	$(BIN)/baornn write-report paper $@ $^

@@ -23,15 +23,21 @@ import typer
 from rich.console import Console
 
 from baornn_cli import __version__
+from baornn_cli.config import CONTROLLERS, RUN_DEFAULTS
+from baornn_cli.controllers.registry import GAIN_NAMES
 from baornn_cli.errors import BaornnError, ConfigError
 from baornn_cli.render import inspection_tables, summary_table
+from baornn_cli.resources import builtin_trajectories
 
 if TYPE_CHECKING:
     from baornn_cli.simulate import Experiment
 
 app = typer.Typer(
     name="baornn",
-    help="Batch experiments with the BAORNN tracking and obstacle-avoidance controller.",
+    help="Batch experiments with the BAORNN tracking and obstacle-avoidance controller.\n\n"
+    "Start with 'baornn run --traj circle --duration 10' (the log it writes is in its summary), "
+    "then 'baornn report' or 'baornn plot' on that log; 'baornn COMMAND --help' shows a "
+    "command's options and their defaults.",
     add_completion=False,
     pretty_exceptions_enable=False,
     rich_markup_mode=None,
@@ -42,21 +48,54 @@ err_console = Console(stderr=True)
 
 EXIT_INTERRUPTED = 130
 
+
+def _default(key: str, none: str = "", true: str = "", false: str = "") -> str:
+    """Return ``[default: X]`` for run-file key ``key``, X from config.py's dataclasses.
+
+    Run options default to None in the signatures (so a flag not given leaves a --config
+    value alone); the help shows the value the run takes instead. ``none``: what a None
+    default means; ``true`` / ``false``: the flag a boolean default corresponds to.
+    """
+    value = RUN_DEFAULTS[key]
+    if value is None:
+        text = none
+    elif isinstance(value, bool):
+        text = true if value else false
+    elif isinstance(value, float):
+        text = f"{value:g}"
+    else:
+        text = str(value)
+    return f"[default: {text}]"
+
+
+def _gain_help() -> str:
+    per = "; ".join(f"{c}: {', '.join(g)}" for c, g in GAIN_NAMES.items() if g)
+    own = [c for c, g in GAIN_NAMES.items() if not g]
+    return (
+        f"Controller gain NAME=VALUE (repeatable). {per}; {', '.join(own)}: none "
+        "(its parameters are options: --c1, --c2, ...). [default: each gain's own]"
+    )
+
+
 UrdfOpt = Annotated[
     Path | None,
     typer.Option(
-        "--urdf", help="Robot URDF (default: the shipped KUKA LBR iiwa 14).", dir_okay=False
+        "--urdf", help="Robot URDF. [default: the shipped KUKA LBR iiwa 14]", dir_okay=False
     ),
 ]
 SceneOpt = Annotated[
     Path | None,
     typer.Option(
-        "--scene", help="Scene YAML of obstacles (default: the shipped scene).", dir_okay=False
+        "--scene",
+        help="Scene YAML of obstacles. [default: the shipped scene, one rock]",
+        dir_okay=False,
     ),
 ]
 EeOpt = Annotated[
     str | None,
-    typer.Option("--ee-link", help="End-effector link (default: tip of the longest chain)."),
+    typer.Option(
+        "--ee-link", help="End-effector link. [default: the tip of the longest actuated chain]"
+    ),
 ]
 RunLogsArg = Annotated[
     list[Path],
@@ -67,7 +106,8 @@ EngineOpt = Annotated[
     typer.Option(
         "--engine",
         metavar="coal|fcl",
-        help="Geometry engine: coal (pinocchio + coal, default) or fcl (certified python-fcl).",
+        help="Geometry engine: coal (pinocchio + coal) or fcl (certified python-fcl). "
+        + _default("engine"),
     ),
 ]
 PkgOpt = Annotated[
@@ -75,7 +115,8 @@ PkgOpt = Annotated[
     typer.Option(
         "--package-path",
         metavar="DIR",
-        help="Directory searched for package:// meshes (repeatable).",
+        help="Directory searched for package:// meshes (repeatable). "
+        "[default: none; the URDF's own directory is always searched]",
     ),
 ]
 
@@ -92,36 +133,55 @@ def _parse_floats(text: str, option: str) -> tuple[float, ...]:
     return values
 
 
-@app.command()
+@app.command(short_help="Run the controller along a path into an MCAP log.")
 def run(
     traj: Annotated[
         str | None,
         typer.Option(
-            "--traj", help="Trajectory file (YAML/CSV) or built-in name: circle, rectangle, ..."
+            "--traj",
+            help="Trajectory: a built-in name "
+            f"({', '.join(builtin_trajectories())}) or a YAML/CSV file. "
+            "[required unless --config sets traj]",
         ),
     ] = None,
     lambda_: Annotated[
         float | None,
-        typer.Option("--lambda", help="Penalty weight Lambda (0: no avoidance). Default 0.005."),
+        typer.Option(
+            "--lambda",
+            help="Obstacle-penalty weight Lambda, ≥ 0 (0: no avoidance). " + _default("lambda"),
+        ),
     ] = None,
     dmin: Annotated[
         float | None,
-        typer.Option("--dmin", help="Minimum link-obstacle distance d_min [m]. Default 0.02."),
+        typer.Option(
+            "--dmin",
+            help="Minimum link-obstacle distance d_min [m] (20 mm = 0.02). " + _default("dmin"),
+        ),
     ] = None,
     beta: Annotated[
-        float | None, typer.Option("--beta", help="Penalty exponent beta. Default 1.")
+        float | None,
+        typer.Option("--beta", help="Penalty exponent beta, > 0. " + _default("beta")),
     ] = None,
     c1: Annotated[
         float | None,
-        typer.Option("--c1", help="Antenna gain c1: lambda_k = c1 sqrt(g_k). Default 0.002."),
+        typer.Option(
+            "--c1",
+            help="Antenna gain c1 > 0: lambda_k = c1 sqrt(g_k); ∝ Ts. " + _default("c1"),
+        ),
     ] = None,
     c2: Annotated[
-        float | None, typer.Option("--c2", help="Step ratio c2: delta_k = c2 lambda_k. Default 2.")
+        float | None,
+        typer.Option(
+            "--c2", help="Step ratio c2 in (0, 10]: delta_k = c2 lambda_k. " + _default("c2")
+        ),
     ] = None,
     ts: Annotated[
-        float | None, typer.Option("--ts", help="Sampling time Ts [s]. Default 0.001.")
+        float | None,
+        typer.Option("--ts", help="Control period Ts [s] (1 ms = 0.001). " + _default("ts")),
     ] = None,
-    seed: Annotated[int | None, typer.Option("--seed", help="Random seed. Default 0.")] = None,
+    seed: Annotated[
+        int | None, typer.Option("--seed", help="Random seed, ≥ 0. " + _default("seed"))
+    ] = None,
     urdf: UrdfOpt = None,
     ee_link: EeOpt = None,
     scene: SceneOpt = None,
@@ -129,41 +189,57 @@ def run(
     controller: Annotated[
         str | None,
         typer.Option(
-            "--controller", help="Controller: baornn (default), jmpi, jmpi-nullspace, qp."
+            "--controller",
+            help=f"Controller: {', '.join(CONTROLLERS)}. " + _default("controller"),
         ),
     ] = None,
     gain: Annotated[
         list[str] | None,
-        typer.Option(
-            "--gain",
-            metavar="NAME=VALUE",
-            help="Controller gain NAME=VALUE (baselines; repeatable).",
-        ),
+        typer.Option("--gain", metavar="NAME=VALUE", help=_gain_help()),
     ] = None,
     engine: EngineOpt = None,
     dmin_constraint: Annotated[
         bool | None,
         typer.Option(
             "--dmin-constraint/--no-dmin-constraint",
-            help="Enforce d > d_min (off: collisions allowed and recorded, paper Fig. 3).",
+            help="Enforce d > d_min (off: collisions allowed and recorded, paper Fig. 3). "
+            + _default("dmin_constraint", true="dmin-constraint", false="no-dmin-constraint"),
             show_default=False,
         ),
     ] = None,
     q0: Annotated[
-        str | None, typer.Option("--q0", help="Start joint positions, comma-separated [rad].")
+        str | None,
+        typer.Option(
+            "--q0",
+            help="Start joint positions, comma-separated [rad; m for prismatic joints]. "
+            + _default("q0", none="home: 0, or mid-range where 0 is outside the limits"),
+        ),
     ] = None,
     duration: Annotated[
         float | None,
-        typer.Option("--duration", help="Run only the first S seconds of the path [s]."),
+        typer.Option(
+            "--duration",
+            help="Run the first S seconds [s] (0: step 0 only); past the path's end the "
+            "reference holds the path's end point. " + _default("duration", none="the whole path"),
+        ),
     ] = None,
     iterations: Annotated[
-        int | None, typer.Option("--iterations", help="Search iterations per control step.")
+        int | None,
+        typer.Option(
+            "--iterations",
+            help="Search iterations per control step, ≥ 1. " + _default("iterations"),
+        ),
     ] = None,
     antenna_from_tracking: Annotated[
         bool | None,
         typer.Option(
             "--antenna-from-tracking/--antenna-from-objective",
-            help="Size the antennae from the tracking term only (no penalty ripple).",
+            help="Size the antennae from the tracking term only (no penalty ripple). "
+            + _default(
+                "antenna_from_tracking",
+                true="antenna-from-tracking",
+                false="antenna-from-objective",
+            ),
             show_default=False,
         ),
     ] = None,
@@ -172,7 +248,12 @@ def run(
         typer.Option(
             "--out",
             "-o",
-            help="Output log (default runs/<traj>-lambda<L>-seed<S>.mcap).",
+            help="Output log. "
+            + _default(
+                "out",
+                none="runs/<traj>-lambda<L>-seed<S>.mcap, with -<robot>, -<scene> (file "
+                "stems) and -<controller> after <traj> where not the shipped ones or baornn",
+            ),
             dir_okay=False,
         ),
     ] = None,
@@ -180,7 +261,8 @@ def run(
         Path | None,
         typer.Option(
             "--config",
-            help="Run YAML; every flag can be set there, flags override it.",
+            help="Run YAML: keys are the flag names with underscores (traj, lambda, dmin, "
+            "ee_link, gains, ...), paths relative to it; flags given override it.",
             exists=True,
             dir_okay=False,
         ),
@@ -276,7 +358,7 @@ def _progress(exp: Experiment, enabled: bool) -> Iterator[Callable[[int, int], N
         yield update
 
 
-@app.command()
+@app.command(short_help="Tables of tracking error and clearance from run logs.")
 def report(
     runs: RunLogsArg,
     fmt: Annotated[
@@ -310,21 +392,46 @@ def report(
     err_console.print(f"wrote {output}")
 
 
-@app.command()
+@app.command(short_help="The paper's Fig. 4/5 panels of one or more run logs.")
 def plot(
     runs: RunLogsArg,
     out: Annotated[
-        Path | None, typer.Option("--out", "-o", help="PNG file (default: next to the first log).")
+        Path | None,
+        typer.Option(
+            "--out",
+            "-o",
+            help="Figure file: .png, .pdf or .svg (default: <first log>.png next to it).",
+            dir_okay=False,
+        ),
     ] = None,
+    size: Annotated[
+        str | None,
+        typer.Option(
+            "--size",
+            metavar="W,H",
+            help="Figure size in inches, e.g. 3.5,2.6 (one paper column) or 7.16,4 (full "
+            "width); fonts are sized for it (default: 18,10, a screen figure).",
+        ),
+    ] = None,
+    dpi: Annotated[
+        float | None,
+        typer.Option(
+            "--dpi", help="Resolution in dots per inch (default: 300 with --size, else 100)."
+        ),
+    ] = None,
+    force: Annotated[
+        bool, typer.Option("--force", help="Overwrite an existing output file.")
+    ] = False,
 ) -> None:
     """The paper's Figure 4/5 panels for a run; several runs overlay error and clearance."""
-    from baornn_cli.plots import plot_runs
+    from baornn_cli.plots import parse_size, plot_runs
 
-    path = plot_runs(runs, out)
+    wh = parse_size(size) if size is not None else None
+    path = plot_runs(runs, out, size=wh, dpi=dpi, force=force)
     err_console.print(f"wrote {path}")
 
 
-@app.command()
+@app.command(short_help="Make a torn run log a valid, indexed MCAP file.")
 def repair(
     broken: Annotated[
         Path,
@@ -382,7 +489,7 @@ def _sweep_progress(enabled: bool) -> Iterator[Callable[[int, int, str, str], No
         yield update
 
 
-@app.command()
+@app.command(short_help="Run a parameter grid x seeds; write the results tables.")
 def sweep(
     sweep_file: Annotated[
         Path,
@@ -398,13 +505,15 @@ def sweep(
         typer.Option(
             "--workers",
             "-w",
-            help="Local worker processes (default: number of cores; 0: in-process).",
+            help="Local worker processes (0: in this process). [default: number of cores]",
         ),
     ] = None,
     scheduler: Annotated[
         str | None,
         typer.Option(
-            "--scheduler", help="Dask scheduler address tcp://HOST:PORT (runs on that cluster)."
+            "--scheduler",
+            help="Dask scheduler address tcp://HOST:PORT (runs on that cluster). "
+            "[default: none, run locally]",
         ),
     ] = None,
     plot: Annotated[bool, typer.Option("--plot", help="Also draw <out>/tradeoff.png.")] = False,
@@ -416,7 +525,11 @@ def sweep(
         bool, typer.Option("--quiet", "-q", help="No progress bar or summary.")
     ] = False,
 ) -> None:
-    """Run a parameter grid (x seeds) on a process pool or a Dask cluster; write results tables."""
+    """Run a parameter grid (x seeds) on a process pool or a Dask cluster; write results tables.
+
+    Ends with a table per grid cell (mean ± std over the complete seeds) and one line per
+    failed run; exits 1 if any run failed (the tables are written all the same).
+    """
     import polars as pl
 
     from baornn_cli.sweep import run_points
@@ -427,16 +540,72 @@ def sweep(
     with _sweep_progress(not quiet) as progress:
         result = run_points(spec, expand(spec), workers, scheduler, progress, resume=not rerun)
     if plot:
-        plot_tradeoff(result.results, result.spec.out / "tradeoff.png")
+        try:
+            plot_tradeoff(result.results, result.spec.out / "tradeoff.png")
+        except ValueError as exc:  # nothing complete to plot
+            _warn(f"--plot: {exc}")
     if not quiet:
+        out_console.print(_sweep_table(result.summary, tuple(result.spec.grid)))
         out_console.print(
             f"{len(result.results)} runs ({result.ran} run, {result.resumed} reused, "
             f"{result.failed} failed) in {result.wall_s:.1f} s on {result.executor}; "
-            f"tables in {result.spec.out.resolve()}"
+            f"tables in {result.spec.out.resolve()}",
+            markup=False,
+            highlight=False,
+            soft_wrap=True,
         )
     if result.failed:
         for r in result.results.filter(pl.col("status") == "failed").iter_rows(named=True):
-            err_console.print(f"failed: {r['run']}: {r['error']}", markup=False, highlight=False)
+            sys.stderr.write(f"failed: {r['run']}: {r['error']}\n")  # one line each, unwrapped
+        raise BaornnError(
+            f"{spec.path}: {result.failed} of {len(result.results)} runs failed (listed above; "
+            f"also in {result.paths['results_csv']})"
+        )
+
+
+# Columns of the end-of-sweep table: (summary metric, header, scale to the header's unit,
+# decimals, with the std).
+_SWEEP_METRICS = (
+    ("t_converge_s", "converged\n[s]", 1.0, 2, True),
+    ("settled_error_rms_m", "settled RMS\nerror [mm]", 1e3, 2, True),
+    ("min_distance_m", "min distance\n[mm]", 1e3, 1, True),
+    ("collision_steps", "collision\nsteps", 1.0, 0, False),
+)
+
+
+def _sweep_table(summary: Any, grid_keys: tuple[str, ...]) -> Any:
+    """The end-of-sweep table: one row per grid cell, mean ± std over its complete seeds."""
+    from rich.table import Table
+    from rich.text import Text  # cells and headers as plain text: "[s]" is not markup
+
+    keys = [k for k in grid_keys if k in summary.columns] or ["trajectory"]
+    table = Table(
+        title="sweep summary (mean ± std over complete seeds)", box=None, header_style="bold"
+    )
+    for k in keys:
+        table.add_column(Text(k))
+    table.add_column(Text("complete"), justify="right")
+    for _, header, *_ in _SWEEP_METRICS:
+        table.add_column(Text(header), justify="right")
+
+    def stat(mean: Any, std: Any, scale: float, decimals: int) -> str:
+        if mean is None or not math.isfinite(mean):
+            return "—"
+        text = f"{mean * scale:.{decimals}f}"
+        return (
+            text
+            if std is None or not math.isfinite(std)
+            else f"{text} ± {std * scale:.{decimals}f}"
+        )
+
+    for r in summary.iter_rows(named=True):
+        cells = [f"{r[k]:g}" if isinstance(r[k], float) else str(r[k]) for k in keys]
+        cells.append(f"{r['n_complete']}/{r['n_runs']}")
+        for m, _, scale, decimals, with_std in _SWEEP_METRICS:
+            std = r.get(f"{m}_std") if with_std else None
+            cells.append(stat(r.get(f"{m}_mean"), std, scale, decimals))
+        table.add_row(*(Text(c) for c in cells))
+    return table
 
 
 @app.command("write-report", hidden=True)
@@ -459,7 +628,7 @@ def write_report(
     err_console.print(f"wrote {out}")
 
 
-@app.command()
+@app.command(short_help="Print or write the Foxglove layout for run logs.")
 def layout(
     out: Annotated[
         Path | None, typer.Option("--out", "-o", help="Write the layout JSON to FILE.")
@@ -476,7 +645,7 @@ def layout(
     err_console.print(f"wrote {out}")
 
 
-@app.command()
+@app.command(short_help="Check a robot and scene: joints, links, distances at q.")
 def inspect(
     urdf: UrdfOpt = None,
     scene: SceneOpt = None,
@@ -504,6 +673,8 @@ def inspect(
         geometry,
         _engine(engine),
     )
+    for line in info["warnings"]:  # also in the JSON, key "warnings"
+        _warn(line)
     if as_json:
         typer.echo(json.dumps(info))
         return

@@ -29,6 +29,13 @@ CONTROLLERS: tuple[str, ...] = ("baornn", "jmpi", "jmpi-nullspace", "qp")
 ENGINES: tuple[str, ...] = ("coal", "fcl")
 """Geometry engines ``RunConfig.engine`` may take (:mod:`baornn_cli.engine`); coal first."""
 
+TS_DESIGN_RANGE: tuple[float, float] = (1e-5, 0.05)
+"""Control periods Ts [s] the controllers are meant for; a run outside is warned about.
+BAORNN's gains are tuned for Ts = 1 ms (c1 ∝ Ts); 1 s is usually 1 ms typed as 1."""
+
+DMIN_PLAUSIBLE = 1.0
+"""Largest d_min [m] that is not taken for a unit slip (also capped by the arm's reach)."""
+
 
 class _RangeError(ConfigError):
     """A value outside its range; carries the field so loaders can name the file key."""
@@ -127,6 +134,9 @@ class RunConfig:
         gains: Controller-specific gains by name (baseline controllers; see
             ``baornn_cli.controllers.registry.GAIN_NAMES``).
         engine: Geometry engine, one of :data:`ENGINES`.
+        origins: Where each value was set, by run-file key: the message prefix naming it
+            (``"command line: --dmin"``, ``"run.yaml: dmin"``); keys left at their
+            defaults are absent. Not part of the config's value (ignored by ``==``).
 
     """
 
@@ -144,6 +154,7 @@ class RunConfig:
     out: Path | None = None
     gains: Mapping[str, float] = field(default_factory=dict)
     engine: str = "coal"
+    origins: Mapping[str, str] = field(default_factory=dict, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.traj, str) or not self.traj.strip():
@@ -172,6 +183,13 @@ class RunConfig:
         if not isinstance(self.params, ControllerParams):
             raise _RangeError("RunConfig", "params", "expected ControllerParams")
         _validate(self)
+
+    def origin(self, key: str) -> str:
+        """Return where run-file key ``key`` was set, as a message prefix (``--dmin``, ...).
+
+        ``"command line: --dmin"`` or ``"run.yaml: dmin"``; just ``key`` for a default.
+        """
+        return self.origins.get(key, key)
 
     def to_dict(self) -> dict[str, Any]:
         """Return the config as run-file keys, JSON-able (paths as strings).
@@ -298,12 +316,20 @@ _KEYS = _key_table()
 RUN_KEYS: tuple[str, ...] = tuple(_KEYS)
 """Keys a run YAML file (and ``load_run_config`` overrides) may use."""
 
+RUN_DEFAULTS: Mapping[str, Any] = {
+    k: v for k, v in RunConfig(traj="-").to_dict().items() if k != "traj"
+}
+"""The default of every run-file key but ``traj`` (required), from the dataclasses above;
+None where the default is decided at run time (shipped robot and scene, home, whole path,
+:func:`~baornn_cli.runner.default_output`)."""
+
 
 def _build(entries: Mapping[str, tuple[Any, str, str, Path | None]], source: str) -> RunConfig:
     """Build a RunConfig from key -> (value, source, label, base dir)."""
     params: dict[str, Any] = {}
     run: dict[str, Any] = {}
     labels: dict[str, tuple[str, str]] = {}
+    origins: dict[str, str] = {}
     for key, (value, src, label, base) in entries.items():
         if key not in _KEYS:
             raise _E(f"{src}: {label}: unknown key (allowed: {', '.join(RUN_KEYS)})")
@@ -311,16 +337,25 @@ def _build(entries: Mapping[str, tuple[Any, str, str, Path | None]], source: str
         parsed = None if value is None else parse(value, f"{src}: {label}", base)
         (params if name in _PARAM_FIELDS else run)[name] = parsed
         labels[name] = (src, label)
+        origins[key] = f"{src}: {label}"
     if run.get("traj") is None:
         label = "--traj" if source == "command line" else "traj"
         raise _E(f"{source}: {label}: missing (required: a built-in name or a trajectory file)")
     if run.get("package_paths", ()) is None:
         run["package_paths"] = ()
     try:
-        return RunConfig(**run, params=ControllerParams(**params))
+        return RunConfig(**run, params=ControllerParams(**params), origins=origins)
     except _RangeError as exc:
         src, label = labels.get(exc.name, (source, exc.name))
         raise ConfigError(f"{src}: {label}: {exc.problem}") from None
+
+
+_FLAGS = {"gains": "--gain", "package_paths": "--package-path"}  # flags not named like keys
+
+
+def flag_name(key: str) -> str:
+    """Return the ``baornn run`` flag of run-file key ``key`` (``ee_link`` -> ``--ee-link``)."""
+    return _FLAGS.get(key, "--" + key.replace("_", "-"))
 
 
 def load_run_config(path: Path | None, overrides: Mapping[str, Any]) -> RunConfig:
@@ -344,5 +379,5 @@ def load_run_config(path: Path | None, overrides: Mapping[str, Any]) -> RunConfi
     for key, value in overrides.items():
         if value is None or (isinstance(value, list | tuple) and not value and key != "q0"):
             continue
-        entries[key] = (value, "command line", "--" + key.replace("_", "-"), None)
+        entries[key] = (value, "command line", flag_name(key), None)
     return _build(entries, str(path) if path is not None else "command line")

@@ -10,8 +10,10 @@ import numpy as np
 
 from baornn_cli.engine import make_engine
 from baornn_cli.errors import ConfigError
+from baornn_cli.resources import describe_scene, describe_urdf, is_default_urdf
 from baornn_cli.robot import load_robot
 from baornn_cli.scene import load_scene
+from baornn_cli.workspace import workspace
 
 
 def _finite(x: float) -> float | None:
@@ -33,9 +35,9 @@ def inspect_model(
     Args:
         urdf: Robot URDF (None: the shipped iiwa14).
         scene: Scene YAML (None: the shipped default scene).
-        ee_link: End-effector link (None: tip of the longest chain).
+        ee_link: End-effector link (None: the default, see :func:`~baornn_cli.robot.load_robot`).
         package_paths: Directories searched for ``package://`` meshes.
-        q: Joint positions [rad or m] (None: home).
+        q: Joint positions [rad or m] (None: the default start pose, ``robot.home``).
         geometry: Also return world-frame hull vertices of links and obstacles.
         engine: Geometry engine that computes the distances (``coal`` or ``fcl``).
     """
@@ -54,9 +56,18 @@ def inspect_model(
     T_links = poses[robot.collision_frames]
     d = eng.link_distances(qv)
     names = [link.name for link in robot.collision_links]
+    obstacle_hulls = eng.obstacle_hulls()
+    ws = workspace(robot)
+    warnings = [f"{robot.urdf_path}: {w}" for w in robot.warnings]
+    if scene is None and not is_default_urdf(urdf):
+        warnings.append(
+            f"--urdf {urdf}: the scene is {describe_scene(None)}, placed for the shipped "
+            "iiwa 14; give your robot's scene with --scene (a file holding [] for none)"
+        )
     info: dict[str, Any] = {
         "robot": robot.name,
         "urdf": str(robot.urdf_path),
+        "urdf_description": describe_urdf(urdf),
         "joints": [
             {
                 "name": j.name,
@@ -73,13 +84,39 @@ def inspect_model(
             for link, hull in zip(robot.collision_links, eng.link_hulls, strict=True)
         },
         "ee_link": robot.ee_link,
+        "ee_reason": robot.ee_reason,
+        "controlled_joints": [j.name for j in robot.joints],
+        "held_joints": [{"name": n, "value": v} for n, v in robot.held],
+        "start_pose": robot.home.tolist(),
+        "reach": {
+            "shoulder": robot.shoulder.tolist(),
+            "bound_m": robot.reach,
+            "sampled_m": None if ws is None else ws.reach,
+            "samples": None if ws is None else ws.samples,
+        },
         "engine": eng.name,
         "q": qv.tolist(),
         "ee_position": x_ee.tolist(),
         "link_poses": {n: poses[i].tolist() for i, n in enumerate(robot.frame_names)},
         "link_distances": {n: _finite(v) for n, v in zip(names, d, strict=True)},
         "min_distance": _finite(float(d.min())) if d.size else None,
-        "obstacles": [{"name": o.name, "pose": o.pose.tolist()} for o in world_scene.obstacles],
+        "obstacles": [
+            {"name": o.name, "kind": o.kind, "pose": o.pose.tolist()} for o in world_scene.obstacles
+        ],
+        "scene": {
+            "path": None if world_scene.path is None else str(world_scene.path),
+            "default": scene is None,
+            "description": describe_scene(scene),
+        },
+        "obstacle_extents": {
+            o.name: {
+                "min": h.min(axis=0).tolist(),
+                "max": h.max(axis=0).tolist(),
+                "size": np.ptp(h, axis=0).tolist(),
+            }
+            for o, h in zip(world_scene.obstacles, obstacle_hulls, strict=True)
+        },
+        "warnings": warnings,
     }
     if geometry:
         info["link_hulls"] = {
@@ -87,7 +124,6 @@ def inspect_model(
             for n, hull, T in zip(names, eng.link_hulls, T_links, strict=True)
         }
         info["obstacle_hulls"] = {
-            o.name: h.tolist()
-            for o, h in zip(world_scene.obstacles, eng.obstacle_hulls(), strict=True)
+            o.name: h.tolist() for o, h in zip(world_scene.obstacles, obstacle_hulls, strict=True)
         }
     return info

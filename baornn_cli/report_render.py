@@ -16,6 +16,8 @@ from typing import Any
 
 import polars as pl
 
+from baornn_cli.runparams import param_of_key, run_config
+
 FORMATS = ("table", "markdown", "csv", "json")
 """Allowed values of ``fmt``."""
 
@@ -303,10 +305,13 @@ def render_report(
     links = report.link_table(logs, names)
     keys: list[str] = []
     if group_by is not None:
+        table = _group_column(table, logs, group_by)
         allowed = [report.GROUP_CONFIG, *[c for c in table.columns if c != "run"]]
         if group_by not in allowed:
+            run_keys = sorted({k for log in logs for k in run_config(log.meta)})
             raise ConfigError(
-                f"--group-by: {group_by!r} is not a column (allowed: {', '.join(allowed)})"
+                f"--group-by: {group_by!r} is not a column or run-file key of these logs "
+                f"(allowed: {', '.join(allowed)}; or a run-file key: {', '.join(run_keys)})"
             )
         table = report.group_runs(table, group_by)
         keys = (
@@ -315,6 +320,34 @@ def render_report(
             else [group_by]
         )
     return render_tables(table, links, fmt, settle_tol, keys)
+
+
+def _group_column(table: pl.DataFrame, logs: Sequence[Any], key: str) -> pl.DataFrame:
+    """Give ``table`` a column ``key`` when ``key`` is a run-file key (``--group-by lambda``).
+
+    Sweeps name a grid parameter by its run-file key (``lambda``, not ``Lambda``), so
+    ``--group-by`` takes those too: a report parameter is renamed (``Lambda`` -> ``lambda``),
+    any other key (``beta``, ``engine``, ...) is read from each log's config. Columns of the
+    report and unknown keys leave the table as it is.
+    """
+    from baornn_cli.report import GROUP_CONFIG
+
+    if key == GROUP_CONFIG or key in table.columns:
+        return table
+    param = param_of_key(key)
+    if param is not None and param in table.columns:
+        return table.rename({param: key})
+    configs = [run_config(log.meta) for log in logs]
+    if not any(key in c for c in configs):
+        return table
+    values = [c.get(key) for c in configs]
+    given = [v for v in values if v is not None]
+    if given and all(isinstance(v, bool) for v in given):
+        return table.with_columns(pl.Series(key, values, dtype=pl.Boolean))
+    if given and all(isinstance(v, int | float) and not isinstance(v, bool) for v in given):
+        return table.with_columns(pl.Series(key, values, dtype=pl.Float64))
+    text = [v if v is None or isinstance(v, str) else json.dumps(v) for v in values]
+    return table.with_columns(pl.Series(key, text, dtype=pl.String))
 
 
 def _unique_names(paths: Sequence[Path]) -> list[str]:

@@ -36,6 +36,47 @@ def default_scene() -> Path:
     return data_dir("meshes") / "scenes" / "default.yaml"
 
 
+def _shipped_name(path: Path) -> str:
+    return path.relative_to(path.parents[2]).as_posix()  # the same in a wheel and a checkout
+
+
+def _is(path: Path | None, shipped: Path) -> bool:
+    return path is None or (Path(path).is_file() and Path(path).resolve() == shipped.resolve())
+
+
+def is_default_urdf(path: Path | None) -> bool:
+    """Whether a URDF option means the shipped iiwa 14 (None, or that file)."""
+    return _is(path, default_urdf())
+
+
+def describe_urdf(path: Path | None) -> str:
+    """Say which robot a run or ``inspect`` uses: the shipped iiwa 14, or the file.
+
+    Args:
+        path: The URDF option (None: the default).
+    """
+    shipped = default_urdf()
+    if _is(path, shipped):
+        return f"the shipped KUKA LBR iiwa 14 ({_shipped_name(shipped)})"
+    return str(path)
+
+
+def describe_scene(path: Path | None) -> str:
+    """Say which scene a run or ``inspect`` uses: the shipped default, or the file.
+
+    Args:
+        path: The scene option (None: the default).
+
+    Returns:
+        ``"the shipped default scene (meshes/scenes/default.yaml)"`` for None or the shipped
+        file itself, else the path as given.
+    """
+    shipped = default_scene()
+    if _is(path, shipped):
+        return f"the shipped default scene ({_shipped_name(shipped)})"
+    return str(path)
+
+
 def builtin_trajectories() -> dict[str, Path]:
     """Return the shipped trajectories by name (file stem), e.g. ``circle``."""
     root = data_dir("trajectories")

@@ -59,10 +59,18 @@ class Robot:
         collision_frames: Index into ``frame_names`` of each collision link, shape (L,).
         ee_link: End-effector link; the end effector is its frame origin.
         ee_frame: Index of ``ee_link`` in ``frame_names``.
+        ee_reason: Why ``ee_link`` is the end effector (one phrase: given, or which default
+            rule chose it; see :func:`load_robot`).
+        held: Actuated joints off the chain (e.g. gripper fingers) and the value they are
+            held at [rad] or [m]: 0 clipped into their limits.
+        warnings: Things about the chain the user should know (one line each, without the
+            URDF file that users prefix), e.g. a prismatic joint after the last revolute one
+            (an ``ee_link`` on a finger).
         lower: Lower joint limits [rad] or [m], shape (m,).
         upper: Upper joint limits [rad] or [m], shape (m,).
         velocity: Joint velocity limits [rad/s] or [m/s], shape (m,).
-        home: Zeros clipped into the limits, shape (m,).
+        home: The default start pose (:func:`default_start`): 0 where 0 lies strictly
+            inside the limits, else the middle of the limits [rad] or [m], shape (m,).
         shoulder: World position of the first actuated joint at home [m], shape (3,).
         reach: Upper bound on ``||x_ee - shoulder||`` over all configurations [m].
         chain: The compiled kinematics.
@@ -76,6 +84,9 @@ class Robot:
     collision_frames: np.ndarray
     ee_link: str
     ee_frame: int
+    ee_reason: str
+    held: tuple[tuple[str, float], ...]
+    warnings: tuple[str, ...]
     lower: np.ndarray
     upper: np.ndarray
     velocity: np.ndarray
@@ -137,11 +148,41 @@ class Robot:
         return self.chain.point_jacobian(P, self.ee_frame, P[self.ee_frame, :3, 3])
 
 
-def _default_ee(spec: UrdfSpec) -> int:
-    """Return the frame index of the tip of the longest actuated chain.
+_ROTARY = ("revolute", "continuous")
 
-    Most actuated joints from the root wins; ties go to the deepest link, then to
-    the first in topological order.
+
+def _children(spec: UrdfSpec) -> list[list[int]]:
+    index = {n: i for i, n in enumerate(spec.links)}
+    children: list[list[int]] = [[] for _ in spec.links]
+    for i, j in enumerate(spec.parent_joint):
+        if j is not None:
+            children[index[j.parent]].append(i)
+    return children
+
+
+def _down_fixed(spec: UrdfSpec, frame: int) -> list[int]:
+    """Frames reached from ``frame`` down unbranched fixed joints (``frame`` first).
+
+    A link is left through a fixed joint when it is its only fixed child joint (actuated
+    children, such as gripper fingers, are no branch): a hand, then its tool frame.
+    """
+    children = _children(spec)
+    path = [frame]
+    while True:
+        fixed = [c for c in children[path[-1]] if spec.parent_joint[c].type == "fixed"]  # type: ignore[union-attr]
+        if len(fixed) != 1:
+            return path
+        path.append(fixed[0])
+
+
+def _default_ee(spec: UrdfSpec) -> tuple[int, str]:
+    """Return the default end-effector frame and why it was chosen (one phrase).
+
+    The link after the last revolute or continuous joint of the longest chain (most
+    actuated joints from the root), followed down unbranched fixed joints
+    (:func:`_down_fixed`); ties go to the deepest result, then to the first in topological
+    order. So a gripper's prismatic fingers are not part of the chain: its hand (or tool
+    frame) is. A robot without revolute joints gets the tip of its longest actuated chain.
     """
     index = {n: i for i, n in enumerate(spec.links)}
     actuated = [0] * len(spec.links)
@@ -151,11 +192,75 @@ def _default_ee(spec: UrdfSpec) -> int:
             p = index[j.parent]
             actuated[i] = actuated[p] + (j.type != "fixed")
             depth[i] = depth[p] + 1
-    return max(range(len(spec.links)), key=lambda i: (actuated[i], depth[i], -i))
+    rotary = [i for i, j in enumerate(spec.parent_joint) if j is not None and j.type in _ROTARY]
+    if not rotary:
+        tip = max(range(len(spec.links)), key=lambda i: (actuated[i], depth[i], -i))
+        return tip, "default: the tip of the longest actuated chain (no revolute joints)"
+    ends = {i: _down_fixed(spec, i) for i in rotary}
+    after = max(rotary, key=lambda i: (actuated[i], depth[ends[i][-1]], -i))
+    path = ends[after]
+    last = spec.parent_joint[after]
+    assert last is not None
+    why = f"default: the link after {last.name}, the last {last.type} joint of the longest chain"
+    if len(path) > 1:
+        fixed = ", ".join(spec.parent_joint[f].name for f in path[1:])  # type: ignore[union-attr]
+        why += f", then fixed joint{'s' if len(path) > 2 else ''} {fixed}"
+    return path[-1], why
+
+
+def _prismatic_tail(spec: UrdfSpec, path_frames: Sequence[int], ee: int) -> str | None:
+    """A warning when the ee chain ends in prismatic joints after its last revolute one.
+
+    Args:
+        spec: The parsed URDF.
+        path_frames: Frames from the ee link back to the root (exclusive), ee first.
+        ee: The end-effector frame.
+    """
+    joints = [spec.parent_joint[f] for f in reversed(path_frames)]
+    kinds = [j.type if j is not None else "fixed" for j in joints]
+    rotary = [k for k, kind in enumerate(kinds) if kind in _ROTARY]
+    if not rotary:
+        return None  # a gantry: its slides are the arm
+    after = range(rotary[-1] + 1, len(joints))
+    tail = [joints[k].name for k in after if kinds[k] == "prismatic"]  # type: ignore[union-attr]
+    if not tail:
+        return None
+    last = joints[rotary[-1]]
+    assert last is not None
+    hand = spec.links[_down_fixed(spec, spec.links.index(last.child))[-1]]
+    s = "s" if len(tail) > 1 else ""
+    return (
+        f"end effector '{spec.links[ee]}': the controlled joints end in the prismatic "
+        f"joint{s} {', '.join(tail)} after the last {last.type} joint {last.name} (a gripper "
+        "finger?);"
+        f" the controller moves {'them' if s else 'it'} like an arm joint to track the path "
+        f"(--ee-link {hand} ends the chain at the hand)"
+    )
 
 
 def _held(j: JointSpec) -> float:
     return float(np.clip(0.0, j.lower, j.upper))
+
+
+def default_start(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """Return the default start pose: 0 where 0 lies strictly inside the limits, else mid-range.
+
+    Continuous joints (infinite limits) start at 0; a joint with only one finite limit
+    that excludes 0 starts on that limit.
+
+    Args:
+        lower: Lower joint limits [rad] or [m], shape (m,).
+        upper: Upper joint limits [rad] or [m], shape (m,).
+
+    Returns:
+        Joint values [rad] or [m], shape (m,).
+    """
+    lower, upper = np.asarray(lower, float), np.asarray(upper, float)
+    inside = (lower < 0.0) & (upper > 0.0)
+    bounded = np.isfinite(lower) & np.isfinite(upper)
+    with np.errstate(invalid="ignore"):
+        middle = np.where(bounded, 0.5 * (lower + upper), np.clip(0.0, lower, upper))
+    return np.where(inside, 0.0, middle)
 
 
 def _local_constant(j: JointSpec, value: float) -> np.ndarray:
@@ -200,9 +305,9 @@ def compile_robot(
     path, names = spec.path, spec.links
     index = {n: i for i, n in enumerate(names)}
     if ee_link is None:
-        ee = _default_ee(spec)
+        ee, ee_reason = _default_ee(spec)
     elif ee_link in index:
-        ee = index[ee_link]
+        ee, ee_reason = index[ee_link], "given (--ee-link, run-file key ee_link)"
     else:
         raise ModelError(
             f"{path}: ee link '{ee_link}' is not a link of the URDF (links: {', '.join(names)})"
@@ -226,9 +331,12 @@ def compile_robot(
                 f"{path}: joint '{j.name}': mimic joints on the ee chain are unsupported"
             )
     constant = np.tile(np.eye(4), (len(names), 1, 1))
+    held: list[tuple[str, float]] = []
     for i, pj in enumerate(spec.parent_joint):
         if pj is not None and i not in chain_frames:
             constant[i] = _local_constant(pj, _held(pj))
+            if pj.type != "fixed":
+                held.append((pj.name, _held(pj)))
     chain = KinematicChain(
         parents=parents,
         constant=constant,
@@ -240,7 +348,7 @@ def compile_robot(
     joints = tuple(Joint(j.name, j.type, j.lower, j.upper, j.velocity) for j in js)
     lower = np.array([j.lower for j in joints])
     upper = np.array([j.upper for j in joints])
-    home = np.clip(np.zeros(len(joints)), lower, upper)
+    home = default_start(lower, upper)
     P_home = chain.fk(home)
     shoulder = P_home[chain_frames[0], :3, 3].copy()
     reach = _reach(spec, path_frames[: path_frames.index(chain_frames[0]) + 1], home[0])
@@ -258,6 +366,9 @@ def compile_robot(
         collision_frames=np.array([index[g.name] for g in collision], dtype=np.int64),
         ee_link=names[ee],
         ee_frame=ee,
+        ee_reason=ee_reason,
+        held=tuple(held),
+        warnings=tuple(w for w in [_prismatic_tail(spec, path_frames, ee)] if w),
         lower=lower,
         upper=upper,
         velocity=np.array([j.velocity for j in joints]),
@@ -275,8 +386,11 @@ def load_robot(
 
     Args:
         urdf: The URDF file; None loads the shipped KUKA LBR iiwa 14 R820.
-        ee_link: End-effector link name; None picks the tip of the longest actuated
-            chain (most actuated joints from the root; ties: the deepest link).
+        ee_link: End-effector link name; None picks the link after the last revolute
+            (or continuous) joint of the longest chain (most actuated joints from the
+            root; ties: the deepest link), followed down unbranched fixed joints (a hand,
+            its tool frame); a robot without revolute joints gets the tip of its longest
+            actuated chain. The controlled joints are those between the root and it.
         package_paths: Extra directories searched for ``package://NAME/...`` meshes.
 
     The compiled robot is kept in the load cache (:mod:`baornn_cli.cache`), keyed by the

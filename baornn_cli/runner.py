@@ -7,6 +7,7 @@ recorder and the loop, not the terminal.
 from __future__ import annotations
 
 import math
+import re
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -22,15 +23,38 @@ REFERENCE_POINTS = 1000  # samples of the reference path drawn in the 3-D scene
 
 
 def default_output(exp: Experiment, root: Path = Path("runs")) -> Path:
-    """Default log path ``runs/<traj>-lambda<L>-seed<S>.mcap`` (plus the controller if not BAORNN).
+    """Default log path ``runs/<traj>[-<robot>][-<scene>][-<controller>]-lambda<L>-seed<S>.mcap``.
+
+    ``<robot>`` and ``<scene>`` are the stems of ``--urdf`` and ``--scene`` files other than
+    the shipped ones, the controller is named if it is not BAORNN; so runs on the defaults
+    keep their names (``runs/circle-lambda0.005-seed0.mcap``) and a second robot or scene
+    does not collide with them.
 
     Args:
         exp: The prepared experiment.
         root: Directory of the runs.
     """
+    from baornn_cli.resources import default_scene, default_urdf
+
     cfg = exp.config
-    ctrl = "" if cfg.controller == "baornn" else f"-{cfg.controller}"
-    return root / f"{exp.trajectory.name}{ctrl}-lambda{cfg.params.Lambda:g}-seed{cfg.seed}.mcap"
+    parts = [exp.trajectory.name]
+    for given, shipped in ((cfg.urdf, default_urdf()), (cfg.scene, default_scene())):
+        if given is not None and not _same_file(given, shipped):
+            parts.append(given.stem)
+    if cfg.controller != "baornn":
+        parts.append(cfg.controller)
+    parts += [f"lambda{cfg.params.Lambda:g}", f"seed{cfg.seed}"]
+    return root / (_UNSAFE.sub("_", "-".join(parts)) + ".mcap")
+
+
+_UNSAFE = re.compile(r"[^A-Za-z0-9._+-]+")
+
+
+def _same_file(a: Path, b: Path) -> bool:
+    try:
+        return a.resolve() == b.resolve()
+    except OSError:
+        return False
 
 
 def run_metadata(exp: Experiment, command_line: Sequence[str]) -> dict[str, object]:
@@ -41,6 +65,7 @@ def run_metadata(exp: Experiment, command_line: Sequence[str]) -> dict[str, obje
         "seed": exp.config.seed,
         "ts": exp.config.ts,
         "joint_names": [j.name for j in r.joints],
+        "joint_types": [j.type for j in r.joints],
         "joint_lower": r.lower.tolist(),
         "joint_upper": r.upper.tolist(),
         "link_names": [link.name for link in r.collision_links],

@@ -32,6 +32,11 @@ _PARAM_ALIASES: dict[str, tuple[str, ...]] = {
 }
 
 
+def param_of_key(key: str) -> str | None:
+    """Return the PARAM_COLUMNS column a run-file key fills (``lambda`` -> ``Lambda``), or None."""
+    return next((col for col, aliases in _PARAM_ALIASES.items() if key in aliases), None)
+
+
 def run_config(meta: Mapping[str, Any]) -> dict[str, Any]:
     """Return the resolved run config from ``baornn.run`` metadata (JSON string or dict)."""
     cfg = meta.get("config", {})

@@ -32,12 +32,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
 from baornn_cli.cache import cached
 from baornn_cli.convex import convex_hull
 from baornn_cli.errors import SceneError, where
 from baornn_cli.resources import default_scene
+from baornn_cli.userfiles import read_yaml
 
 CYLINDER_SIDES = 32
 _KEYS = (
@@ -161,10 +161,7 @@ def load_scene(path: Path | None = None) -> Scene:
 
 def _read_scene(path: Path) -> Scene:
     """Parse and validate a scene file (see :func:`load_scene`)."""
-    try:
-        data = yaml.safe_load(path.read_text())
-    except (yaml.YAMLError, UnicodeDecodeError) as exc:
-        raise SceneError(f"{path}: not valid YAML ({' '.join(str(exc).split())})") from exc
+    data = read_yaml(path, SceneError)  # the same reader (and 1e-3 floats) as run files
     if isinstance(data, dict):
         extra = sorted(set(data) - {"obstacles"})
         if extra:

@@ -15,16 +15,18 @@ from typing import Protocol
 
 import numpy as np
 
-from baornn_cli.config import RunConfig
+from baornn_cli.config import DMIN_PLAUSIBLE, TS_DESIGN_RANGE, RunConfig
 from baornn_cli.controllers.base import Controller
 from baornn_cli.controllers.registry import check_gains, make_controller
 from baornn_cli.engine import Engine, make_engine
 from baornn_cli.errors import ConfigError, InfeasibleError
 from baornn_cli.objective import Objective, ObjectiveParams
+from baornn_cli.resources import describe_scene, is_default_urdf
 from baornn_cli.robot import Robot, load_robot
 from baornn_cli.runstats import RunStats
 from baornn_cli.scene import Scene, load_scene
-from baornn_cli.trajectory import Trajectory, check_reach, load_trajectory
+from baornn_cli.trajectory import Trajectory, check_reach, check_workspace, load_trajectory
+from baornn_cli.workspace import workspace
 
 #: Control steps whose reference is sampled at once (bounded memory on long runs).
 REFERENCE_CHUNK = 4096
@@ -102,24 +104,71 @@ class Experiment:
         return Objective(self.engine, ObjectiveParams(p.Lambda, p.beta, p.dmin, p.dmin_constraint))
 
 
-def _start_configuration(config: RunConfig, robot: Robot) -> np.ndarray:
-    if config.q0 is None:
-        return robot.home.copy()
-    q0 = np.asarray(config.q0, dtype=float)
+#: A start value this close to a joint limit [rad] or [m] is "on the limit" (a warning).
+ON_LIMIT = 1e-6
+
+
+def _unit(joint_type: str) -> str:
+    return "m" if joint_type == "prismatic" else "rad"
+
+
+def _looks_like_degrees(robot: Robot, q0: np.ndarray, i: int) -> bool:
+    """Whether the value of joint ``i`` in ``q0`` looks like degrees typed for radians.
+
+    Yes for a revolute joint's value beyond 2 pi, or when every value is an integer and one
+    is beyond pi (never for a prismatic joint, in m).
+    """
+    if robot.joints[i].type == "prismatic":
+        return False
+    if abs(q0[i]) > 2 * math.pi:
+        return True
+    return bool(np.all(q0 == np.round(q0)) and np.any(np.abs(q0) > math.pi))
+
+
+def _start_configuration(config: RunConfig, robot: Robot) -> tuple[np.ndarray, list[str]]:
+    """Return the start pose (``config.q0`` or the robot's default) and warnings about it.
+
+    Raises:
+        ConfigError: ``q0`` has the wrong length or a value outside its joint's limits
+            (naming the option, the joint and the unit; degrees are recognised).
+    """
+    given = config.q0 is not None
+    label = config.origins.get("q0", "--q0") if given else "default start pose"
+    q0 = robot.home.copy() if config.q0 is None else np.asarray(config.q0, dtype=float)
     m = len(robot.joints)
     if q0.shape != (m,):
         raise ConfigError(
-            f"q0: has {q0.size} values, the robot has {m} joints "
-            f"({', '.join(j.name for j in robot.joints)})"
+            f"{label}: has {q0.size} values, the robot has {m} controlled joints "
+            f"({', '.join(j.name for j in robot.joints)}; rad, or m for prismatic joints)"
         )
     outside = (q0 < robot.lower) | (q0 > robot.upper)
     if outside.any():
         i = int(np.argmax(outside))
         j = robot.joints[i]
+        u = _unit(j.type)
+        hint = ""
+        if _looks_like_degrees(robot, q0, i):
+            hint = (
+                f"; {q0[i]:g} looks like degrees; {label.rpartition(' ')[2]} takes radians "
+                f"({q0[i]:g}° = {math.radians(q0[i]):.4f} rad)"
+            )
         raise ConfigError(
-            f"q0: {j.name} = {q0[i]:.6g} is outside its limits [{j.lower:.6g}, {j.upper:.6g}]"
+            f"{label}: joint {j.name} = {q0[i]:.6g} {u} is outside its limits "
+            f"[{j.lower:.6g}, {j.upper:.6g}] {u}{hint}"
         )
-    return q0
+    on = [
+        f"{j.name} = {v:.6g} {_unit(j.type)} on its {side} limit"
+        for j, v in zip(robot.joints, q0, strict=True)
+        for side, limit in (("lower", j.lower), ("upper", j.upper))
+        if abs(v - limit) <= ON_LIMIT
+    ]
+    warnings = []
+    if on:
+        warnings.append(
+            f"{label}: {', '.join(on)}: the controller's steps are clipped there, so the arm "
+            "can only move that joint away from the limit (start inside the limits: --q0)"
+        )
+    return q0, warnings
 
 
 def prepare(config: RunConfig) -> Experiment:
@@ -138,11 +187,25 @@ def prepare(config: RunConfig) -> Experiment:
     scene = load_scene(config.scene)
     engine = make_engine(config.engine, robot, scene)
     trajectory = load_trajectory(config.traj)
-    check_reach(trajectory, robot.shoulder, robot.reach, trajectory.source or config.traj)
-    q0 = _start_configuration(config, robot)
+    label = trajectory.source or config.traj
+    check_reach(trajectory, robot.shoulder, robot.reach, label)
+    warnings += [f"{robot.urdf_path}: {w}" for w in robot.warnings]
+    if config.scene is None and not is_default_urdf(config.urdf):
+        warnings.append(
+            f"{config.origins.get('urdf', 'urdf')}: the run uses {describe_scene(None)}, "
+            "placed for the shipped iiwa 14; give your robot's "
+            "scene with --scene (a file holding [] for none)"
+        )
+    q0, start_warnings = _start_configuration(config, robot)
+    warnings += start_warnings
     duration = trajectory.duration if config.duration is None else config.duration
+    ws = workspace(robot)
+    far = None if ws is None else check_workspace(trajectory, ws, duration, label)
+    if far is not None:
+        warnings.append(far)
     n_steps = math.floor(duration / config.ts + 1e-9) + 1
     times = np.arange(n_steps) * config.ts
+    warnings += _unit_warnings(config, robot, trajectory)
     exp = Experiment(config, robot, scene, engine, trajectory, q0, times, tuple(warnings))
     _check_start(exp)
     return exp
@@ -160,11 +223,58 @@ def _check_start(exp: Experiment) -> None:
             f"{exp.scene.path or 'scene'}: link '{link}' collides with an obstacle at the start "
             "configuration (move the obstacle or set --q0)"
         )
-    if p.dmin_constraint and d[i] <= p.dmin:
+    if p.dmin_constraint and d[i] <= p.dmin:  # name the option: dmin is as likely wrong
+        origin = exp.config.origins.get("dmin")
+        label = origin or "dmin"
+        value = f"{p.dmin:g} m" + ("" if origin else " (the default)")
+        clearance = f"link '{link}' is {d[i]:.4f} m from an obstacle of {exp.scene.path or 'scene'}"
+        slip = _dmin_slip(p.dmin, exp.robot.reach)
+        if slip is not None:
+            raise InfeasibleError(
+                f"{label}: {value} {slip} (at the start, {clearance}; allowed: dmin < {d[i]:.4f} m)"
+            )
         raise InfeasibleError(
-            f"{exp.scene.path or 'scene'}: link '{link}' is {d[i]:.4f} m from an obstacle at the "
-            f"start, closer than dmin = {p.dmin} m (allowed: > dmin; lower --dmin or set --q0)"
+            f"{label}: {value} is more than the start's clearance: {clearance} "
+            f"(allowed: dmin < {d[i]:.4f} m; or move the obstacle, or set --q0)"
         )
+
+
+def _dmin_slip(dmin: float, reach: float) -> str | None:
+    """Why ``dmin`` [m] looks like a unit slip (mm typed as m), or None if it is plausible."""
+    if dmin > reach:
+        limit = f"the arm's reach ({reach:.3f} m)"
+    elif dmin > DMIN_PLAUSIBLE:
+        limit = f"{DMIN_PLAUSIBLE:g} m"
+    else:
+        return None
+    return (
+        f"is larger than {limit}: dmin is in metres, did you mean {dmin:g} mm = {dmin / 1000:g} m?"
+    )
+
+
+def _unit_warnings(config: RunConfig, robot: Robot, trajectory: Trajectory) -> list[str]:
+    """Values that are allowed but probably not meant: unit slips, a run past the path's end."""
+    out: list[str] = []
+    p = config.params
+    slip = _dmin_slip(p.dmin, robot.reach)
+    if slip is not None:  # a start closer than dmin fails in _check_start with this hint
+        out.append(f"{config.origin('dmin')}: {p.dmin:g} m {slip}")
+    lo, hi = TS_DESIGN_RANGE
+    if not lo <= config.ts <= hi:
+        out.append(
+            f"{config.origin('ts')}: Ts = {config.ts:g} s is outside {lo:g} to {hi:g} s, the range "
+            "the controllers are designed for (BAORNN's gain c1 ∝ Ts is tuned for Ts = 1 ms); "
+            "Ts is in seconds: 1 ms = 0.001"
+        )
+    if config.duration is not None and config.duration > trajectory.duration:
+        end = ", ".join(f"{v:.3f}" for v in trajectory.sample(trajectory.duration))
+        out.append(
+            f"{config.origin('duration')}: {config.duration:g} s is longer than the path "
+            f"({trajectory.name}: {trajectory.duration:g} s); after t = {trajectory.duration:g} s "
+            f"the reference holds the path's end point [{end}] for the remaining "
+            f"{config.duration - trajectory.duration:g} s"
+        )
+    return out
 
 
 @dataclass(frozen=True, slots=True)

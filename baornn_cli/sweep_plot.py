@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 import polars as pl
 
-from baornn_cli.sweep_table import t_quantile
+from baornn_cli.sweep_table import param_column, t_quantile
 
 DEFAULT_ERROR = "settled_error_rms_m"
 """Default x metric: RMS tracking error after convergence [m]."""
@@ -55,8 +55,9 @@ def plot_tradeoff(
     """Draw the trade-off figure of a sweep's results table as PNG.
 
     Args:
-        results: The sweep's results table (``results.parquet``); needs ``trajectory``,
-            ``Lambda``, ``status`` and the two metric columns.
+        results: The sweep's results table (``results.parquet``); needs ``trajectory``
+            and ``Lambda`` (or, varied by the grid, ``traj`` and ``lambda``), ``status``
+            and the two metric columns.
         out_png: Output file.
         error: x metric (a length column [m], plotted in mm). The default falls back to
             ``error_median_m`` if some complete run never settles (so no run is dropped).
@@ -76,16 +77,17 @@ def plot_tradeoff(
     ok = ok.filter(pl.col(error).is_not_null() & pl.col(clearance).is_not_null())
     if ok.height == 0:
         raise ValueError(f"no complete run with {error} and {clearance} to plot")
-    trajs = sorted(set(ok["trajectory"].cast(pl.String).fill_null("?").to_list()))
-    lambdas = sorted(set(ok["Lambda"].drop_nulls().to_list()))
+    traj_col, lam_col = param_column(ok, "trajectory"), param_column(ok, "Lambda")
+    trajs = sorted(set(ok[traj_col].cast(pl.String).fill_null("?").to_list()))
+    lambdas = sorted(set(ok[lam_col].drop_nulls().to_list()))
     colors = _colors(len(lambdas))
     fig = Figure(figsize=(6.5 * len(trajs), 5.2), dpi=110, layout="constrained")
     axes = fig.subplots(1, len(trajs), squeeze=False)[0]
     for ax, traj in zip(axes, trajs, strict=True):
-        sub = ok.filter(pl.col("trajectory").cast(pl.String).fill_null("?") == traj)
+        sub = ok.filter(pl.col(traj_col).cast(pl.String).fill_null("?") == traj)
         means: list[tuple[float, float]] = []
         for lam, color in zip(lambdas, colors, strict=True):
-            g = sub.filter(pl.col("Lambda") == lam)
+            g = sub.filter(pl.col(lam_col) == lam)
             if g.height == 0:
                 continue
             x = g[error].to_numpy().astype(float) * 1e3

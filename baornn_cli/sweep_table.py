@@ -5,7 +5,10 @@ A results row is the run's name and parameters, then every metric of ``baornn re
 and ``mcap``. Parameters come from the run config (so a failed run, with no MCAP,
 still has them): the report's ``trajectory`` (file stem or built-in name),
 ``controller``, ``Lambda``, ``d_min``, ``c1``, ``c2``, ``Ts``, ``seed``, plus one column
-per other grid key (named by its run-file key, e.g. ``beta``).
+per other grid key (named by its run-file key, e.g. ``beta``). A parameter the grid
+varies keeps the name the sweep file gives it: grid ``lambda`` is the column ``lambda``
+(not ``Lambda``), grid ``traj`` the column ``traj`` (see :func:`column_names`; ``baornn
+report --group-by lambda`` takes the same name).
 
 The summary groups the complete runs of each grid cell (every parameter but the
 seed): ``n_runs``, ``n_complete``, ``n_failed``, and for every numeric metric ``<m>_mean``,
@@ -43,6 +46,21 @@ _RUN_KEY_OF_PARAM = {
 _TAIL = {"wall_s": pl.Float64, "error": pl.String, "mcap": pl.String}
 
 
+def column_names(spec: SweepSpec) -> dict[str, str]:
+    """Return report parameter -> its column in the sweep's tables.
+
+    The grid key if the grid varies the parameter (``Lambda`` -> ``lambda``), else the
+    report's name.
+    """
+    return {col: key if key in spec.grid else col for col, key in _RUN_KEY_OF_PARAM.items()}
+
+
+def param_column(table: pl.DataFrame, param: str) -> str:
+    """Return the column of report parameter ``param`` (e.g. ``Lambda``) in a sweep table."""
+    key = _RUN_KEY_OF_PARAM[param]
+    return key if param not in table.columns and key in table.columns else param
+
+
 def extra_keys(spec: SweepSpec) -> list[str]:
     """Grid keys that are not report parameters (each gets its own results column)."""
     return [k for k in spec.grid if k not in _RUN_KEY_OF_PARAM.values()]
@@ -59,7 +77,11 @@ def _extra_dtype(values: Sequence[Any]) -> Any:
 
 
 def results_schema(spec: SweepSpec) -> dict[str, Any]:
-    """Column name -> polars dtype of the sweep's results table, in column order."""
+    """Column name -> polars dtype of the sweep's results table, in column order.
+
+    Parameters by their report names, as rows carry them; :func:`results_table` renames
+    the grid's (:func:`column_names`).
+    """
     schema: dict[str, Any] = {k: JSON_KEYS[k][0] for k in ("run", *PARAM_COLUMNS)}
     for key in extra_keys(spec):
         schema[key] = _extra_dtype(spec.grid[key])
@@ -122,7 +144,8 @@ def results_table(rows: Sequence[Mapping[str, Any]], spec: SweepSpec) -> pl.Data
     schema = results_schema(spec)
     ordered = sorted(rows, key=lambda r: int(r["index"]))
     data = [{k: _cast(r.get(k), dt) for k, dt in schema.items()} for r in ordered]
-    return pl.DataFrame(data, schema=schema, orient="row")
+    renamed = {k: v for k, v in column_names(spec).items() if k != v}
+    return pl.DataFrame(data, schema=schema, orient="row").rename(renamed)
 
 
 def group_columns(results: pl.DataFrame) -> list[str]:

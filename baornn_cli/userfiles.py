@@ -41,21 +41,68 @@ def read_yaml(path: Path, error: type[InputError]) -> Any:
         error: Exception class raised for every problem.
 
     Raises:
-        error: If the file cannot be read or is not valid YAML (with its line number).
+        error: If the file cannot be read or is not valid YAML: one line
+            ``file:line:column: invalid YAML: problem`` (see :func:`yaml_error`).
 
     """
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise error(f"{path}: cannot read file: {exc.strerror or exc}") from exc
+    except UnicodeDecodeError as exc:
+        raise error(yaml_error(path, exc)) from exc
     try:
         return yaml.load(text, Loader=_Loader)
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark
-        line = f"line {mark.line + 1}: " if mark is not None else ""
-        raise error(f"{path}: {line}invalid YAML: {exc.problem}") from exc
     except yaml.YAMLError as exc:
-        raise error(f"{path}: invalid YAML: {exc}") from exc
+        raise error(yaml_error(path, exc, text)) from exc
+
+
+def yaml_error(
+    path: Path | str, exc: yaml.YAMLError | UnicodeDecodeError, text: str | None = None
+) -> str:
+    """Return the one-line message of a YAML file that does not parse.
+
+    ``file:line:column: invalid YAML: problem (while ... at line L, column C)``, lines and
+    columns counted from 1 (PyYAML's ``problem_mark`` and ``context_mark``), so editors
+    and terminals can jump to the spot.
+
+    Args:
+        path: The file, as the user named it.
+        exc: What PyYAML (or decoding the file) raised.
+        text: The file's text, to place errors PyYAML reports by character offset
+            (control characters); read from ``path`` if None.
+    """
+    if isinstance(exc, UnicodeDecodeError):
+        return f"{path}: not UTF-8 text (byte {exc.start}: {exc.reason}; allowed: UTF-8 YAML)"
+    if isinstance(exc, yaml.reader.ReaderError):  # a character YAML does not allow
+        if text is None:
+            try:
+                text = Path(path).read_text(encoding="utf-8")
+            except (OSError, UnicodeDecodeError):
+                text = ""
+        pos = exc.position
+        line, col = text.count("\n", 0, pos) + 1, pos - (text.rfind("\n", 0, pos) + 1) + 1
+        char = f"U+{exc.character:04X}" if isinstance(exc.character, int) else repr(exc.character)
+        return f"{path}:{line}:{col}: invalid YAML: character {char} is not allowed in YAML"
+    if not isinstance(exc, yaml.MarkedYAMLError) or exc.problem_mark is None:
+        return f"{path}: invalid YAML: {' '.join(str(exc).split())}"
+    mark = exc.problem_mark
+    problem = " ".join(str(exc.problem or exc.context or "syntax error").split())
+    if "'\\t'" in problem:  # PyYAML names a tab as '\t'
+        return (
+            f"{path}:{mark.line + 1}:{mark.column + 1}: invalid YAML: tab character "
+            "(allowed: indent with spaces)"
+        )
+    context = ""
+    if exc.context and exc.problem:
+        ctx = exc.context_mark
+        at = (
+            f" that started at line {ctx.line + 1}, column {ctx.column + 1}"
+            if ctx is not None and (ctx.line, ctx.column) != (mark.line, mark.column)
+            else ""
+        )
+        context = f" ({' '.join(exc.context.split())}{at})"
+    return f"{path}:{mark.line + 1}:{mark.column + 1}: invalid YAML: {problem}{context}"
 
 
 def check_keys(

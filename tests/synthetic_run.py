@@ -89,6 +89,7 @@ def write_run(
         "ts": ts,
         "trajectory": "synthetic",
         "joint_names": [j.name for j in robot.joints],
+        "joint_types": [j.type for j in robot.joints],
         "joint_lower": robot.lower.tolist(),
         "joint_upper": robot.upper.tolist(),
         "link_names": [lk.name for lk in robot.collision_links],

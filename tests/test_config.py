@@ -191,9 +191,54 @@ def test_bad_override_is_labelled_as_a_flag(tmp_path: Path) -> None:
 
 
 def test_malformed_or_non_mapping_run_file(tmp_path: Path) -> None:
-    """Invalid YAML names its line; a list instead of a mapping is rejected."""
-    assert ": line 2: invalid YAML" in config_error(write(tmp_path, "traj: circle\n\tx: 1\n"), {})
+    """Invalid YAML names its line and column; a list instead of a mapping is rejected."""
+    msg = config_error(write(tmp_path, "traj: circle\n\tx: 1\n"), {})
+    assert (
+        msg
+        == f"{tmp_path / 'run.yaml'}:2:1: invalid YAML: tab character (allowed: indent with spaces)"
+    )
     assert "expected a mapping" in config_error(write(tmp_path, "- traj\n"), {})
+
+
+BROKEN_YAML = "obstacles:\n  - 1\n  b: 2\n"  # a mapping key inside a list: line 3, column 3
+
+
+def test_every_yaml_reader_says_file_line_column(tmp_path: Path) -> None:
+    """Run files, scene files, trajectories and sweeps that are not YAML all give one line
+    'file:line:column: invalid YAML: problem (context)', with no PyYAML '<unicode string>'."""
+    from baornn_cli.errors import SceneError, TrajectoryError
+    from baornn_cli.scene import load_scene
+    from baornn_cli.sweep_spec import load_sweep
+    from baornn_cli.trajectory import load_trajectory
+
+    readers = {
+        "run.yaml": (ConfigError, lambda p: load_run_config(p, {})),
+        "scene.yaml": (SceneError, load_scene),
+        "path.yaml": (TrajectoryError, lambda p: load_trajectory(str(p))),
+        "sweep.yaml": (ConfigError, load_sweep),
+    }
+    for name, (error, read) in readers.items():
+        path = write(tmp_path, BROKEN_YAML, name)
+        with pytest.raises(error) as info:
+            read(path)
+        msg = str(info.value)
+        assert msg == (
+            f"{path}:3:3: invalid YAML: expected <block end>, but found '?' "
+            "(while parsing a block collection that started at line 2, column 3)"
+        ), msg
+
+
+def test_config_remembers_where_each_value_was_set(tmp_path: Path) -> None:
+    """origin(key) names the flag or the run-file key a value came from (for messages about
+    values that are allowed but look wrong); a default is just the key."""
+    path = write(tmp_path, "traj: circle\ndmin: 20\n")
+    cfg = load_run_config(path, {"ts": 1.0, "gains": ["K=1"], "package_paths": [Path("p")]})
+    assert cfg.origin("dmin") == f"{path}: dmin"
+    assert cfg.origin("ts") == "command line: --ts"
+    assert cfg.origin("gains") == "command line: --gain"
+    assert cfg.origin("package_paths") == "command line: --package-path"
+    assert cfg.origin("c1") == "c1"
+    assert RunConfig.from_dict(cfg.to_dict()) == cfg  # origins are not part of the value
 
 
 def test_to_dict_is_json_and_round_trips(tmp_path: Path) -> None:
@@ -220,5 +265,5 @@ def test_gains_from_yaml_and_command_line(tmp_path):
     cfg = load_run_config(run, {})
     assert cfg.gains == {"K": 10.0, "damping": 0.01}
     assert RunConfig.from_dict(cfg.to_dict()) == cfg
-    with pytest.raises(ConfigError, match=r"--gains: expected NAME=VALUE"):
+    with pytest.raises(ConfigError, match=r"--gain: expected NAME=VALUE"):
         load_run_config(None, {"traj": "circle", "gains": ["K20"]})

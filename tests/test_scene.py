@@ -174,7 +174,7 @@ BAD = [
     ("obstacles: {box: 1}\n", "obstacles", "list"),
     ("- 3\n", "obstacles[0]", "mapping"),
     ("- {box: [1, 1, 1]}\n", "obstacles[0].box", "mapping"),
-    ("obstacles: [\n", "scene.yaml", "not valid YAML"),
+    ("obstacles: [\n", "scene.yaml:2:1", "invalid YAML"),
 ]
 
 

@@ -249,3 +249,52 @@ def test_shipped_sweeps_expand() -> None:
     tiny = expand(load_sweep(root / "tiny.yaml"))
     assert 1 < len(tiny) <= 8
     assert all(p.config is not None and (p.config.duration or 99) <= 1.0 for p in tiny)
+
+
+def test_sweep_command_prints_the_table_and_failures_and_exits_1(tmp_path: Path) -> None:
+    """`baornn sweep` ends with a table per grid cell; each failed run is one stderr line with
+    its error, and the command exits 1 if any run failed (0 when none did)."""
+    import subprocess
+    import sys
+
+    path = _sweep(tmp_path, "cli", {"lambda": [0.005, -1.0]}, seeds=1, duration=0.05)
+    cmd = [sys.executable, "-m", "baornn_cli", "sweep", str(path), "--workers", "0"]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120, check=False)
+    assert proc.returncode == 1, proc.stderr
+    assert "sweep summary" in proc.stdout and "Traceback" not in proc.stderr
+    lines = [line.split() for line in proc.stdout.splitlines()]
+    assert ["lambda", "complete"] in [words[:2] for words in lines]  # the grid key as typed
+    rows = {words[0]: words[1] for words in lines if words and words[0] in ("0.005", "-1")}
+    assert rows == {"0.005": "1/1", "-1": "0/1"}  # complete / runs per grid cell
+    failed = [line for line in proc.stderr.splitlines() if line.startswith("failed: ")]
+    assert failed == [
+        f"failed: circle-baornn-lambda-1-dmin0.02-seed0: {path.resolve()} [lambda=-1.0, seed=0]: "
+        "lambda: -1.0 out of range (allowed: Lambda ≥ 0, penalty weight)"
+    ]
+    assert proc.stderr.splitlines()[-1].startswith(f"error: {path.resolve()}: 1 of 2 runs failed")
+    ok = _sweep(tmp_path, "cliok", {"lambda": [0.005]}, seeds=1, duration=0.05)
+    cmd = [sys.executable, "-m", "baornn_cli", "sweep", str(ok), "-w", "0", "-q"]
+    assert subprocess.run(cmd, capture_output=True, timeout=120, check=False).returncode == 0
+
+
+def test_grid_keys_keep_their_names_in_tables_and_report(tmp_path: Path) -> None:
+    """A grid key is a column under the name the sweep file gives it (`lambda`, not `Lambda`,
+    in results and summary), and `baornn report --group-by lambda` groups the sweep's logs by
+    it, as it does any other run-file key (`beta`)."""
+    import json
+
+    from baornn_cli.report_render import render_report
+
+    res = run_sweep(_sweep(tmp_path, "names", {"lambda": [0.0005, 0.005]}, seeds=2), workers=0)
+    for table in (res.results, res.summary, pl.read_csv(res.spec.out / "results.csv")):
+        assert "lambda" in table.columns and "Lambda" not in table.columns
+    assert res.summary["lambda"].to_list() == [0.0005, 0.005]
+    logs = sorted(res.spec.out.glob("*.mcap"))
+    doc = json.loads(render_report(logs, "json", group_by="lambda"))
+    assert doc["group_by"] == ["lambda"]
+    assert [(g["lambda"], g["n_runs"]) for g in doc["groups"]] == [(0.0005, 2), (0.005, 2)]
+    assert "lambda=0.005 (n=2)" in render_report(logs, "markdown", group_by="lambda")
+    by_beta = json.loads(render_report(logs, "json", group_by="beta"))
+    assert [(g["beta"], g["n_runs"]) for g in by_beta["groups"]] == [(1.0, 4)]
+    with pytest.raises(ConfigError, match=r"--group-by: 'lamda'.*run-file key: .*lambda"):
+        render_report(logs, "json", group_by="lamda")

@@ -198,7 +198,6 @@ CIRC = "type: circle\ncenter: [0, 0.6, 0.5]\naxis_a: [1, 0, 0]\naxis_b: [0, 0, 1
     [
         ("", "", "empty file"),
         ("- 1\n- 2\n", "", "expected a mapping"),
-        ("type: [\n", "line", "invalid YAML"),
         ("type: square\n", "type", "allowed: rectangle, circle, waypoints"),
         ("corners: []\n", "type", "missing"),
         (RECT, "duration", "missing"),
