@@ -26,7 +26,7 @@ from baornn_cli import __version__
 from baornn_cli.config import CONTROLLERS, RUN_DEFAULTS
 from baornn_cli.controllers.registry import GAIN_NAMES
 from baornn_cli.errors import BaornnError, ConfigError
-from baornn_cli.render import inspection_tables, summary_table
+from baornn_cli.render import inspection_tables, summary_table, sweep_table
 from baornn_cli.resources import builtin_trajectories
 
 if TYPE_CHECKING:
@@ -545,7 +545,7 @@ def sweep(
         except ValueError as exc:  # nothing complete to plot
             _warn(f"--plot: {exc}")
     if not quiet:
-        out_console.print(_sweep_table(result.summary, tuple(result.spec.grid)))
+        out_console.print(sweep_table(result.summary, tuple(result.spec.grid)))
         out_console.print(
             f"{len(result.results)} runs ({result.ran} run, {result.resumed} reused, "
             f"{result.failed} failed) in {result.wall_s:.1f} s on {result.executor}; "
@@ -561,51 +561,6 @@ def sweep(
             f"{spec.path}: {result.failed} of {len(result.results)} runs failed (listed above; "
             f"also in {result.paths['results_csv']})"
         )
-
-
-# Columns of the end-of-sweep table: (summary metric, header, scale to the header's unit,
-# decimals, with the std).
-_SWEEP_METRICS = (
-    ("t_converge_s", "converged\n[s]", 1.0, 2, True),
-    ("settled_error_rms_m", "settled RMS\nerror [mm]", 1e3, 2, True),
-    ("min_distance_m", "min distance\n[mm]", 1e3, 1, True),
-    ("collision_steps", "collision\nsteps", 1.0, 0, False),
-)
-
-
-def _sweep_table(summary: Any, grid_keys: tuple[str, ...]) -> Any:
-    """The end-of-sweep table: one row per grid cell, mean ± std over its complete seeds."""
-    from rich.table import Table
-    from rich.text import Text  # cells and headers as plain text: "[s]" is not markup
-
-    keys = [k for k in grid_keys if k in summary.columns] or ["trajectory"]
-    table = Table(
-        title="sweep summary (mean ± std over complete seeds)", box=None, header_style="bold"
-    )
-    for k in keys:
-        table.add_column(Text(k))
-    table.add_column(Text("complete"), justify="right")
-    for _, header, *_ in _SWEEP_METRICS:
-        table.add_column(Text(header), justify="right")
-
-    def stat(mean: Any, std: Any, scale: float, decimals: int) -> str:
-        if mean is None or not math.isfinite(mean):
-            return "—"
-        text = f"{mean * scale:.{decimals}f}"
-        return (
-            text
-            if std is None or not math.isfinite(std)
-            else f"{text} ± {std * scale:.{decimals}f}"
-        )
-
-    for r in summary.iter_rows(named=True):
-        cells = [f"{r[k]:g}" if isinstance(r[k], float) else str(r[k]) for k in keys]
-        cells.append(f"{r['n_complete']}/{r['n_runs']}")
-        for m, _, scale, decimals, with_std in _SWEEP_METRICS:
-            std = r.get(f"{m}_std") if with_std else None
-            cells.append(stat(r.get(f"{m}_mean"), std, scale, decimals))
-        table.add_row(*(Text(c) for c in cells))
-    return table
 
 
 @app.command("write-report", hidden=True)
