@@ -23,11 +23,9 @@ class RunStats:
 
     Attributes:
         settle_tol: Error band that defines convergence [m].
-        late_from: Start of the "second half" statistics [s] (the report's ``late_*``).
     """
 
     settle_tol: float = 0.003
-    late_from: float = math.inf
     steps: int = 0
     accepted: int = 0
     settle_time: float = 0.0
@@ -44,9 +42,6 @@ class RunStats:
         default_factory=lambda: [0] * (int((_LOG_MAX - _LOG_MIN) * _BINS_PER_DECADE) + 1)
     )
     last_error: float = math.nan
-    _late_sum_sq: float = 0.0
-    _late_steps: int = 0
-    _late_max: float = 0.0
 
     def add(
         self,
@@ -70,10 +65,6 @@ class RunStats:
         self.steps += 1
         self.accepted += accepted
         self.last_error = error
-        if t >= self.late_from:
-            self._late_sum_sq += error * error
-            self._late_steps += 1
-            self._late_max = max(self._late_max, error)
         if error > self.settle_tol:
             # Any excursion restarts the settled part after this step.
             self.settle_time = math.nan
@@ -111,16 +102,6 @@ class RunStats:
     def steady_max(self) -> float:
         """Max error over the settled part [m] (nan if not converged)."""
         return self._settled_max if self._settled_steps else math.nan
-
-    @property
-    def late_max(self) -> float:
-        """Max error from ``late_from`` on [m], nan if none."""
-        return self._late_max if self._late_steps else math.nan
-
-    @property
-    def late_rms(self) -> float:
-        """RMS error from ``late_from`` on (the second half of a run) [m], nan if none."""
-        return math.sqrt(self._late_sum_sq / self._late_steps) if self._late_steps else math.nan
 
     @property
     def acceptance(self) -> float:

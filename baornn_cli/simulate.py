@@ -322,7 +322,7 @@ def simulate(
     t_all: list[float] = []
     x_list: list[list[float]] = []
     q = exp.q0.copy()
-    stats = RunStats(late_from=float(exp.times[-1]) / 2)
+    stats = RunStats()
     total = len(exp.times)
     status = "complete"
     perf = time.perf_counter_ns

@@ -23,7 +23,7 @@ def test_streamed_summary_matches_the_report_definitions():
     d[[100, 101, 102, 900, 4000]] = -0.001  # three episodes
     cu = rng.gamma(4.0, 20.0, n)
     acc = rng.random(n) < 0.3
-    s = RunStats(settle_tol=0.003, late_from=t[-1] / 2)
+    s = RunStats(settle_tol=0.003)
     for k in range(n):
         s.add(t[k], e[k], d[k], k % 7, bool(acc[k]), cu[k])
     k = settle_index(e, 0.003)
@@ -36,8 +36,6 @@ def test_streamed_summary_matches_the_report_definitions():
     for p in (0.5, 0.99):
         assert s.compute_quantile(p) == pytest.approx(np.quantile(cu, p), rel=0.015)
     assert s.last_error == e[-1]
-    late = e[t >= t[-1] / 2]
-    assert s.late_rms == pytest.approx(math.sqrt(np.mean(late**2))) and s.late_max == late.max()
 
 
 def test_never_settling_run():
