@@ -8,8 +8,9 @@ files it was built from with their sizes and modification times, and any change 
 them (or to the code) makes it a miss and rebuilds it.
 
 The directory is ``$BAORNN_CACHE_DIR``, else ``$XDG_CACHE_HOME/baornn``, else
-``~/.cache/baornn``; ``BAORNN_CACHE_DIR=off`` disables the cache. Deleting the directory
-is always safe. A cache that cannot be read or written is skipped silently: it only ever
+``~/.cache/baornn``; ``BAORNN_CACHE_DIR=off`` disables the cache. It keeps the
+:data:`MAX_ENTRIES` most recently written entries (a few MB). Deleting the directory is
+always safe. A cache that cannot be read or written is skipped silently: it only ever
 saves time.
 """
 
@@ -25,6 +26,9 @@ from typing import TypeVar
 from baornn_cli import __version__
 
 T = TypeVar("T")
+
+#: Entries kept; writing one more deletes the oldest (edited inputs leave stale entries).
+MAX_ENTRIES = 64
 
 #: Modules whose code shapes what is cached: a change to one invalidates every entry.
 _BUILDERS = (
@@ -87,6 +91,14 @@ def cached(kind: str, args: Sequence[object], build: Callable[[], tuple[T, list[
         with tmp.open("wb") as f:
             pickle.dump(([_stamp(Path(p).resolve()) for p in files], obj), f)
         os.replace(tmp, entry)
+        _prune(root)
     except OSError:
         pass
     return obj
+
+
+def _prune(root: Path) -> None:
+    """Delete all but the :data:`MAX_ENTRIES` newest entries."""
+    entries = sorted(root.glob("*.pkl"), key=lambda p: p.stat().st_mtime_ns, reverse=True)
+    for old in entries[MAX_ENTRIES:]:
+        old.unlink(missing_ok=True)

@@ -2,11 +2,22 @@
 
 from __future__ import annotations
 
+import atexit
+import os
+import shutil
+import tempfile
+
 import numpy as np
 import pytest
 
 from baornn_cli.config import load_run_config
 from baornn_cli.simulate import Experiment, prepare
+
+# The tests load many robots from temporary directories: keep their load-cache entries out of
+# the user's cache (subprocesses inherit the variable). Tests of the cache set their own.
+if "BAORNN_CACHE_DIR" not in os.environ:
+    os.environ["BAORNN_CACHE_DIR"] = tempfile.mkdtemp(prefix="baornn-test-cache-")
+    atexit.register(shutil.rmtree, os.environ["BAORNN_CACHE_DIR"], ignore_errors=True)
 
 
 class MemorySink:

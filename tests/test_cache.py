@@ -106,3 +106,14 @@ def test_a_cached_start_imports_no_mesh_library(cache_dir: Path) -> None:
     assert cold.returncode == 0 and warm.returncode == 0, cold.stderr + warm.stderr
     assert "trimesh" in cold.stdout
     assert warm.stdout.strip() == "[]"
+
+
+def test_the_cache_keeps_only_the_newest_entries(
+    cache_dir: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Past MAX_ENTRIES, writing an entry deletes the oldest: the cache does not grow."""
+    monkeypatch.setattr(cache, "MAX_ENTRIES", 3)
+    for i in range(5):
+        assert cache.cached("thing", (i,), lambda i=i: (i, [])) == i
+    assert len(list(cache_dir.glob("*.pkl"))) == 3
+    assert cache.cached("thing", (4,), lambda: (-1, [])) == 4  # the newest is still there
