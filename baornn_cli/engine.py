@@ -102,19 +102,29 @@ class Engine(ABC):
         """World pose of every robot frame (``robot.frame_names``), shape (F, 4, 4)."""
         return self.robot.chain.fk(q)
 
-    def ee_jacobian(self, q: np.ndarray) -> np.ndarray:
-        """Position Jacobian of the end effector, d x_ee / d q, shape (3, m)."""
-        return self.robot.ee_jacobian(q)
+    def ee_jacobian(self, q: np.ndarray, poses: np.ndarray | None = None) -> np.ndarray:
+        """Position Jacobian of the end effector, d x_ee / d q, shape (3, m).
 
-    def link_point_jacobian(self, q: np.ndarray, link: int, p_world: np.ndarray) -> np.ndarray:
+        Args:
+            q: Joint values, shape (m,).
+            poses: :meth:`poses` of ``q`` if already known (saves an FK), shape (F, 4, 4).
+        """
+        r = self.robot
+        P = self.poses(q) if poses is None else poses
+        return r.point_jacobian(q, r.ee_frame, P[r.ee_frame, :3, 3], poses=P)
+
+    def link_point_jacobian(
+        self, q: np.ndarray, link: int, p_world: np.ndarray, poses: np.ndarray | None = None
+    ) -> np.ndarray:
         """Position Jacobian of a point moving with collision link ``link``, shape (3, m).
 
         Args:
             q: Joint values, shape (m,).
             link: Collision-link index.
             p_world: The point's world position at ``q`` [m], shape (3,).
+            poses: :meth:`poses` of ``q`` if already known (saves an FK), shape (F, 4, 4).
         """
-        return self.robot.point_jacobian(q, int(self._frames[link]), p_world)
+        return self.robot.point_jacobian(q, int(self._frames[link]), p_world, poses=poses)
 
     def obstacle_hulls(self) -> list[np.ndarray]:
         """World-frame hull vertices of each obstacle [m] (see :func:`obstacle_hull`)."""

@@ -10,7 +10,7 @@ import numpy as np
 
 from baornn_cli.engine import make_engine
 from baornn_cli.errors import ConfigError
-from baornn_cli.resources import describe_scene, describe_urdf, is_default_urdf
+from baornn_cli.resources import describe_scene, describe_urdf, foreign_robot_scene
 from baornn_cli.robot import load_robot
 from baornn_cli.scene import load_scene
 from baornn_cli.workspace import workspace
@@ -59,11 +59,9 @@ def inspect_model(
     obstacle_hulls = eng.obstacle_hulls()
     ws = workspace(robot)
     warnings = [f"{robot.urdf_path}: {w}" for w in robot.warnings]
-    if scene is None and not is_default_urdf(urdf):
-        warnings.append(
-            f"--urdf {urdf}: the scene is {describe_scene(None)}, placed for the shipped "
-            "iiwa 14; give your robot's scene with --scene (a file holding [] for none)"
-        )
+    foreign = foreign_robot_scene(urdf, scene)
+    if foreign is not None:
+        warnings.append(f"--urdf {urdf}: the scene is {foreign}")
     info: dict[str, Any] = {
         "robot": robot.name,
         "urdf": str(robot.urdf_path),

@@ -49,6 +49,24 @@ def is_default_urdf(path: Path | None) -> bool:
     return _is(path, default_urdf())
 
 
+def is_default_scene(path: Path | None) -> bool:
+    """Whether a scene option means the shipped default scene (None, or that file)."""
+    return _is(path, default_scene())
+
+
+def foreign_robot_scene(urdf: Path | None, scene: Path | None) -> str | None:
+    """What to tell a user whose own robot gets the shipped scene (no ``--scene``), or None.
+
+    The shipped rock is placed for the shipped iiwa 14; the text follows "the scene is".
+    """
+    if scene is not None or is_default_urdf(urdf):
+        return None
+    return (
+        f"{describe_scene(None)}, placed for the shipped iiwa 14; give your robot's scene "
+        "with --scene (a file holding [] for none)"
+    )
+
+
 def describe_urdf(path: Path | None) -> str:
     """Say which robot a run or ``inspect`` uses: the shipped iiwa 14, or the file.
 

@@ -160,13 +160,13 @@ def _children(spec: UrdfSpec) -> list[list[int]]:
     return children
 
 
-def _down_fixed(spec: UrdfSpec, frame: int) -> list[int]:
+def _down_fixed(spec: UrdfSpec, children: list[list[int]], frame: int) -> list[int]:
     """Frames reached from ``frame`` down unbranched fixed joints (``frame`` first).
 
     A link is left through a fixed joint when it is its only fixed child joint (actuated
     children, such as gripper fingers, are no branch): a hand, then its tool frame.
+    ``children`` is :func:`_children` of ``spec``.
     """
-    children = _children(spec)
     path = [frame]
     while True:
         fixed = [c for c in children[path[-1]] if spec.parent_joint[c].type == "fixed"]  # type: ignore[union-attr]
@@ -196,7 +196,8 @@ def _default_ee(spec: UrdfSpec) -> tuple[int, str]:
     if not rotary:
         tip = max(range(len(spec.links)), key=lambda i: (actuated[i], depth[i], -i))
         return tip, "default: the tip of the longest actuated chain (no revolute joints)"
-    ends = {i: _down_fixed(spec, i) for i in rotary}
+    children = _children(spec)
+    ends = {i: _down_fixed(spec, children, i) for i in rotary}
     after = max(rotary, key=lambda i: (actuated[i], depth[ends[i][-1]], -i))
     path = ends[after]
     last = spec.parent_joint[after]
@@ -227,7 +228,7 @@ def _prismatic_tail(spec: UrdfSpec, path_frames: Sequence[int], ee: int) -> str 
         return None
     last = joints[rotary[-1]]
     assert last is not None
-    hand = spec.links[_down_fixed(spec, spec.links.index(last.child))[-1]]
+    hand = spec.links[_down_fixed(spec, _children(spec), spec.links.index(last.child))[-1]]
     s = "s" if len(tail) > 1 else ""
     return (
         f"end effector '{spec.links[ee]}': the controlled joints end in the prismatic "

@@ -17,6 +17,7 @@ import numpy as np
 from baornn_cli import __version__
 from baornn_cli.errors import OutputExistsError
 from baornn_cli.recording import Recorder, StaticScene
+from baornn_cli.resources import is_default_scene, is_default_urdf
 from baornn_cli.simulate import Experiment, RunResult, simulate
 
 REFERENCE_POINTS = 1000  # samples of the reference path drawn in the 3-D scene
@@ -34,12 +35,10 @@ def default_output(exp: Experiment, root: Path = Path("runs")) -> Path:
         exp: The prepared experiment.
         root: Directory of the runs.
     """
-    from baornn_cli.resources import default_scene, default_urdf
-
     cfg = exp.config
     parts = [exp.trajectory.name]
-    for given, shipped in ((cfg.urdf, default_urdf()), (cfg.scene, default_scene())):
-        if given is not None and not _same_file(given, shipped):
+    for given, shipped in ((cfg.urdf, is_default_urdf), (cfg.scene, is_default_scene)):
+        if given is not None and not shipped(given):
             parts.append(given.stem)
     if cfg.controller != "baornn":
         parts.append(cfg.controller)
@@ -48,13 +47,6 @@ def default_output(exp: Experiment, root: Path = Path("runs")) -> Path:
 
 
 _UNSAFE = re.compile(r"[^A-Za-z0-9._+-]+")
-
-
-def _same_file(a: Path, b: Path) -> bool:
-    try:
-        return a.resolve() == b.resolve()
-    except OSError:
-        return False
 
 
 def run_metadata(exp: Experiment, command_line: Sequence[str]) -> dict[str, object]:

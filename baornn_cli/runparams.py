@@ -19,17 +19,22 @@ import numpy as np
 PARAM_COLUMNS = ("trajectory", "controller", "Lambda", "d_min", "c1", "c2", "Ts", "seed")
 """Run parameters copied from the run's resolved config, in display order."""
 
-# Where each parameter may live in the resolved config (first hit wins).
+# Where each parameter may live in the resolved config (first hit wins); the first alias
+# is its run-file key.
 _PARAM_ALIASES: dict[str, tuple[str, ...]] = {
     "trajectory": ("traj", "trajectory"),
     "controller": ("controller",),
-    "Lambda": ("Lambda", "lambda", "lam"),
+    "Lambda": ("lambda", "Lambda", "lam"),
     "d_min": ("dmin", "d_min"),
     "c1": ("c1",),
     "c2": ("c2",),
     "Ts": ("ts", "Ts"),
     "seed": ("seed",),
 }
+
+
+RUN_KEY_OF_PARAM: dict[str, str] = {col: aliases[0] for col, aliases in _PARAM_ALIASES.items()}
+"""Each of :data:`PARAM_COLUMNS` -> the run-file key that sets it (``Lambda`` -> ``lambda``)."""
 
 
 def param_of_key(key: str) -> str | None:

@@ -21,7 +21,7 @@ from baornn_cli.controllers.registry import check_gains, make_controller
 from baornn_cli.engine import Engine, make_engine
 from baornn_cli.errors import ConfigError, InfeasibleError
 from baornn_cli.objective import Objective, ObjectiveParams
-from baornn_cli.resources import describe_scene, is_default_urdf
+from baornn_cli.resources import foreign_robot_scene
 from baornn_cli.robot import Robot, load_robot
 from baornn_cli.runstats import RunStats
 from baornn_cli.scene import Scene, load_scene
@@ -190,12 +190,9 @@ def prepare(config: RunConfig) -> Experiment:
     label = trajectory.source or config.traj
     check_reach(trajectory, robot.shoulder, robot.reach, label)
     warnings += [f"{robot.urdf_path}: {w}" for w in robot.warnings]
-    if config.scene is None and not is_default_urdf(config.urdf):
-        warnings.append(
-            f"{config.origins.get('urdf', 'urdf')}: the run uses {describe_scene(None)}, "
-            "placed for the shipped iiwa 14; give your robot's "
-            "scene with --scene (a file holding [] for none)"
-        )
+    foreign = foreign_robot_scene(config.urdf, config.scene)
+    if foreign is not None:
+        warnings.append(f"{config.origins.get('urdf', 'urdf')}: the run uses {foreign}")
     q0, start_warnings = _start_configuration(config, robot)
     warnings += start_warnings
     duration = trajectory.duration if config.duration is None else config.duration

@@ -27,22 +27,12 @@ from typing import Any
 import polars as pl
 
 from baornn_cli.report_render import JSON_KEYS
-from baornn_cli.runparams import PARAM_COLUMNS, run_params
+from baornn_cli.runparams import PARAM_COLUMNS, RUN_KEY_OF_PARAM, run_params
 from baornn_cli.sweep_spec import SweepPoint, SweepSpec, name_part
 
 TIMING_COLUMNS = ("wall_s", "compute_us_median", "compute_us_p99")
 """Columns that measure wall time: the only ones that differ between reruns of a sweep."""
 
-_RUN_KEY_OF_PARAM = {
-    "trajectory": "traj",
-    "controller": "controller",
-    "Lambda": "lambda",
-    "d_min": "dmin",
-    "c1": "c1",
-    "c2": "c2",
-    "Ts": "ts",
-    "seed": "seed",
-}
 _TAIL = {"wall_s": pl.Float64, "error": pl.String, "mcap": pl.String}
 
 
@@ -52,18 +42,18 @@ def column_names(spec: SweepSpec) -> dict[str, str]:
     The grid key if the grid varies the parameter (``Lambda`` -> ``lambda``), else the
     report's name.
     """
-    return {col: key if key in spec.grid else col for col, key in _RUN_KEY_OF_PARAM.items()}
+    return {col: key if key in spec.grid else col for col, key in RUN_KEY_OF_PARAM.items()}
 
 
 def param_column(table: pl.DataFrame, param: str) -> str:
     """Return the column of report parameter ``param`` (e.g. ``Lambda``) in a sweep table."""
-    key = _RUN_KEY_OF_PARAM[param]
+    key = RUN_KEY_OF_PARAM[param]
     return key if param not in table.columns and key in table.columns else param
 
 
 def extra_keys(spec: SweepSpec) -> list[str]:
     """Grid keys that are not report parameters (each gets its own results column)."""
-    return [k for k in spec.grid if k not in _RUN_KEY_OF_PARAM.values()]
+    return [k for k in spec.grid if k not in RUN_KEY_OF_PARAM.values()]
 
 
 def _extra_dtype(values: Sequence[Any]) -> Any:
@@ -113,7 +103,7 @@ def param_row(point: SweepPoint, spec_extra: Sequence[str]) -> dict[str, Any]:
     else:  # an invalid grid cell: take what the file says, where it has the right type
         defaults = run_params({"config": {"controller": "baornn", "seed": 0}})
         params = {**defaults}
-        for col, key in _RUN_KEY_OF_PARAM.items():
+        for col, key in RUN_KEY_OF_PARAM.items():
             if key in point.values:
                 params[col] = _cast(point.values[key], JSON_KEYS[col][0])
     traj = params.get("trajectory")

@@ -123,7 +123,7 @@ class Jmpi:
         p = pseudoinverse(J, self.gains.sigma_cutoff)
         return p.pinv, p.null
 
-    def _distance_row(self, state: State) -> tuple[float, np.ndarray] | None:
+    def _distance_row(self, state: State, poses: np.ndarray) -> tuple[float, np.ndarray] | None:
         """Avoidance activation and distance-rate row ``J_n`` at ``state``; None: no avoidance."""
         return None
 
@@ -146,11 +146,12 @@ class Jmpi:
         """
         obj, ts = self.objective, self.ts
         state = obj.state(q)
-        J, v, err = task_velocity(obj, state, x_ref, xdot_ref, self.gains.K)
+        poses = obj.engine.poses(q)  # one FK for every Jacobian of the step
+        J, v, err = task_velocity(obj, state, x_ref, xdot_ref, self.gains.K, poses)
         lower, upper = obj.lower, obj.upper
         active = np.ones(len(q), dtype=bool)
         fixed = np.zeros(len(q))
-        row = self._distance_row(state)
+        row = self._distance_row(state, poses)
         while True:
             Ja = J * active
             pinv, null = self._pinv(Ja)
@@ -196,7 +197,7 @@ class JmpiNullspace(Jmpi):
         s = min(max((self.ns.d_influence - d) / self._span, 0.0), 1.0)
         return s * s * (3.0 - 2.0 * s)
 
-    def _distance_row(self, state: State) -> tuple[float, np.ndarray] | None:
+    def _distance_row(self, state: State, poses: np.ndarray) -> tuple[float, np.ndarray] | None:
         obj = self.objective
         d_links = obj.engine.link_distances(state.q)
         if d_links.size == 0:
@@ -205,7 +206,7 @@ class JmpiNullspace(Jmpi):
         a = self.activation(float(d_links[link]))
         if a == 0.0:
             return None
-        w = witness(obj, state, link)
+        w = witness(obj, state, link, poses)
         return None if w is None else (a, w.normal @ w.jacobian)
 
     def _avoid(

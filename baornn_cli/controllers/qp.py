@@ -112,11 +112,14 @@ class Qp:
         self.failures = 0
         """Steps on which the solver found no solution (the arm held still)."""
 
-    def dampers(self, state: State) -> tuple[np.ndarray, np.ndarray] | None:
+    def dampers(
+        self, state: State, poses: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray] | None:
         """Return the damper rows ``G qdot ≤ h`` at ``state``, None if no link is near.
 
         Args:
             state: Geometry at the current configuration.
+            poses: The engine's frame poses at ``state.q`` if already known (saves FKs).
 
         Returns:
             ``(G, h)`` of shapes (p, m) and (p,), one row per link within ``d_influence``.
@@ -126,7 +129,7 @@ class Qp:
         near = np.flatnonzero(d_links < self.gains.d_influence)
         rows, rhs = [], []
         for link in near:
-            w = witness(obj, state, int(link))
+            w = witness(obj, state, int(link), poses)
             if w is None:
                 continue
             rows.append(-(w.normal @ w.jacobian))
@@ -145,12 +148,13 @@ class Qp:
         """
         obj, g, ts = self.objective, self.gains, self.ts
         state = obj.state(q)
-        J, v, err = task_velocity(obj, state, x_ref, xdot_ref, g.K)
+        poses = obj.engine.poses(q)  # one FK for every Jacobian of the step
+        J, v, err = task_velocity(obj, state, x_ref, xdot_ref, g.K, poses)
         vmax = obj.engine.robot.velocity
         lb = np.maximum(-vmax, g.limit_gain * (obj.lower - q) / ts)
         ub = np.minimum(vmax, g.limit_gain * (obj.upper - q) / ts)
         lb, ub = np.maximum(lb, -_UNBOUNDED), np.minimum(ub, _UNBOUNDED)  # continuous joints
-        damp = self.dampers(state)
+        damp = self.dampers(state, poses)
         G, h = damp if damp is not None else (None, None)
         qdot = self._solve_qp(
             J.T @ J + self._rho_I, -(J.T @ v), G, h, lb=lb, ub=ub, solver=self.solver

@@ -19,7 +19,12 @@ from baornn_cli.objective import Objective, State
 
 
 def task_velocity(
-    objective: Objective, state: State, x_ref: np.ndarray, xdot_ref: np.ndarray, K: float
+    objective: Objective,
+    state: State,
+    x_ref: np.ndarray,
+    xdot_ref: np.ndarray,
+    K: float,
+    poses: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, float]:
     """Return the end-effector Jacobian, the CLIK task velocity and the tracking error.
 
@@ -29,12 +34,13 @@ def task_velocity(
         x_ref: Reference position [m], shape (3,).
         xdot_ref: Reference velocity [m/s], shape (3,).
         K: Position feedback gain [1/s].
+        poses: The engine's frame poses at ``state.q`` if already known (saves an FK).
 
     Returns:
         ``(J, v, error)``: Jacobian d x_ee / d q, shape (3, m); ``v = xdot_ref + K e`` [m/s],
         shape (3,); ``error = ||e||`` with ``e = x_ref - f(q)`` [m].
     """
-    J = objective.engine.ee_jacobian(state.q)
+    J = objective.engine.ee_jacobian(state.q, poses)
     e = x_ref - np.array(state.x_ee)
     return J, xdot_ref + K * e, math.sqrt(float(e @ e))
 
@@ -152,7 +158,9 @@ class Witness:
     jacobian: np.ndarray
 
 
-def witness(objective: Objective, state: State, link: int) -> Witness | None:
+def witness(
+    objective: Objective, state: State, link: int, poses: np.ndarray | None = None
+) -> Witness | None:
     """Return the witness geometry of ``link`` at ``state``, None if the normal is undefined.
 
     The normal is undefined when the witness points coincide (touching or penetrating
@@ -162,6 +170,7 @@ def witness(objective: Objective, state: State, link: int) -> Witness | None:
         objective: Objective bound to the robot and collision world.
         state: Geometry at the current configuration.
         link: Collision-link index.
+        poses: The engine's frame poses at ``state.q`` if already known (saves an FK).
     """
     engine = objective.engine
     p_link, p_obs, d = engine.closest_points(state.q, link)
@@ -171,5 +180,5 @@ def witness(objective: Objective, state: State, link: int) -> Witness | None:
         return None
     if d < 0.0:  # penetrating: the witness points are the deepest ones, the pair is reversed
         diff = -diff
-    Jp = engine.link_point_jacobian(state.q, link, p_link)
+    Jp = engine.link_point_jacobian(state.q, link, p_link, poses)
     return Witness(link, float(d), diff / norm, Jp)
