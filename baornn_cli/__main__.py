@@ -1,5 +1,5 @@
 """Entry point for ``python -m baornn_cli``."""
 
-from baornn_cli.cli import main
+from baornn_cli.cli.app import main
 
 main()

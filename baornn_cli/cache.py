@@ -33,12 +33,12 @@ MAX_ENTRIES = 64
 #: Modules whose code shapes what is cached: a change to one invalidates every entry.
 _BUILDERS = (
     "cache.py",
-    "convex.py",
-    "kinematics.py",
-    "link_geometry.py",
-    "robot.py",
-    "scene.py",
-    "urdf_loader.py",
+    "geometry/convex.py",
+    "robot/kinematics.py",
+    "robot/link_geometry.py",
+    "robot/model.py",
+    "inputs/scene.py",
+    "robot/urdf.py",
 )
 
 

@@ -47,10 +47,10 @@ from pathlib import Path
 
 import numpy as np
 
-from baornn_cli.config import load_run_config
-from baornn_cli.controllers.registry import make_controller
-from baornn_cli.runner import open_recorder
-from baornn_cli.simulate import Experiment, NullSink, StepSink, prepare, simulate
+from baornn_cli.control.registry import make_controller
+from baornn_cli.inputs.config import load_run_config
+from baornn_cli.sim.loop import Experiment, NullSink, StepSink, prepare, simulate
+from baornn_cli.sim.runner import open_recorder
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "tests" / "data"

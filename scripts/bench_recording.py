@@ -10,8 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from baornn_cli.recording import Recorder, StaticScene
-from baornn_cli.runlog import read_run, repair
+from baornn_cli.runlog.reader import read_run, repair
+from baornn_cli.runlog.writer import Recorder, StaticScene
 
 
 def main() -> None:

@@ -10,8 +10,8 @@ import tempfile
 import numpy as np
 import pytest
 
-from baornn_cli.config import load_run_config
-from baornn_cli.simulate import Experiment, prepare
+from baornn_cli.inputs.config import load_run_config
+from baornn_cli.sim.loop import Experiment, prepare
 
 # The tests load many robots from temporary directories: keep their load-cache entries out of
 # the user's cache (subprocesses inherit the variable). Tests of the cache set their own.

@@ -7,8 +7,8 @@ from typing import Any
 
 import numpy as np
 
-from baornn_cli.recording import Recorder, StaticScene
-from baornn_cli.robot import load_robot
+from baornn_cli.robot.model import load_robot
+from baornn_cli.runlog.writer import Recorder, StaticScene
 
 BOX_CENTER = np.array([0.0, 0.35, 0.55])
 BOX_HALF = np.array([0.15, 0.03, 0.2])

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 from conftest import MemorySink, short_experiment
 
-from baornn_cli.controllers.baornn import Baornn, BaornnGains
+from baornn_cli.control.baornn import Baornn, BaornnGains
 from baornn_cli.errors import ConfigError
-from baornn_cli.simulate import simulate
-from baornn_cli.trajectory import waypoints
+from baornn_cli.inputs.trajectory import waypoints
+from baornn_cli.sim.loop import simulate
 
 
 @dataclass

@@ -7,18 +7,18 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from baornn_cli.config import RunConfig
-from baornn_cli.controllers.gains import gain_names
-from baornn_cli.controllers.qp import QpGains
-from baornn_cli.controllers.registry import (
+from baornn_cli.control.gains import gain_names
+from baornn_cli.control.qp import QpGains
+from baornn_cli.control.registry import (
     CONTROLLER_NAMES,
     GAIN_NAMES,
     build_controller,
     check_gains,
 )
-from baornn_cli.controllers.velocity import witness
+from baornn_cli.control.velocity import witness
 from baornn_cli.errors import ConfigError
-from baornn_cli.simulate import Experiment, prepare, simulate
+from baornn_cli.inputs.config import RunConfig
+from baornn_cli.sim.loop import Experiment, prepare, simulate
 
 BASELINES = ("jmpi", "jmpi-nullspace", "qp")
 FAR_SCENE = """obstacles:

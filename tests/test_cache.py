@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from baornn_cli import cache
-from baornn_cli.robot import load_robot
-from baornn_cli.scene import load_scene
+from baornn_cli.inputs.scene import load_scene
+from baornn_cli.robot.model import load_robot
 
 DATA = Path(__file__).parent / "data"
 
@@ -95,8 +95,8 @@ def test_a_cached_start_imports_no_mesh_library(cache_dir: Path) -> None:
     """With the cache warm, preparing a default run imports neither trimesh nor scipy."""
     code = (
         "import sys\n"
-        "from baornn_cli.config import load_run_config\n"
-        "from baornn_cli.simulate import prepare\n"
+        "from baornn_cli.inputs.config import load_run_config\n"
+        "from baornn_cli.sim.loop import prepare\n"
         "prepare(load_run_config(None, {'traj': 'circle'}))\n"
         "print(sorted(m for m in ('trimesh', 'yourdfpy', 'scipy') if m in sys.modules))\n"
     )

@@ -14,8 +14,8 @@ import pytest
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
-from baornn_cli.robot import load_robot
-from baornn_cli.runlog import read_run
+from baornn_cli.robot.model import load_robot
+from baornn_cli.runlog.reader import read_run
 
 BAORNN = [sys.executable, "-m", "baornn_cli"]
 
@@ -69,8 +69,8 @@ def short_run(tmp_path_factory) -> Path:
 
 def test_run_log_is_consistent_with_the_robot(short_run: Path):
     """Every decoded /baornn/step: x_ee = f(q), error = ||x_ref - x_ee||, min = min(links)."""
-    from baornn_cli.collision import CollisionWorld
-    from baornn_cli.scene import load_scene
+    from baornn_cli.geometry.collision import CollisionWorld
+    from baornn_cli.inputs.scene import load_scene
 
     robot = load_robot()
     world = CollisionWorld([link.points for link in robot.collision_links], load_scene())

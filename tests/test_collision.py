@@ -10,8 +10,8 @@ from scipy.optimize import linprog
 from scipy.spatial import ConvexHull
 from scipy.spatial.transform import Rotation
 
-from baornn_cli.collision import CollisionWorld
-from baornn_cli.scene import Obstacle, Scene, load_scene
+from baornn_cli.geometry.collision import CollisionWorld
+from baornn_cli.inputs.scene import Obstacle, Scene, load_scene
 
 CUBE = np.array(list(itertools.product((-0.5, 0.5), repeat=3)), dtype=float)
 TOL = 2e-6
@@ -120,7 +120,7 @@ def test_axis_aligned_ties_match_analytic_box_and_sphere_distances(monkeypatch):
     """Unit-cube link vs box and sphere on a grid of aligned offsets (fcl's GJK stops early there,
     e.g. 1.658 for a point 2 m from a face centre) equals the analytic AABB formulas; the
     certificate catches those cases and the numpy GJK fallback is exercised."""
-    import baornn_cli.collision as collision
+    import baornn_cli.geometry.collision as collision
 
     calls = []
     real = collision.gjk_distance
@@ -202,7 +202,7 @@ def test_random_hulls_and_poses_match_brute_force(kind):
 
 def test_segment_distance_helper_handles_points_and_segments():
     """convex.segment_segment_distance (used by the bounds) matches the reference, points too."""
-    from baornn_cli.convex import segment_segment_distance
+    from baornn_cli.geometry.convex import segment_segment_distance
 
     rng = np.random.default_rng(5)
     p1, q1, p2, q2 = rng.normal(size=(4, 200, 3))
@@ -304,7 +304,7 @@ def test_flat_link_is_rejected():
 
 def test_iiwa14_home_is_clear_of_the_default_obstacle():
     """Integration (optional): the shipped iiwa14 at home does not touch the default rock."""
-    robot_mod = pytest.importorskip("baornn_cli.robot")
+    robot_mod = pytest.importorskip("baornn_cli.robot.model")
     robot = robot_mod.load_robot()
     world = CollisionWorld([link.points for link in robot.collision_links], load_scene(None))
     T = robot.fk(robot.home)[0][robot.collision_frames]
@@ -318,7 +318,7 @@ def test_nearest_point_of_a_simplex_matches_a_qp_solver():
     including degenerate simplices (collinear, coplanar, repeated points)."""
     from scipy.optimize import minimize
 
-    from baornn_cli.convex import _nearest_on_simplex
+    from baornn_cli.geometry.convex import _nearest_on_simplex
 
     rng = np.random.default_rng(7)
     for k in range(300):

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from synthetic_run import write_run
 
-from baornn_cli.compare import comparison_markdown, comparison_table, write_comparison
+from baornn_cli.analysis.compare import comparison_markdown, comparison_table, write_comparison
 
 
 @pytest.fixture(scope="module")

@@ -8,14 +8,14 @@ from pathlib import Path
 
 import pytest
 
-from baornn_cli.config import (
+from baornn_cli.errors import ConfigError, InputError
+from baornn_cli.inputs.config import (
     CONTROLLERS,
     RUN_KEYS,
     ControllerParams,
     RunConfig,
     load_run_config,
 )
-from baornn_cli.errors import ConfigError, InputError
 
 
 def write(tmp_path: Path, text: str, name: str = "run.yaml") -> Path:
@@ -207,9 +207,9 @@ def test_every_yaml_reader_says_file_line_column(tmp_path: Path) -> None:
     """Run files, scene files, trajectories and sweeps that are not YAML all give one line
     'file:line:column: invalid YAML: problem (context)', with no PyYAML '<unicode string>'."""
     from baornn_cli.errors import SceneError, TrajectoryError
-    from baornn_cli.scene import load_scene
-    from baornn_cli.sweep_spec import load_sweep
-    from baornn_cli.trajectory import load_trajectory
+    from baornn_cli.inputs.scene import load_scene
+    from baornn_cli.inputs.trajectory import load_trajectory
+    from baornn_cli.sweep.spec import load_sweep
 
     readers = {
         "run.yaml": (ConfigError, lambda p: load_run_config(p, {})),

@@ -23,13 +23,13 @@ from scipy.spatial import ConvexHull
 from scipy.spatial.transform import Rotation
 from test_collision import brute_distance, intersects
 
-from baornn_cli.coal_engine import CoalEngine
-from baornn_cli.engine import ENGINES, Engine, make_engine
 from baornn_cli.errors import ConfigError
-from baornn_cli.resources import default_scene, default_urdf
-from baornn_cli.robot import Robot, load_robot
-from baornn_cli.scene import Scene, load_scene
-from baornn_cli.simulate import simulate
+from baornn_cli.geometry.coal_engine import CoalEngine
+from baornn_cli.geometry.engine import ENGINES, Engine, make_engine
+from baornn_cli.inputs.resources import default_scene, default_urdf
+from baornn_cli.inputs.scene import Scene, load_scene
+from baornn_cli.robot.model import Robot, load_robot
+from baornn_cli.sim.loop import simulate
 
 DATA = Path(__file__).parent / "data"
 ARM = DATA / "mypkg" / "urdf" / "arm.urdf"

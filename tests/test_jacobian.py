@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from baornn_cli.robot import Robot, load_robot
+from baornn_cli.robot.model import Robot, load_robot
 
 DATA = Path(__file__).parent / "data"
 

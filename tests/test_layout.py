@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import json
 
-from baornn_cli.layout import LAYOUT_FILE, layout_json
-from baornn_cli.proto import LIVE_TOPIC, SCENE_TOPIC, STEP_TOPIC, step_schema_data
+from baornn_cli.runlog.layout import LAYOUT_FILE, layout_json
+from baornn_cli.runlog.proto import LIVE_TOPIC, SCENE_TOPIC, STEP_TOPIC, step_schema_data
 
 
 def _strings(node):

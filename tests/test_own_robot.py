@@ -19,14 +19,14 @@ import pytest
 from conftest import MemorySink
 from rich.console import Console
 
-from baornn_cli.config import load_run_config
+from baornn_cli.cli.render import inspection_tables, summary_table
 from baornn_cli.errors import ConfigError
-from baornn_cli.render import inspection_tables, summary_table
-from baornn_cli.resources import default_urdf
-from baornn_cli.robot import default_start, load_robot
-from baornn_cli.simulate import Experiment, prepare, simulate
-from baornn_cli.trajectory import check_workspace, waypoints
-from baornn_cli.workspace import MARGIN_M, MARGIN_REL, Workspace, sample_workspace, workspace
+from baornn_cli.inputs.config import load_run_config
+from baornn_cli.inputs.resources import default_urdf
+from baornn_cli.inputs.trajectory import check_workspace, waypoints
+from baornn_cli.robot.model import default_start, load_robot
+from baornn_cli.robot.workspace import MARGIN_M, MARGIN_REL, Workspace, sample_workspace, workspace
+from baornn_cli.sim.loop import Experiment, prepare, simulate
 
 DATA = Path(__file__).parent / "data"
 PANDA = DATA / "panda_like.urdf"
@@ -374,7 +374,7 @@ def test_inspect_table_shows_scene_file_and_an_oversized_mesh(tmp_path: Path) ->
 
 def test_inspect_tables_of_the_default_iiwa() -> None:
     """`inspect` on the defaults: the shipped robot and scene named, the flange and 7 joints."""
-    from baornn_cli.inspection import inspect_model
+    from baornn_cli.sim.inspection import inspect_model
 
     info = inspect_model(None, None)
     assert info["ee_link"] == "flange" and info["controlled_joints"] == [

@@ -7,7 +7,13 @@ from typing import Any
 
 import polars as pl
 
-from baornn_cli.paper import NOT_REPRODUCED, NOT_TESTED, REPRODUCED, check_claims, paper_report
+from baornn_cli.analysis.paper import (
+    NOT_REPRODUCED,
+    NOT_TESTED,
+    REPRODUCED,
+    check_claims,
+    paper_report,
+)
 
 
 def _row(run: str, traj: str, lam: float, dmin: float, constraint: bool, **kw: Any) -> dict:
@@ -113,9 +119,9 @@ def test_claims_without_runs_are_not_tested() -> None:
 def test_paper_report_writes_claims_and_tables(tmp_path: Path) -> None:
     """paper_report on two short real runs writes REPORT.md with the claims and the report
     tables, one column per run."""
-    from baornn_cli.config import RunConfig
-    from baornn_cli.runner import record_run
-    from baornn_cli.simulate import prepare
+    from baornn_cli.inputs.config import RunConfig
+    from baornn_cli.sim.loop import prepare
+    from baornn_cli.sim.runner import record_run
 
     mcaps = []
     for name, lam in (("a", 0.005), ("f", 0.0005)):

@@ -13,10 +13,10 @@ import pytest
 from matplotlib.colors import to_hex, to_rgb
 from synthetic_run import write_run
 
-from baornn_cli import plots
+from baornn_cli.analysis import plots
 from baornn_cli.errors import ConfigError, OutputExistsError, RunLogError
-from baornn_cli.runlog import read_run
-from baornn_cli.runlog_frames import read_frames
+from baornn_cli.runlog.frames import read_frames
+from baornn_cli.runlog.reader import read_run
 
 
 @pytest.fixture(scope="module")
@@ -179,7 +179,7 @@ def mixed_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A real run of tests/data/mixed.urdf (revolute j1, prismatic j2, continuous j3)."""
     from conftest import short_experiment
 
-    from baornn_cli.runner import record_run
+    from baornn_cli.sim.runner import record_run
 
     data = Path(__file__).parent / "data"
     out = tmp_path_factory.mktemp("mixed") / "mixed.mcap"

@@ -22,9 +22,9 @@ from mcap_protobuf.decoder import DecoderFactory
 from scipy.spatial.transform import Rotation
 
 from baornn_cli.errors import OutputExistsError, RunLogError
-from baornn_cli.proto import StepEncoder, decode_steps, step_message_class
-from baornn_cli.recording import T0_NS, Recorder, StaticScene
-from baornn_cli.runlog import read_run, repair
+from baornn_cli.runlog.proto import StepEncoder, decode_steps, step_message_class
+from baornn_cli.runlog.reader import read_run, repair
+from baornn_cli.runlog.writer import T0_NS, Recorder, StaticScene
 
 TS = 0.001
 M, L = 7, 8
@@ -262,7 +262,7 @@ CHILD = textwrap.dedent(
     """
     import sys, time, numpy as np
     from pathlib import Path
-    from baornn_cli.recording import Recorder, StaticScene
+    from baornn_cli.runlog.writer import Recorder, StaticScene
     rec = Recorder(Path(sys.argv[1]), {"ts": 0.001}, StaticScene(frame_names=("a",)))
     print("ready", flush=True)
     q, x, ld = np.zeros(7), np.zeros(3), np.ones(8)

@@ -13,9 +13,9 @@ import polars as pl
 import pytest
 from synthetic_run import write_run
 
-from baornn_cli import report
+from baornn_cli.analysis import metrics as report
+from baornn_cli.analysis.report import JSON_KEYS, json_keys_markdown, render_report, render_tables
 from baornn_cli.errors import ConfigError, RunLogError
-from baornn_cli.report_render import JSON_KEYS, json_keys_markdown, render_report, render_tables
 
 TS = 1e-3
 N = 5000

@@ -1,4 +1,4 @@
-"""Tests of baornn_cli.robot: URDF loading, geometry, FK, Jacobians, the shipped iiwa14."""
+"""Tests of baornn_cli.robot.model: URDF loading, geometry, FK, Jacobians, the shipped iiwa14."""
 
 from __future__ import annotations
 
@@ -13,8 +13,8 @@ import trimesh
 import yourdfpy
 
 from baornn_cli.errors import ModelError
-from baornn_cli.resources import default_urdf
-from baornn_cli.robot import Robot, load_robot
+from baornn_cli.inputs.resources import default_urdf
+from baornn_cli.robot.model import Robot, load_robot
 
 DATA = Path(__file__).parent / "data"
 MIXED = DATA / "mixed.urdf"

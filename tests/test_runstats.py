@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from baornn_cli.report import episodes, settle_index
-from baornn_cli.runstats import RunStats
+from baornn_cli.analysis.metrics import episodes, settle_index
+from baornn_cli.sim.runstats import RunStats
 
 
 def test_streamed_summary_matches_the_report_definitions():

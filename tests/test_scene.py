@@ -11,8 +11,8 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 from baornn_cli.errors import InputError, SceneError
-from baornn_cli.resources import default_scene
-from baornn_cli.scene import CYLINDER_SIDES, load_scene
+from baornn_cli.inputs.resources import default_scene
+from baornn_cli.inputs.scene import CYLINDER_SIDES, load_scene
 
 
 def Rx(a):

@@ -12,10 +12,10 @@ import yaml
 from polars.testing import assert_frame_equal
 
 from baornn_cli.errors import ConfigError
-from baornn_cli.sweep import run_sweep
-from baornn_cli.sweep_plot import plot_tradeoff
-from baornn_cli.sweep_spec import expand, load_sweep, parse_sweep, run_name
-from baornn_cli.sweep_table import TIMING_COLUMNS, results_table, summarize
+from baornn_cli.sweep.plot import plot_tradeoff
+from baornn_cli.sweep.pool import run_sweep
+from baornn_cli.sweep.spec import expand, load_sweep, parse_sweep, run_name
+from baornn_cli.sweep.table import TIMING_COLUMNS, results_table, summarize
 
 DURATION = 0.1  # s of sim time per run: ~100 steps
 
@@ -181,7 +181,7 @@ def test_unreachable_scheduler_is_a_one_line_error(
 ) -> None:
     """A scheduler address nobody listens on gives a ConfigError naming --scheduler."""
     pytest.importorskip("distributed")
-    monkeypatch.setattr("baornn_cli.sweep.CONNECT_TIMEOUT", "1s")
+    monkeypatch.setattr("baornn_cli.sweep.pool.CONNECT_TIMEOUT", "1s")
     path = _sweep(tmp_path, "nosched", {"lambda": [0.005]}, seeds=1)
     with pytest.raises(ConfigError, match="--scheduler") as exc:
         run_sweep(path, scheduler="tcp://127.0.0.1:9")
@@ -283,7 +283,7 @@ def test_grid_keys_keep_their_names_in_tables_and_report(tmp_path: Path) -> None
     it, as it does any other run-file key (`beta`)."""
     import json
 
-    from baornn_cli.report_render import render_report
+    from baornn_cli.analysis.report import render_report
 
     res = run_sweep(_sweep(tmp_path, "names", {"lambda": [0.0005, 0.005]}, seeds=2), workers=0)
     for table in (res.results, res.summary, pl.read_csv(res.spec.out / "results.csv")):

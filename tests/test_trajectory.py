@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from baornn_cli.errors import InputError, TrajectoryError
-from baornn_cli.resources import builtin_trajectories
-from baornn_cli.trajectory import (
+from baornn_cli.inputs.resources import builtin_trajectories
+from baornn_cli.inputs.trajectory import (
     check_reach,
     circle,
     load_trajectory,

@@ -14,12 +14,12 @@ import pytest
 from conftest import short_experiment
 from test_cli import baornn, one_line_error
 
-from baornn_cli.config import RUN_DEFAULTS, load_run_config
-from baornn_cli.controllers.registry import GAIN_NAMES
+from baornn_cli.control.registry import GAIN_NAMES
 from baornn_cli.errors import InfeasibleError
-from baornn_cli.resources import builtin_trajectories, default_scene, default_urdf
-from baornn_cli.runner import default_output
-from baornn_cli.simulate import prepare
+from baornn_cli.inputs.config import RUN_DEFAULTS, load_run_config
+from baornn_cli.inputs.resources import builtin_trajectories, default_scene, default_urdf
+from baornn_cli.sim.loop import prepare
+from baornn_cli.sim.runner import default_output
 
 DATA = Path(__file__).parent / "data"
 

@@ -40,7 +40,7 @@ def installed_wheel(tmp_path_factory) -> Path:
 
 def _run(site: Path, cwd: Path, *args: str) -> subprocess.CompletedProcess:
     env = dict(os.environ, PYTHONPATH=str(site))
-    code = "import sys, baornn_cli.cli as c; sys.argv[0] = 'baornn'; c.main()"
+    code = "import sys, baornn_cli.cli.app as c; sys.argv[0] = 'baornn'; c.main()"
     return subprocess.run(
         [sys.executable, "-c", code, *args],
         capture_output=True,

@@ -1,0 +1,1 @@
+"""The ``baornn`` command line: the only package that prints or exits."""

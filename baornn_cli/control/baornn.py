@@ -1,0 +1,147 @@
+"""BAORNN: beetle-antennae search as a recurrent network (paper eqs. 14–23, Algorithm 1).
+
+Each iteration, at the current configuration ``q_k`` against the reference ``x_ref``:
+
+1. ``g_k = g(q_k, x_ref)``, ``lambda_k = c1 sqrt(g_k)``, ``delta_k = c2 lambda_k`` (22, 23);
+2. draw a unit direction ``b`` (a normalised standard normal);
+3. antennae ``P(q_k + lambda_k b)`` and ``P(q_k - lambda_k b)`` (14–17);
+4. candidate ``P(q_k - delta_k sign(g_L - g_R) b)``, away from the worse antenna (18);
+5. keep the candidate only if ``g`` improves (19–21).
+
+``P`` is the projection onto the feasible set (16): clip to the joint limits; a point that
+violates the distance constraint collapses to ``q_k``. ``g_k`` is re-evaluated every step
+against the moving reference (a stale ``g_k`` from the last step freezes the arm); its distance
+part is reused while ``q_k`` is unchanged, so it costs only the tracking term.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from baornn_cli.control.base import StepOutput
+from baornn_cli.control.objective import Objective, State
+from baornn_cli.errors import ConfigError
+
+
+@dataclass(frozen=True, slots=True)
+class BaornnGains:
+    """Step-size law of BAORNN (eqs. 22, 23).
+
+    Attributes:
+        c1: Antenna gain: ``lambda_k = c1 * sqrt(g_k)``; proportional to the sampling time.
+        c2: Step ratio: ``delta_k = c2 * lambda_k`` (the paper suggests [1, 3]).
+        iterations: Search iterations per control step (the paper: 1).
+        antenna_from_tracking: Size the antennae from the tracking term only, so the
+            penalty's floor on ``g`` does not cause a ripple.
+    """
+
+    c1: float = 0.002
+    c2: float = 2.0
+    iterations: int = 1
+    antenna_from_tracking: bool = False
+
+    def __post_init__(self) -> None:
+        if not (self.c1 > 0 and math.isfinite(self.c1)):
+            raise ConfigError(f"c1: {self.c1} is out of range (allowed: finite > 0)")
+        if not (self.c2 > 0 and math.isfinite(self.c2)):
+            raise ConfigError(f"c2: {self.c2} is out of range (allowed: finite > 0)")
+        if self.iterations < 1:
+            raise ConfigError(f"iterations: {self.iterations} is out of range (allowed: >= 1)")
+
+
+class Baornn:
+    """The BAORNN controller. Knows an objective and joint limits, not a robot."""
+
+    name = "baornn"
+
+    def __init__(self, objective: Objective, gains: BaornnGains, rng: np.random.Generator):
+        """Create the controller.
+
+        Args:
+            objective: The objective to minimise (owns the joint limits).
+            gains: Step-size law.
+            rng: Source of the search directions; the only randomness used.
+        """
+        self.objective = objective
+        self.gains = gains
+        self.rng = rng
+        self._state: State | None = None  # the current configuration's state
+        self._directions = np.zeros((0, len(objective.lower)))  # drawn ahead, in draw order
+        self._margin: tuple[State | None, float] = (None, 0.0)  # a state's distance to a limit
+
+    def step(self, q: np.ndarray, x_ref: np.ndarray, xdot_ref: np.ndarray) -> StepOutput:
+        """Run ``iterations`` search iterations against the reference of this step.
+
+        Args:
+            q: Current joint positions, shape (m,).
+            x_ref: Reference position of this step [m], shape (3,).
+            xdot_ref: Unused (BAORNN is position-level); part of the common interface.
+        """
+        state = self._state
+        if state is None or state.q is not q:  # the one cache: an unchanged configuration
+            state = self.objective.state(q)
+        accepted, g, lam, delta = False, 0.0, 0.0, 0.0
+        x = x_ref.tolist()  # three floats: the objective's tracking term is one math.dist
+        for _ in range(self.gains.iterations):
+            state, moved, g, lam, delta = self._iterate(state, x)
+            accepted |= moved
+        self._state = state
+        return StepOutput(state.q if accepted else q, accepted, g, lam, delta, state)
+
+    def _iterate(self, state: State, x_ref: list[float]) -> tuple[State, bool, float, float, float]:
+        """One search iteration (eqs. 14–21): ``(state, moved, g, lambda_k, delta_k)``."""
+        obj = self.objective
+        g_k = obj.value(state, x_ref)
+        size = obj.tracking(state, x_ref) if self.gains.antenna_from_tracking else g_k
+        lam = self.gains.c1 * math.sqrt(size) if math.isfinite(size) else 0.0
+        delta = self.gains.c2 * lam
+        b = self._direction()
+        clip = self._limit_within(state, max(lam, delta))
+        antenna = lam * b
+        left = self._project(state, state.q + antenna, clip)
+        right = self._project(state, state.q - antenna, clip)
+        g_l, g_r = obj.value(left, x_ref), obj.value(right, x_ref)
+        direction = 1.0 if g_l > g_r else -1.0 if g_l < g_r else 0.0  # sign(g_L - g_R)
+        if lam == 0.0 or direction == 0.0:  # no step, a tie, or both antennae in contact
+            return state, False, g_k, lam, delta
+        candidate = self._project(state, state.q - (delta * direction) * b, clip)
+        g_c = obj.value(candidate, x_ref)
+        if candidate is not state and g_c < g_k:
+            return candidate, True, g_c, lam, delta
+        return state, False, g_k, lam, delta
+
+    def _limit_within(self, state: State, step: float) -> bool:
+        """Whether a joint limit lies within ``step`` (+1 nm for rounding) of ``state.q``.
+
+        If not, no point ``q_k + s b`` with ``|s| <= step`` needs clipping (``|b_i| <= 1``).
+        """
+        if self._margin[0] is not state:
+            q, lower, upper = state.q, self.objective.lower, self.objective.upper
+            self._margin = state, float(min((q - lower).min(), (upper - q).min()))
+        return step + 1e-9 >= self._margin[1]
+
+    def _direction(self) -> np.ndarray:
+        """A random unit direction in joint space: m standard normals, normalised.
+
+        Drawn 256 at a time (the generator gives the same numbers in the same order as 256
+        draws of m; one call costs about what one draw does).
+        """
+        if not len(self._directions):
+            B = self.rng.standard_normal((256, self._directions.shape[1]))
+            self._directions = B / np.sqrt(np.einsum("ij,ij->i", B, B))[:, None]
+        b, self._directions = self._directions[0], self._directions[1:]
+        return b
+
+    def _project(self, state: State, q: np.ndarray, clip: bool) -> State:
+        """P_Omega (eq. 16): clip ``q`` to the joint limits; infeasible points give ``state``.
+
+        ``clip`` False: ``q`` is known to be inside the limits (:meth:`_limit_within`).
+        """
+        if clip:
+            np.maximum(q, self.objective.lower, out=q)
+            np.minimum(q, self.objective.upper, out=q)
+        s = self.objective.state(q)
+        return s if s.feasible else state

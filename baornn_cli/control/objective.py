@@ -1,0 +1,112 @@
+"""The BAORNN objective (paper eqs. 11–13) and the distance constraint (eq. 12).
+
+``g(q, x_ref) = ||x_ref - f(q)|| + Lambda / (min_i d_i(q))^beta``
+
+A :class:`State` is what one engine query says about a configuration: the end effector, the
+minimum link distance, its penalty and whether the constraint holds. It does not depend on
+the reference, so re-evaluating ``g`` at an unchanged configuration against a moved
+reference needs only the tracking term (:meth:`Objective.value` on the same state).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from baornn_cli.geometry.engine import Engine
+
+
+@dataclass(frozen=True, slots=True)
+class ObjectiveParams:
+    """Weights of the objective and the distance constraint.
+
+    Attributes:
+        Lambda: Weight of the clearance penalty; 0 switches avoidance off.
+        beta: Exponent of the minimum distance in the penalty.
+        dmin: Minimum admissible link–obstacle distance [m] (constraint 12).
+        dmin_constraint: Whether configurations with ``min d <= dmin`` are infeasible.
+    """
+
+    Lambda: float
+    beta: float
+    dmin: float
+    dmin_constraint: bool
+
+
+class State(NamedTuple):
+    """One configuration as the objective sees it.
+
+    A named tuple, not a frozen dataclass: three are made per control step, and a tuple is
+    made in a third of the time.
+
+    Attributes:
+        q: Joint positions [rad or m], shape (m,).
+        x_ee: End-effector position [m], three floats (a tuple: the tracking term is then
+            one ``math.dist``).
+        min_distance: Minimum link–obstacle distance [m] (nan when the objective needs no
+            distances: ``Lambda = 0`` without the constraint).
+        closest_link: Collision-link index of that minimum, -1 if unknown.
+        penalty: ``Lambda / min_distance**beta`` (inf in contact with ``Lambda > 0``).
+        feasible: Whether the distance constraint holds.
+    """
+
+    q: np.ndarray
+    x_ee: tuple[float, ...]
+    min_distance: float
+    closest_link: int
+    penalty: float
+    feasible: bool
+
+
+class Objective:
+    """The objective of one run: an engine and the weights.
+
+    Attributes:
+        engine: The geometry engine.
+        params: Weights and constraint.
+        lower: Lower joint limits, shape (m,).
+        upper: Upper joint limits, shape (m,).
+    """
+
+    def __init__(self, engine: Engine, params: ObjectiveParams) -> None:
+        self.engine = engine
+        self.params = params
+        self.lower = engine.robot.lower
+        self.upper = engine.robot.upper
+        self._needs_distance = params.Lambda > 0.0 or params.dmin_constraint
+        self._Lambda, self._beta, self._dmin = params.Lambda, params.beta, params.dmin
+        self._constraint = params.dmin_constraint
+
+    def state(self, q: np.ndarray) -> State:
+        """Evaluate configuration ``q`` (one engine query).
+
+        Args:
+            q: Joint positions, shape (m,); kept by reference (do not modify it later).
+        """
+        if not self._needs_distance:
+            return State(q, tuple(self.engine.ee_position(q).tolist()), math.nan, -1, 0.0, True)
+        x_ee, d, link = self.engine.evaluate(q)
+        if self._Lambda > 0.0:
+            penalty = self._Lambda / d**self._beta if d > 0.0 else math.inf
+        else:
+            penalty = 0.0
+        feasible = not self._constraint or d > self._dmin
+        return State(q, tuple(x_ee.tolist()), d, link, penalty, feasible)
+
+    @staticmethod
+    def tracking(state: State, x_ref: Sequence[float]) -> float:
+        """Tracking term ``||x_ref - f(q)||`` [m].
+
+        Args:
+            state: The configuration's state.
+            x_ref: Reference position [m], three floats (a list or tuple is fastest).
+        """
+        return math.dist(x_ref, state.x_ee)
+
+    def value(self, state: State, x_ref: Sequence[float]) -> float:
+        """Objective ``g`` of ``state`` against reference ``x_ref`` (eq. 13)."""
+        return math.dist(x_ref, state.x_ee) + state.penalty

@@ -1,1 +1,0 @@
-"""Controllers: one interface (:class:`~baornn_cli.controllers.base.Controller`), one file each."""

@@ -1,0 +1,383 @@
+"""Run configuration: controller parameters and everything ``baornn run`` needs.
+
+Values come from a run YAML file (``--config``) whose keys are the command-line
+flag names with underscores (``lambda``, ``dmin``, ``ee_link``, ...), then from
+command-line overrides, which win. Relative paths in a run file are relative to
+that file, except ``traj`` when it is a built-in name such as ``circle``.
+Defaults are the paper's, and our choices where it is silent (README, "Defaults").
+
+To add a controller: append its name to :data:`CONTROLLERS`; to add a gain:
+add a field with a default to :class:`ControllerParams`, a range check in
+``_RANGES``, and the key is accepted by run files and overrides automatically.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from baornn_cli.errors import ConfigError
+from baornn_cli.inputs.userfiles import as_bool, as_int, as_mapping, as_number, as_str, read_yaml
+
+CONTROLLERS: tuple[str, ...] = ("baornn", "jmpi", "jmpi-nullspace", "qp")
+"""Controller names ``RunConfig.controller`` may take."""
+
+ENGINES: tuple[str, ...] = ("coal", "fcl")
+"""Geometry engines ``RunConfig.engine`` may take (see :mod:`baornn_cli.geometry.engine`)."""
+
+TS_DESIGN_RANGE: tuple[float, float] = (1e-5, 0.05)
+"""Control periods Ts [s] the controllers are meant for; a run outside is warned about.
+BAORNN's gains are tuned for Ts = 1 ms (c1 ∝ Ts); 1 s is usually 1 ms typed as 1."""
+
+DMIN_PLAUSIBLE = 1.0
+"""Largest d_min [m] that is not taken for a unit slip (also capped by the arm's reach)."""
+
+
+class _RangeError(ConfigError):
+    """A value outside its range; carries the field so loaders can name the file key."""
+
+    def __init__(self, owner: str, name: str, problem: str) -> None:
+        super().__init__(f"{owner}: {name}: {problem}")
+        self.name = name
+        self.problem = problem
+
+
+# field -> (predicate, allowed-range text). Ints and bools are checked by type.
+_RANGES: dict[str, tuple[Callable[[Any], bool], str]] = {
+    "Lambda": (lambda v: v >= 0, "Lambda ≥ 0, penalty weight"),
+    "beta": (lambda v: v > 0, "beta > 0"),
+    "dmin": (lambda v: v >= 0, "dmin ≥ 0 [m]"),
+    "c1": (lambda v: v > 0, "c1 > 0, antenna gain; ∝ Ts"),
+    "c2": (lambda v: 0 < v <= 10, "0 < c2 ≤ 10; the paper suggests 1 to 3"),
+    "iterations": (lambda v: v >= 1, "integer ≥ 1"),
+    "ts": (lambda v: v > 0, "ts > 0 [s]"),
+    "seed": (lambda v: v >= 0, "integer ≥ 0"),
+    "duration": (lambda v: v is None or v >= 0, "duration ≥ 0 [s], or null for the whole path"),
+}
+
+
+def _validate(obj: Any) -> None:
+    """Type-check and range-check every field of a config dataclass; ints become floats."""
+    owner = type(obj).__name__
+    for f in dataclasses.fields(obj):
+        value = getattr(obj, f.name)
+        kind = f.type if isinstance(f.type, str) else getattr(f.type, "__name__", "")
+        if kind == "float" or (kind == "float | None" and value is not None):
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                raise _RangeError(owner, f.name, f"expected a number, got {value!r}")
+            if not math.isfinite(value):
+                raise _RangeError(owner, f.name, f"non-finite value {value} (allowed: finite)")
+            object.__setattr__(obj, f.name, float(value))
+        elif kind == "int" and (isinstance(value, bool) or not isinstance(value, int)):
+            raise _RangeError(owner, f.name, f"expected an integer, got {value!r}")
+        elif kind == "bool" and not isinstance(value, bool):
+            raise _RangeError(owner, f.name, f"expected true or false, got {value!r}")
+        if f.name in _RANGES:
+            ok, allowed = _RANGES[f.name]
+            if not ok(getattr(obj, f.name)):
+                raise _RangeError(owner, f.name, f"{value!r} out of range (allowed: {allowed})")
+
+
+@dataclass(frozen=True, slots=True)
+class ControllerParams:
+    """Parameters of the BAORNN controller (eqs. 13, 16, 22, 23 of the paper).
+
+    Attributes:
+        Lambda: Weight of the obstacle penalty ``Lambda / d^beta``, ≥ 0; 0 turns
+            avoidance off. Default 0.005 (the paper's circle runs).
+        beta: Exponent of the penalty, > 0.
+        dmin: Hard lower bound on every link–obstacle distance [m], ≥ 0.
+        dmin_constraint: Enforce ``d_i > dmin`` (False: the paper's Fig. 3 runs).
+        c1: Antenna gain, ``lambda_k = c1 sqrt(g_k)``, > 0 (∝ Ts).
+        c2: Step ratio, ``delta_k = c2 lambda_k``, in (0, 10]; the paper suggests [1, 3].
+        iterations: Optimiser iterations per control step, ≥ 1.
+        antenna_from_tracking: Size the antennae from the tracking term alone.
+
+    """
+
+    Lambda: float = 0.005
+    beta: float = 1.0
+    dmin: float = 0.02
+    dmin_constraint: bool = True
+    c1: float = 0.002
+    c2: float = 2.0
+    iterations: int = 1
+    antenna_from_tracking: bool = False
+
+    def __post_init__(self) -> None:
+        _validate(self)
+
+
+@dataclass(frozen=True, slots=True)
+class RunConfig:
+    """Everything one ``baornn run`` needs, validated.
+
+    Attributes:
+        traj: Built-in trajectory name (``"circle"``) or path to a trajectory file.
+        urdf: Robot URDF; None = the shipped iiwa14.
+        ee_link: End-effector link; None = the URDF's default.
+        scene: Scene YAML; None = the shipped default scene.
+        package_paths: Directories searched for ``package://`` meshes.
+        controller: One of :data:`CONTROLLERS`.
+        params: Controller parameters.
+        ts: Control period Ts [s], > 0.
+        seed: Seed of the controller's random generator, ≥ 0.
+        q0: Start configuration [rad or m], shape (m,); None = home. Its length
+            is checked against the robot by the run, not here.
+        duration: Run only the first ``duration`` seconds [s] (≥ 0; 0 runs step 0 only);
+            None = whole path.
+        out: Output MCAP; None = :func:`default_output`.
+        gains: Controller-specific gains by name (baseline controllers; see
+            ``baornn_cli.control.registry.GAIN_NAMES``).
+        engine: Geometry engine, one of :data:`ENGINES`.
+        origins: Where each value was set, by run-file key: the message prefix naming it
+            (``"command line: --dmin"``, ``"run.yaml: dmin"``); keys left at their
+            defaults are absent. Not part of the config's value (ignored by ``==``).
+
+    """
+
+    traj: str
+    urdf: Path | None = None
+    ee_link: str | None = None
+    scene: Path | None = None
+    package_paths: tuple[Path, ...] = ()
+    controller: str = "baornn"
+    params: ControllerParams = field(default_factory=ControllerParams)
+    ts: float = 0.001
+    seed: int = 0
+    q0: tuple[float, ...] | None = None
+    duration: float | None = None
+    out: Path | None = None
+    gains: Mapping[str, float] = field(default_factory=dict)
+    engine: str = "coal"
+    origins: Mapping[str, str] = field(default_factory=dict, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.traj, str) or not self.traj.strip():
+            raise _RangeError("RunConfig", "traj", "expected a trajectory name or file path")
+        if self.controller not in CONTROLLERS:
+            raise _RangeError(
+                "RunConfig",
+                "controller",
+                f"unknown {self.controller!r} (allowed: {', '.join(CONTROLLERS)})",
+            )
+        if self.engine not in ENGINES:
+            raise _RangeError(
+                "RunConfig", "engine", f"unknown {self.engine!r} (allowed: {', '.join(ENGINES)})"
+            )
+        if self.q0 is not None:
+            q0 = tuple(self.q0)
+            if not q0 or not all(
+                not isinstance(v, bool) and isinstance(v, int | float) and math.isfinite(v)
+                for v in q0
+            ):
+                raise _RangeError(
+                    "RunConfig", "q0", f"{self.q0!r} (allowed: a non-empty list of finite numbers)"
+                )
+            object.__setattr__(self, "q0", tuple(float(v) for v in q0))
+        object.__setattr__(self, "package_paths", tuple(Path(p) for p in self.package_paths))
+        if not isinstance(self.params, ControllerParams):
+            raise _RangeError("RunConfig", "params", "expected ControllerParams")
+        _validate(self)
+
+    def origin(self, key: str) -> str:
+        """Return where run-file key ``key`` was set, as a message prefix (``--dmin``, ...).
+
+        ``"command line: --dmin"`` or ``"run.yaml: dmin"``; just ``key`` for a default.
+        """
+        return self.origins.get(key, key)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return the config as run-file keys, JSON-able (paths as strings).
+
+        ``RunConfig.from_dict(cfg.to_dict()) == cfg``.
+        """
+        out: dict[str, Any] = {}
+        for key, (name, _) in _KEYS.items():
+            value = getattr(self.params if name in _PARAM_FIELDS else self, name)
+            if isinstance(value, Path):
+                value = str(value)
+            elif isinstance(value, tuple):
+                value = [str(v) if isinstance(v, Path) else v for v in value]
+            elif isinstance(value, Mapping):
+                value = dict(value)
+            out[key] = value
+        return out
+
+    @classmethod
+    def from_dict(
+        cls, data: Mapping[str, Any], source: str = "config", base_dir: Path | None = None
+    ) -> RunConfig:
+        """Build a config from run-file keys, e.g. a parsed run YAML or ``to_dict()``.
+
+        Args:
+            data: Mapping of run-file keys to values; missing keys take defaults.
+            source: Name of where the values came from, for error messages.
+            base_dir: Directory that relative paths are relative to; None = as given.
+
+        Raises:
+            ConfigError: Unknown key, wrong type or value out of range.
+
+        """
+        return _build({k: (v, source, k, base_dir) for k, v in data.items()}, source)
+
+
+def _as_path(value: Any, where: str, base: Path | None) -> Path:
+    p = Path(value).expanduser() if isinstance(value, Path) else Path(as_str(value, where, _E))
+    return p if base is None or p.is_absolute() else base / p.expanduser()
+
+
+def _as_traj(value: Any, where: str, base: Path | None) -> str:
+    from baornn_cli.inputs.trajectory import is_builtin_name  # deferred: keeps config light
+
+    text = str(value) if isinstance(value, Path) else as_str(value, where, _E)
+    if isinstance(value, str) and is_builtin_name(text):
+        return text
+    return str(_as_path(text, where, base))
+
+
+def _as_q0(value: Any, where: str, base: Path | None) -> tuple[float, ...]:
+    if isinstance(value, str):
+        try:
+            return tuple(float(v) for v in value.split(","))
+        except ValueError:
+            raise _E(f"{where}: expected comma-separated numbers, got {value!r}") from None
+    if not isinstance(value, list | tuple) or not value:
+        raise _E(f"{where}: expected a list of joint values, got {value!r}")
+    return tuple(as_number(v, f"{where}[{i}]", _E) for i, v in enumerate(value))
+
+
+def _as_gains(value: Any, where: str, base: Path | None) -> dict[str, float]:
+    if isinstance(value, list | tuple):  # command line: ["K=20", ...]
+        pairs: dict[str, Any] = {}
+        for item in value:
+            name, sep, number = str(item).partition("=")
+            if not sep or not name.strip():
+                raise _E(f"{where}: expected NAME=VALUE, got {item!r}")
+            try:
+                pairs[name.strip()] = float(number)
+            except ValueError:
+                raise _E(f"{where}: {name.strip()}: expected a number, got {number!r}") from None
+        value = pairs
+    data = as_mapping(value, where, _E)
+    return {str(k): as_number(v, f"{where}: {k}", _E) for k, v in data.items()}
+
+
+def _as_paths(value: Any, where: str, base: Path | None) -> tuple[Path, ...]:
+    items = value if isinstance(value, list | tuple) else [value]
+    return tuple(_as_path(v, f"{where}[{i}]", base) for i, v in enumerate(items))
+
+
+_E = ConfigError
+_Parse = Callable[[Any, str, Path | None], Any]
+_PARAM_FIELDS = {f.name for f in dataclasses.fields(ControllerParams)}
+
+
+def _scalar(check: Callable[[Any, str, type[ConfigError]], Any]) -> _Parse:
+    return lambda v, where, base: check(v, where, _E)
+
+
+def _key_table() -> dict[str, tuple[str, _Parse]]:
+    """Run-file key -> (dataclass field, parser); parameter keys derived from the fields."""
+    parse: dict[str, _Parse] = {
+        "float": _scalar(as_number),
+        "int": _scalar(as_int),
+        "bool": _scalar(as_bool),
+    }
+    keys: dict[str, tuple[str, _Parse]] = {
+        "traj": ("traj", _as_traj),
+        "urdf": ("urdf", _as_path),
+        "ee_link": ("ee_link", _scalar(as_str)),
+        "scene": ("scene", _as_path),
+        "package_paths": ("package_paths", _as_paths),
+        "controller": ("controller", _scalar(as_str)),
+    }
+    for f in dataclasses.fields(ControllerParams):
+        keys["lambda" if f.name == "Lambda" else f.name] = (f.name, parse[str(f.type)])
+    keys.update(
+        {
+            "ts": ("ts", parse["float"]),
+            "seed": ("seed", parse["int"]),
+            "q0": ("q0", _as_q0),
+            "duration": ("duration", parse["float"]),
+            "out": ("out", _as_path),
+            "gains": ("gains", _as_gains),
+            "engine": ("engine", _scalar(as_str)),
+        }
+    )
+    return keys
+
+
+_KEYS = _key_table()
+RUN_KEYS: tuple[str, ...] = tuple(_KEYS)
+"""Keys a run YAML file (and ``load_run_config`` overrides) may use."""
+
+RUN_DEFAULTS: Mapping[str, Any] = {
+    k: v for k, v in RunConfig(traj="-").to_dict().items() if k != "traj"
+}
+"""The default of every run-file key but ``traj`` (required), from the dataclasses above;
+None where the default is decided at run time (shipped robot and scene, home, whole path,
+:func:`~baornn_cli.sim.runner.default_output`)."""
+
+
+def _build(entries: Mapping[str, tuple[Any, str, str, Path | None]], source: str) -> RunConfig:
+    """Build a RunConfig from key -> (value, source, label, base dir)."""
+    params: dict[str, Any] = {}
+    run: dict[str, Any] = {}
+    labels: dict[str, tuple[str, str]] = {}
+    origins: dict[str, str] = {}
+    for key, (value, src, label, base) in entries.items():
+        if key not in _KEYS:
+            raise _E(f"{src}: {label}: unknown key (allowed: {', '.join(RUN_KEYS)})")
+        name, parse = _KEYS[key]
+        parsed = None if value is None else parse(value, f"{src}: {label}", base)
+        (params if name in _PARAM_FIELDS else run)[name] = parsed
+        labels[name] = (src, label)
+        origins[key] = f"{src}: {label}"
+    if run.get("traj") is None:
+        label = "--traj" if source == "command line" else "traj"
+        raise _E(f"{source}: {label}: missing (required: a built-in name or a trajectory file)")
+    if run.get("package_paths", ()) is None:
+        run["package_paths"] = ()
+    try:
+        return RunConfig(**run, params=ControllerParams(**params), origins=origins)
+    except _RangeError as exc:
+        src, label = labels.get(exc.name, (source, exc.name))
+        raise ConfigError(f"{src}: {label}: {exc.problem}") from None
+
+
+_FLAGS = {"gains": "--gain", "package_paths": "--package-path"}  # flags not named like keys
+
+
+def flag_name(key: str) -> str:
+    """Return the ``baornn run`` flag of run-file key ``key`` (``ee_link`` -> ``--ee-link``)."""
+    return _FLAGS.get(key, "--" + key.replace("_", "-"))
+
+
+def load_run_config(path: Path | None, overrides: Mapping[str, Any]) -> RunConfig:
+    """Read a run YAML file, then apply overrides (the command line), which win.
+
+    Args:
+        path: Run YAML file (keys: :data:`RUN_KEYS`), or None for defaults only.
+        overrides: Run-file keys to values; None values (flags not given) and
+            empty sequences are ignored. Relative paths here are relative to the
+            current directory; labelled ``--flag-name`` in errors.
+
+    Raises:
+        ConfigError: One line naming the file (or "command line") and the key.
+
+    """
+    entries: dict[str, tuple[Any, str, str, Path | None]] = {}
+    if path is not None:
+        data = read_yaml(path, _E)
+        data = {} if data is None else as_mapping(data, str(path), _E)
+        entries = {k: (v, str(path), k, path.parent) for k, v in data.items()}
+    for key, value in overrides.items():
+        if value is None or (isinstance(value, list | tuple) and not value and key != "q0"):
+            continue
+        entries[key] = (value, "command line", flag_name(key), None)
+    return _build(entries, str(path) if path is not None else "command line")

@@ -1,0 +1,212 @@
+"""Trajectory files: YAML (rectangle, circle, waypoints) and CSV (``t,x,y,z``).
+
+Formats (units: metres and seconds; every key below is checked, unknown keys
+are errors)::
+
+    type: rectangle            # constant speed along the perimeter, from corners[0]
+    corners: [[0.2, 0.6, 0.8], [-0.1, 0.6, 0.8], [-0.1, 0.6, 0.2], [0.2, 0.6, 0.2]]
+    duration: 50.0
+    name: rectangle            # optional, default: file stem
+
+    type: circle               # x = center + radius (cos(phi) axis_a + sin(phi) axis_b)
+    center: [0.0, 0.6, 0.5]    # phi = phase + 2 pi t / duration
+    axis_a: [1, 0, 0]
+    axis_b: [0, 0, 1]          # perpendicular to axis_a; both normalised
+    radius: 0.2
+    duration: 50.0
+    phase: 0.0                 # optional [rad]
+
+    type: waypoints
+    times: [0, 5, 10]          # or  file: path.csv  (relative to this YAML file)
+    points: [[...], [...], [...]]
+    interpolation: linear      # optional: linear (default) | cubic (scipy CubicSpline)
+    boundary: natural          # optional, cubic only: natural (default) | clamped | periodic
+    duration: 12.0             # optional, ≥ last time; holds the last point after it
+
+A bare CSV file with the header ``t,x,y,z`` is a linear waypoints trajectory.
+This module only parses and checks types; geometry is checked by the builders
+in :mod:`baornn_cli.inputs.trajectory`, which is where trajectories are made.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from baornn_cli.errors import TrajectoryError
+from baornn_cli.inputs.userfiles import (
+    as_mapping,
+    as_number,
+    as_numbers,
+    as_str,
+    as_vector3,
+    as_vectors,
+    check_keys,
+    read_yaml,
+)
+
+TRAJECTORY_SUFFIXES = (".yaml", ".yml", ".csv")
+"""File suffixes read as trajectory files."""
+
+BOUNDARIES = ("natural", "clamped", "periodic")
+"""End conditions of a cubic waypoint spline."""
+
+CSV_HEADER = ("t", "x", "y", "z")
+
+_E = TrajectoryError
+_KEYS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
+    "rectangle": (("type", "corners", "duration"), ("name",)),
+    "circle": (("type", "center", "axis_a", "axis_b", "radius", "duration"), ("name", "phase")),
+    "waypoints": (
+        ("type",),
+        ("name", "times", "points", "file", "interpolation", "boundary", "duration"),
+    ),
+}
+
+
+def read_trajectory_file(path: Path) -> tuple[str, dict[str, Any]]:
+    """Parse a trajectory file into its kind and the builder's keyword arguments.
+
+    Args:
+        path: A ``.yaml``/``.yml`` or ``.csv`` file.
+
+    Returns:
+        ``(kind, kwargs)``: kind is ``"rectangle"``, ``"circle"`` or ``"waypoints"``;
+        kwargs are the arguments of the builder of that name, without ``source``.
+
+    Raises:
+        TrajectoryError: One line naming the file and the field.
+
+    """
+    if path.suffix.lower() not in TRAJECTORY_SUFFIXES:
+        raise _E(f"{path}: unknown file type (allowed: {', '.join(TRAJECTORY_SUFFIXES)})")
+    if not path.is_file():
+        raise _E(f"{path}: file not found")
+    if path.suffix.lower() == ".csv":
+        times, points = read_csv(path)
+        return "waypoints", {"times": times, "points": points, "name": path.stem}
+    data = read_yaml(path, _E)
+    if data is None:
+        raise _E(f"{path}: empty file (required: type, one of {', '.join(_KEYS)})")
+    data = as_mapping(data, str(path), _E)
+    if "type" not in data:
+        raise _E(f"{path}: type: missing (allowed: {', '.join(_KEYS)})")
+    kind = data["type"]
+    if kind not in _KEYS:
+        raise _E(f"{path}: type: unknown value {kind!r} (allowed: {', '.join(_KEYS)})")
+    required, optional = _KEYS[kind]
+    check_keys(data, str(path), _E, required, optional)
+
+    def at(key: str) -> str:
+        return f"{path}: {key}"
+
+    kwargs: dict[str, Any] = {"name": as_str(data.get("name", path.stem), at("name"), _E)}
+    if kind == "rectangle":
+        kwargs["corners"] = as_vectors(data["corners"], at("corners"), _E)
+        kwargs["duration"] = as_number(data["duration"], at("duration"), _E)
+    elif kind == "circle":
+        for key in ("center", "axis_a", "axis_b"):
+            kwargs[key] = as_vector3(data[key], at(key), _E)
+        for key in ("radius", "duration"):
+            kwargs[key] = as_number(data[key], at(key), _E)
+        kwargs["phase"] = as_number(data.get("phase", 0.0), at("phase"), _E)
+    else:
+        kwargs.update(_waypoint_args(path, data))
+    return kind, kwargs
+
+
+def _waypoint_args(path: Path, data: dict[str, Any]) -> dict[str, Any]:
+    """Keyword arguments of ``waypoints`` from a ``type: waypoints`` mapping."""
+    out: dict[str, Any] = {}
+    if "file" in data:
+        for key in ("times", "points"):
+            if key in data:
+                raise _E(f"{path}: {key}: not allowed together with file (allowed: one of them)")
+        csv = Path(as_str(data["file"], f"{path}: file", _E)).expanduser()
+        csv = csv if csv.is_absolute() else path.parent / csv
+        if not csv.is_file():
+            raise _E(f"{path}: file: {csv} not found")
+        out["times"], out["points"] = read_csv(csv)
+    else:
+        for key in ("times", "points"):
+            if key not in data:
+                raise _E(f"{path}: {key}: missing (required: times and points, or file)")
+        out["times"] = as_numbers(data["times"], f"{path}: times", _E)
+        out["points"] = as_vectors(data["points"], f"{path}: points", _E)
+    for key, allowed in (("interpolation", ("linear", "cubic")), ("boundary", BOUNDARIES)):
+        if key in data:
+            value = data[key]
+            if value not in allowed:
+                raise _E(f"{path}: {key}: unknown value {value!r} (allowed: {', '.join(allowed)})")
+            out[key] = value
+    if "boundary" in data and data.get("interpolation", "linear") != "cubic":
+        raise _E(f"{path}: boundary: only used with interpolation: cubic")
+    if "duration" in data:
+        out["duration"] = as_number(data["duration"], f"{path}: duration", _E)
+    return out
+
+
+def read_csv(path: Path) -> tuple[np.ndarray, np.ndarray]:
+    """Read a ``t,x,y,z`` CSV file.
+
+    The first line must be the header ``t,x,y,z``; each further line one sample
+    of finite numbers, times strictly increasing. Blank lines at the very end
+    are ignored; anywhere else they are errors.
+
+    Args:
+        path: The CSV file.
+
+    Returns:
+        Times [s], shape (K,), and points [m], shape (K,3).
+
+    Raises:
+        TrajectoryError: Naming the file, line number and column.
+
+    """
+    try:
+        lines = path.read_text(encoding="utf-8-sig").splitlines()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise _E(f"{path}: cannot read file: {exc}") from exc
+    while lines and not lines[-1].strip():
+        lines.pop()
+    if not lines:
+        raise _E(f"{path}: line 1: empty file (required: header t,x,y,z)")
+    header = tuple(c.strip().lower() for c in lines[0].split(","))
+    if header != CSV_HEADER:
+        raise _E(f"{path}: line 1: header {lines[0].strip()!r} (allowed: t,x,y,z)")
+    rows = np.empty((len(lines) - 1, 4))
+    for n, line in enumerate(lines[1:], start=2):
+        cells = line.split(",")
+        if not line.strip():
+            raise _E(f"{path}: line {n}: blank line (allowed: t,x,y,z numbers)")
+        if len(cells) != 4:
+            raise _E(f"{path}: line {n}: {len(cells)} cells (allowed: 4 cells t,x,y,z)")
+        for j, (col, cell) in enumerate(zip(CSV_HEADER, cells, strict=True)):
+            rows[n - 2, j] = _cell(path, n, col, cell)
+        if n > 2 and rows[n - 2, 0] <= rows[n - 3, 0]:
+            raise _E(
+                f"{path}: line {n}: t: {rows[n - 2, 0]:g} after {rows[n - 3, 0]:g} "
+                "(allowed: strictly increasing times)"
+            )
+    if len(rows) == 0:
+        raise _E(f"{path}: line 2: no samples after the header (required: at least 1)")
+    return rows[:, 0].copy(), rows[:, 1:].copy()
+
+
+def _cell(path: Path, line: int, col: str, cell: str) -> float:
+    """Parse one CSV cell as a finite float."""
+    text = cell.strip()
+    if not text:
+        raise _E(f"{path}: line {line}: {col}: blank cell (allowed: a finite number)")
+    try:
+        value = float(text)
+    except ValueError:
+        raise _E(
+            f"{path}: line {line}: {col}: not a number {text!r} (allowed: a finite number)"
+        ) from None
+    if not math.isfinite(value):
+        raise _E(f"{path}: line {line}: {col}: non-finite value {text} (allowed: a finite number)")
+    return value

@@ -1,0 +1,1 @@
+"""The robot: a URDF read by yourdfpy, compiled into a kinematic chain and link geometry."""

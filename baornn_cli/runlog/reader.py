@@ -1,0 +1,199 @@
+"""Read a run log back (also a torn one) and repair torn files.
+
+The file is read front to back with the ``mcap`` non-seeking stream reader, so
+neither summary nor footer is needed: a file cut at any byte (a SIGKILLed run)
+yields every record before the tear, and ``status`` says ``"truncated"``. Step
+messages are decoded with the generated ``baornn.Step`` class into preallocated
+numpy columns (see :func:`baornn_cli.runlog.proto.decode_steps`), then one polars frame.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from mcap.records import Attachment, Channel, Footer, McapRecord, Message, Metadata, Schema
+from mcap.stream_reader import StreamReader
+from mcap.writer import CompressionType, Writer
+
+from baornn_cli.errors import OutputExistsError, RunLogError
+
+if TYPE_CHECKING:  # polars costs ~0.1 s to import: only reading a run needs it
+    import polars as pl
+from baornn_cli.runlog.proto import (
+    RESULT_META,
+    RUN_META,
+    STEP_TOPIC,
+    decode_steps,
+    encode_meta,
+    step_message_class,
+)
+
+MAGIC = b"\x89MCAP0\r\n"
+STEP_COLUMNS = ("step", "t", "q", "x_ref", "x_ee", "error", "min_distance", "link_distances",
+                "objective", "accepted", "antenna_length", "step_size", "compute_us")  # fmt: skip
+_LIST_COLUMNS = ("q", "x_ref", "x_ee", "link_distances")
+
+
+@dataclass(frozen=True, slots=True)
+class RunLog:
+    """One run read back.
+
+    Attributes:
+        path: The file read.
+        meta: Metadata ``baornn.run``, JSON values decoded (config, seed, joint_names, ...).
+        result: Metadata ``baornn.result`` decoded, or None if the run never closed.
+        status: ``"complete"``, ``"interrupted"``, ``"failed"`` or ``"truncated"``
+            (file torn, or no result record).
+        steps: One row per step; columns :data:`STEP_COLUMNS`, vectors as ``List(Float64)``.
+
+    """
+
+    path: Path
+    meta: dict[str, Any]
+    result: dict[str, Any] | None
+    status: str
+    steps: pl.DataFrame
+
+
+def decode_meta(values: dict[str, str]) -> dict[str, Any]:
+    """Invert :func:`baornn_cli.runlog.proto.encode_meta`."""
+    keys = set(json.loads(values.get("json_keys", "[]")))
+    return {k: json.loads(v) if k in keys else v for k, v in values.items() if k != "json_keys"}
+
+
+def _records(path: Path) -> Iterator[McapRecord | None]:
+    """Yield the records of ``path`` in file order, then None if the file is torn."""
+    with open(path, "rb") as f:
+        if f.read(len(MAGIC)) != MAGIC:
+            raise RunLogError(f"{path}: not an MCAP file (allowed: a baornn run log .mcap)")
+        f.seek(0)
+        footer = False
+        try:
+            for record in StreamReader(f, emit_chunks=False).records:
+                footer = isinstance(record, Footer)
+                yield record
+        except Exception:
+            footer = False
+        if not footer:
+            yield None
+
+
+def read_run(path: Path | str) -> RunLog:
+    """Read the run log ``path``: metadata, result and every complete step.
+
+    Raises:
+        RunLogError: Not an MCAP file, or neither a ``/baornn/step`` channel nor
+            ``baornn.run`` metadata in it (a run closed before its first step has
+            only the latter: its table is empty).
+
+    """
+    path = Path(path)
+    step_channels: set[int] = set()
+    payloads: list[bytes] = []
+    meta: dict[str, Any] | None = None
+    result: dict[str, Any] | None = None
+    torn = False
+    for record in _records(path):
+        if record is None:
+            torn = True
+        elif isinstance(record, Message):
+            if record.channel_id in step_channels:
+                payloads.append(record.data)
+        elif isinstance(record, Channel) and record.topic == STEP_TOPIC:
+            step_channels.add(record.id)
+        elif isinstance(record, Metadata):
+            if record.name == RUN_META:
+                meta = decode_meta(record.metadata)
+            elif record.name == RESULT_META:
+                result = decode_meta(record.metadata)
+    if not step_channels and meta is None:
+        raise RunLogError(f"{path}: {STEP_TOPIC}: no baornn step channel (not a baornn run log)")
+    status = "truncated" if torn or result is None else str(result.get("status", "truncated"))
+    return RunLog(path, meta or {}, result, status, steps_frame(payloads))
+
+
+def steps_frame(payloads: list[bytes]) -> pl.DataFrame:
+    """Return the step table of serialized ``baornn.Step`` messages (log order)."""
+    import polars as pl
+
+    if payloads:
+        first = step_message_class().FromString(payloads[0])
+        cols = decode_steps(payloads, len(first.q), len(first.link_distances))
+    else:
+        cols = decode_steps([], 0, 0)
+    series = []
+    for name in STEP_COLUMNS:
+        col = cols[name]
+        if name in _LIST_COLUMNS:
+            s = pl.Series(name, col, dtype=pl.Array(pl.Float64, col.shape[1]))
+            series.append(s.cast(pl.List(pl.Float64)))
+        else:
+            series.append(pl.Series(name, col))
+    return pl.DataFrame(series)
+
+
+def repair(src: Path | str, dst: Path | str, overwrite: bool = False) -> int:
+    """Rewrite every complete record of a (torn) run log into a valid, indexed MCAP.
+
+    Schemas, channels, metadata, attachments and messages are copied in order. If
+    ``src`` has no ``baornn.result``, one with status ``"truncated"`` is added.
+
+    Args:
+        src: The torn file.
+        dst: The repaired file (must not exist unless ``overwrite``).
+        overwrite: Replace an existing ``dst``.
+
+    Returns:
+        The number of ``/baornn/step`` messages recovered.
+
+    Raises:
+        RunLogError: ``src`` is not an MCAP file.
+        OutputExistsError: ``dst`` exists and not ``overwrite``.
+
+    """
+    src, dst = Path(src), Path(dst)
+    if dst.exists() and not overwrite:
+        raise OutputExistsError(f"{dst}: file exists (allowed: a new path, or --force)")
+    schema_ids: dict[int, int] = {0: 0}
+    channel_ids: dict[int, int] = {}
+    step_channels: set[int] = set()
+    steps, has_result = 0, False
+    tmp = dst.with_name(dst.name + ".partial")
+    with open(tmp, "wb") as f:
+        writer = Writer(f, compression=CompressionType.ZSTD)
+        writer.start()
+        for record in _records(src):
+            if isinstance(record, Message):
+                if record.channel_id not in channel_ids:
+                    continue
+                writer.add_message(channel_ids[record.channel_id], record.log_time,
+                                   record.data, record.publish_time, record.sequence)  # fmt: skip
+                steps += record.channel_id in step_channels
+            elif isinstance(record, Schema):
+                schema_ids[record.id] = writer.register_schema(
+                    record.name, record.encoding, record.data
+                )
+            elif isinstance(record, Channel):
+                channel_ids[record.id] = writer.register_channel(
+                    record.topic, record.message_encoding,
+                    schema_ids.get(record.schema_id, 0), record.metadata,
+                )  # fmt: skip
+                if record.topic == STEP_TOPIC:
+                    step_channels.add(record.id)
+            elif isinstance(record, Metadata):
+                has_result |= record.name == RESULT_META
+                writer.add_metadata(record.name, record.metadata)
+            elif isinstance(record, Attachment):
+                writer.add_attachment(record.create_time, record.log_time, record.name,
+                                      record.media_type, record.data)  # fmt: skip
+        if not has_result:
+            writer.add_metadata(RESULT_META, encode_meta(
+                {"status": "truncated", "steps": steps, "repaired_from": str(src)}
+            ))  # fmt: skip
+        writer.finish()
+    tmp.replace(dst)
+    return steps

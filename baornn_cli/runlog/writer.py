@@ -1,0 +1,343 @@
+"""Write a run log: one Foxglove-ready MCAP file per run (README, "The run log").
+
+Topics:
+
+- ``/baornn/step`` (``baornn.Step``, every control step, see :mod:`baornn_cli.runlog.proto`);
+- ``/tf`` (``foxglove.FrameTransforms``, every frame by its URDF name, parent "world");
+- ``/baornn/scene`` (``foxglove.SceneUpdate``, static): link meshes frame-locked to
+  their links (``TriangleListPrimitive``, see :mod:`baornn_cli.runlog.foxwire` for why not
+  glTF), obstacles, the reference path. Sent once at start: entities have lifetime 0
+  and persist until replaced, and on a seek Foxglove backfills the last message of
+  each topic, which is this one. ``static_period_s > 0`` re-sends it (costs a full
+  mesh copy per re-send: several MB and a few ms for detailed meshes);
+- ``/baornn/scene/live`` (``foxglove.SceneUpdate``): the executed end-effector path
+  as a trailing window of ``trail_s`` and the robot-obstacle closest-point segment.
+
+``/tf`` and the live scene are written at ``frame_rate_hz`` of sim time; every
+embedded ``timestamp`` equals the message ``log_time = t0_ns + step * ts``.
+
+Writer choice, measured on this 2-core machine (``/tmp`` benchmarks in the report):
+foxglove-sdk raw-bytes channel ``log`` ~1.1 µs per message, the pure-Python
+``mcap.writer.Writer.add_message`` ~4.3 µs. foxglove-sdk logs custom protobuf
+(a ``Channel`` with a ``Schema``), so every topic goes through it, in one private
+``Context`` per recorder (no global state; several recorders per process work).
+Message bytes are hand-packed (:mod:`baornn_cli.runlog.proto`, :mod:`baornn_cli.runlog.foxwire`):
+~1.4 µs per step message versus ~2.7 µs for a reused generated message.
+Chunks are zstd level 1 (single-threaded: sweeps run one process per core); level 1
+was ~10% faster than the default at ~5% larger files. The end-effector trail is the
+bulk of the raw bytes (29 B per point per frame), hence a 2 s default window.
+
+Never lose a run: every ``_FLUSH_CHECK`` steps the wall clock is read; after
+``flush_interval_s`` the open chunk is closed and handed to the OS, so a SIGKILL
+loses at most about that much. Only this module family touches foxglove, mcap
+and protobuf types.
+"""
+
+from __future__ import annotations
+
+import math
+import mimetypes
+import shlex
+import sys
+import time
+from collections import deque
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import TracebackType
+
+import foxglove
+import numpy as np
+from foxglove.mcap import MCAPCompression, MCAPWriteOptions
+from foxglove.messages import FrameTransforms, SceneUpdate
+
+from baornn_cli import __version__
+from baornn_cli.errors import OutputExistsError
+from baornn_cli.runlog import foxwire
+from baornn_cli.runlog.proto import (
+    LIVE_TOPIC,
+    RESULT_META,
+    RUN_META,
+    SCENE_TOPIC,
+    SCHEMA_NAME,
+    STEP_TOPIC,
+    TF_TOPIC,
+    StepEncoder,
+    encode_meta,
+    step_schema_data,
+)
+
+__all__ = ["T0_NS", "Recorder", "StaticScene"]
+
+T0_NS = 1_704_067_200_000_000_000  # 2024-01-01T00:00:00Z: fixed, so equal runs give equal logs
+STATUSES = ("complete", "interrupted", "failed")
+_FLUSH_CHECK = 64  # steps between wall-clock reads
+_LINK_RGBA, _OBSTACLE_RGBA = (0.95, 0.55, 0.1, 1.0), (0.45, 0.5, 0.6, 0.8)
+_REF_RGBA, _PATH_RGBA = (0.2, 0.6, 1.0, 1.0), (0.1, 0.85, 0.3, 1.0)
+_CLOSE_RGBA, _HIT_RGBA = (1.0, 0.85, 0.0, 1.0), (1.0, 0.1, 0.1, 1.0)
+
+
+@dataclass(frozen=True, slots=True)
+class StaticScene:
+    """What the scene topics show besides the moving state.
+
+    Attributes:
+        frame_names: Child frame of each row of ``poses`` passed to
+            :meth:`Recorder.write_step` (URDF link names); parent is ``parent_frame``.
+        link_meshes: ``(frame_name, vertices (V,3) in that frame [m], faces (F,3))``.
+        obstacles: ``(name, vertices (V,3) in the world frame [m], faces (F,3))``.
+        reference_path: Sampled reference path, shape (N,3), world [m]; may be empty.
+        parent_frame: Fixed frame of every transform.
+
+    """
+
+    frame_names: tuple[str, ...]
+    link_meshes: Sequence[tuple[str, np.ndarray, np.ndarray]] = ()
+    obstacles: Sequence[tuple[str, np.ndarray, np.ndarray]] = ()
+    reference_path: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    parent_frame: str = "world"
+
+
+class Recorder:
+    """Stream one run to an MCAP file (context manager; see the module docstring).
+
+    Args:
+        path: Output ``.mcap``.
+        run_meta: Goes into metadata ``baornn.run`` (config, seed, joint_names,
+            link_names, ee_link, ...); ``version``, ``command_line``, ``t0_ns``,
+            ``ts`` and ``frame_rate_hz`` are added.
+        static: Frames, meshes, obstacles and reference path.
+        attachments: Files stored whole in the log (URDF, trajectory, scene).
+        frame_rate_hz: Rate of ``/tf`` and the live scene [Hz of sim time].
+        flush_interval_s: Wall time between forced flushes [s].
+        ts: Control period [s]; default ``run_meta["ts"]``.
+        t0_ns: Log time of step 0 [ns since the epoch].
+        trail_s: Length of the executed end-effector trail [s of sim time].
+        static_period_s: Sim time between re-sends of the static scene [s]; 0: never.
+        overwrite: Replace an existing file (the default: the caller, e.g. ``runner``,
+            enforces ``--force``); False raises ``OutputExistsError`` instead.
+
+    """
+
+    def __init__(
+        self,
+        path: Path | str,
+        run_meta: Mapping[str, object],
+        static: StaticScene,
+        attachments: Sequence[Path | str] = (),
+        frame_rate_hz: float = 50.0,
+        flush_interval_s: float = 1.0,
+        *,
+        ts: float | None = None,
+        t0_ns: int = T0_NS,
+        trail_s: float = 2.0,
+        static_period_s: float = 0.0,
+        overwrite: bool = True,
+    ) -> None:
+        self.path = Path(path)
+        if self.path.exists() and not overwrite:
+            raise OutputExistsError(f"{self.path}: file exists (allowed: a new path, or --force)")
+        ts = float(ts if ts is not None else run_meta["ts"])  # type: ignore[arg-type]
+        if not ts > 0 or not frame_rate_hz > 0:
+            raise ValueError(f"ts and frame_rate_hz must be > 0, got {ts}, {frame_rate_hz}")
+        self.ts, self.t0_ns, self.frame_rate_hz = ts, int(t0_ns), float(frame_rate_hz)
+        self._ts_ns = ts * 1e9
+        self._frame_dt = 1.0 / frame_rate_hz
+        self._next_frame = 0.0
+        self._static_period = static_period_s
+        self._next_static = static_period_s if static_period_s > 0 else math.inf
+        self._flush_interval = flush_interval_s
+        self._static = static
+        self._trail: deque[bytes] = deque(maxlen=max(2, round(trail_s * frame_rate_hz)))
+        self._tf = foxwire.TfEncoder(static.frame_names, static.parent_frame)
+        self._encoder: StepEncoder | None = None
+        self.steps = 0
+        self._closed = False
+        self._wall0 = time.perf_counter()
+        self._countdown = _FLUSH_CHECK
+        self._next_flush = time.monotonic() + flush_interval_s
+        self._static_meshes = self._static_entity_bodies(static)
+
+        self._ctx = foxglove.Context()
+        opts = MCAPWriteOptions(
+            compression=MCAPCompression.Zstd, compression_level=1, compression_threads=0
+        )
+        self._writer = foxglove.open_mcap(
+            self.path, allow_overwrite=overwrite, context=self._ctx, writer_options=opts
+        )
+        self._log_step = self._channel(STEP_TOPIC, SCHEMA_NAME, step_schema_data())
+        fs, ss = FrameTransforms.get_schema(), SceneUpdate.get_schema()
+        self._log_tf = self._channel(TF_TOPIC, fs.name, fs.data)
+        self._log_scene = self._channel(SCENE_TOPIC, ss.name, ss.data)
+        self._log_live = self._channel(LIVE_TOPIC, ss.name, ss.data)
+
+        meta = dict(run_meta)
+        meta.setdefault("version", __version__)
+        meta.setdefault("command_line", shlex.join(sys.argv))
+        meta.update(t0_ns=self.t0_ns, ts=ts, frame_rate_hz=self.frame_rate_hz)
+        self._writer.write_metadata(RUN_META, encode_meta(meta))
+        for item in attachments:
+            p = Path(item)
+            self._writer.attach(
+                log_time=self.t0_ns, create_time=self.t0_ns, name=p.name,
+                media_type=mimetypes.guess_type(p.name)[0] or "application/octet-stream",
+                data=p.read_bytes(),
+            )  # fmt: skip
+        self._write_static(self.t0_ns)
+        self._writer.flush()
+
+    def _channel(self, topic: str, schema: str, data: bytes) -> Callable[[bytes, int], None]:
+        """A protobuf channel's ``log(message, log_time)``.
+
+        The SDK channel's own ``BaseChannel.log``: ``Channel.log`` only checks the message
+        type on its way there (~1.5 µs a message, i.e. of the step message's 2.2 µs).
+        """
+        ch = foxglove.Channel(
+            topic, schema=foxglove.Schema(name=schema, encoding="protobuf", data=data),
+            message_encoding="protobuf", context=self._ctx,
+        )  # fmt: skip
+        base_log = ch.base.log
+        return lambda msg, log_time: base_log(msg, log_time, None)
+
+    @staticmethod
+    def _static_entity_bodies(static: StaticScene) -> list[tuple[str, str, bool, bytes]]:
+        """Return (frame, id, frame_locked, entity fields after the header) once."""
+        out = []
+        for name, vertices, faces in static.link_meshes:
+            tri = foxwire.ld(12, foxwire.triangle_list(vertices, faces, _LINK_RGBA))
+            out.append((name, f"link/{name}", True, tri))
+        for name, vertices, faces in static.obstacles:
+            tri = foxwire.ld(12, foxwire.triangle_list(vertices, faces, _OBSTACLE_RGBA))
+            out.append((static.parent_frame, f"obstacle/{name}", False, tri))
+        if len(static.reference_path):
+            ref = foxwire.ld(11, foxwire.line(static.reference_path, _REF_RGBA, 2.0))
+            out.append((static.parent_frame, "reference_path", False, ref))
+        return out
+
+    def _write_static(self, ns: int) -> None:
+        if not self._static_meshes:
+            return
+        entities = [
+            foxwire.entity(ns, frame, eid, frame_locked=locked) + body
+            for frame, eid, locked, body in self._static_meshes
+        ]
+        self._log_scene(foxwire.scene_update(entities), ns)
+
+    def frame_due(self, t: float) -> bool:
+        """Return whether a step at sim time ``t`` [s] writes ``/tf`` and the live scene."""
+        return t >= self._next_frame - 1e-9
+
+    def write_step(
+        self,
+        step: int,
+        t: float,
+        q: np.ndarray,
+        x_ref: np.ndarray,
+        x_ee: Sequence[float],
+        error: float,
+        min_distance: float,
+        link_distances: np.ndarray,
+        objective: float,
+        accepted: bool,
+        antenna_length: float,
+        step_size: float,
+        compute_us: float,
+        poses: np.ndarray | None = None,
+        closest: tuple[np.ndarray, np.ndarray] | None = None,
+    ) -> None:
+        """Record control step ``step`` (state after the step) at sim time ``t`` [s].
+
+        Args:
+            step: Step index k; ``log_time = t0_ns + k * ts``.
+            t: Sim time [s].
+            q: Joint values, shape (m,) [rad, m].
+            x_ref: Reference point, shape (3,) [m].
+            x_ee: End-effector point, shape (3,) [m].
+            error: ``||x_ref - x_ee||`` [m].
+            min_distance: Minimum robot-obstacle distance [m].
+            link_distances: Per collision link, shape (L,) [m].
+            objective: g after the step.
+            accepted: Whether the step was accepted.
+            antenna_length: lambda_k.
+            step_size: delta_k.
+            compute_us: Wall time of the control step [µs].
+            poses: World poses of ``static.frame_names``, shape (F,4,4); needed only
+                when :meth:`frame_due` (otherwise ignored). None skips the frame.
+            closest: ``(p_robot, p_obstacle)`` world [m] of the closest pair, or None.
+
+        """
+        enc = self._encoder
+        if enc is None:
+            enc = self._encoder = StepEncoder(len(q), len(link_distances))
+        ns = self.t0_ns + round(step * self._ts_ns)
+        self._log_step(
+            enc.encode(step, t, q.tolist(), x_ref.tolist(), x_ee, error,
+                       min_distance, link_distances.tolist(), objective, accepted,
+                       antenna_length, step_size, compute_us),
+            ns,
+        )  # fmt: skip
+        self.steps += 1
+        if poses is not None and t >= self._next_frame - 1e-9:
+            self._write_frame(ns, t, poses, x_ee, closest, min_distance)
+        self._countdown -= 1
+        if self._countdown <= 0:
+            self._countdown = _FLUSH_CHECK
+            now = time.monotonic()
+            if now >= self._next_flush:
+                self._writer.flush()
+                self._next_flush = now + self._flush_interval
+
+    def _write_frame(self, ns: int, t: float, poses: np.ndarray, x_ee: Sequence[float],
+                     closest: tuple[np.ndarray, np.ndarray] | None, d: float) -> None:  # fmt: skip
+        self._next_frame = (int(t * self.frame_rate_hz + 1e-6) + 1) * self._frame_dt
+        self._log_tf(self._tf.encode(ns, poses), ns)
+        self._trail.append(foxwire.point3(5, x_ee))
+        parent = self._static.parent_frame
+        path = foxwire.line(b"".join(self._trail), _PATH_RGBA, 3.0)
+        live = [foxwire.entity(ns, parent, "ee_path", lines=[path])]
+        if closest is not None:
+            a, b = closest[0].tolist(), closest[1].tolist()
+            rgba = _HIT_RGBA if d <= 0.0 else _CLOSE_RGBA
+            live.append(foxwire.entity(
+                ns, parent, "closest",
+                lines=[foxwire.line(foxwire.point3(5, a) + foxwire.point3(5, b), rgba, 2.0)],
+                spheres=[foxwire.sphere(a, 0.01, rgba), foxwire.sphere(b, 0.01, rgba)],
+            ))  # fmt: skip
+        self._log_live(foxwire.scene_update(live), ns)
+        if t >= self._next_static - 1e-9:
+            self._next_static += self._static_period
+            self._write_static(ns)
+
+    def close(self, status: str, result: Mapping[str, object] | None = None) -> None:
+        """Write metadata ``baornn.result`` and the summary; later calls do nothing.
+
+        Args:
+            status: ``"complete"``, ``"interrupted"`` or ``"failed"``.
+            result: Extra result fields (JSON-able), merged after ``status``,
+                ``steps`` and ``wall_time_s``.
+
+        """
+        if self._closed:
+            return
+        if status not in STATUSES:
+            raise ValueError(f"status {status!r} (allowed: {', '.join(STATUSES)})")
+        self._closed = True
+        values: dict[str, object] = {
+            "status": status, "steps": self.steps,
+            "wall_time_s": time.perf_counter() - self._wall0,
+        }  # fmt: skip
+        values.update(result or {})
+        self._writer.write_metadata(RESULT_META, encode_meta(values))
+        self._writer.close()
+
+    def __enter__(self) -> Recorder:
+        return self
+
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:  # fmt: skip
+        if exc_type is None:
+            self.close("complete")
+        elif issubclass(exc_type, KeyboardInterrupt):
+            self.close("interrupted")
+        else:
+            self.close("failed", {"error": f"{exc_type.__name__}: {exc}"})

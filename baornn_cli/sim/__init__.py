@@ -1,0 +1,1 @@
+"""Running an experiment: prepare and check its inputs, step the loop, record it, summarise it."""

@@ -1,0 +1,127 @@
+"""What ``baornn inspect`` shows: a robot model and scene at one configuration, as plain data."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from baornn_cli.errors import ConfigError
+from baornn_cli.geometry.engine import make_engine
+from baornn_cli.inputs.resources import describe_scene, describe_urdf, foreign_robot_scene
+from baornn_cli.inputs.scene import load_scene
+from baornn_cli.robot.model import load_robot
+from baornn_cli.robot.workspace import workspace
+
+
+def _finite(x: float) -> float | None:
+    # JSON has no infinity: an unlimited joint or an empty scene reports null.
+    return float(x) if np.isfinite(x) else None
+
+
+def inspect_model(
+    urdf: Path | None,
+    scene: Path | None,
+    ee_link: str | None = None,
+    package_paths: Sequence[Path] = (),
+    q: Sequence[float] | None = None,
+    geometry: bool = False,
+    engine: str = "coal",
+) -> dict[str, Any]:
+    """Describe a robot and scene at configuration ``q`` (JSON-able dict; keys in the README).
+
+    Args:
+        urdf: Robot URDF (None: the shipped iiwa14).
+        scene: Scene YAML (None: the shipped default scene).
+        ee_link: End-effector link (None: the default of :func:`~baornn_cli.robot.model.load_robot`).
+        package_paths: Directories searched for ``package://`` meshes.
+        q: Joint positions [rad or m] (None: the default start pose, ``robot.home``).
+        geometry: Also return world-frame hull vertices of links and obstacles.
+        engine: Geometry engine that computes the distances (``coal`` or ``fcl``).
+    """
+    robot = load_robot(urdf, ee_link, package_paths)
+    world_scene = load_scene(scene)
+    eng = make_engine(engine, robot, world_scene)
+    m = len(robot.joints)
+    qv = robot.home.copy() if q is None else np.asarray(q, dtype=float)
+    if qv.shape != (m,):
+        raise ConfigError(
+            f"--q: has {qv.size} values, the robot has {m} joints "
+            f"({', '.join(j.name for j in robot.joints)})"
+        )
+    poses = eng.poses(qv)
+    x_ee = eng.ee_position(qv)
+    T_links = poses[robot.collision_frames]
+    d = eng.link_distances(qv)
+    names = [link.name for link in robot.collision_links]
+    obstacle_hulls = eng.obstacle_hulls()
+    ws = workspace(robot)
+    warnings = [f"{robot.urdf_path}: {w}" for w in robot.warnings]
+    foreign = foreign_robot_scene(urdf, scene)
+    if foreign is not None:
+        warnings.append(f"--urdf {urdf}: the scene is {foreign}")
+    info: dict[str, Any] = {
+        "robot": robot.name,
+        "urdf": str(robot.urdf_path),
+        "urdf_description": describe_urdf(urdf),
+        "joints": [
+            {
+                "name": j.name,
+                "type": j.type,
+                "lower": _finite(j.lower),
+                "upper": _finite(j.upper),
+                "velocity": _finite(j.velocity),
+            }
+            for j in robot.joints
+        ],
+        "links": names,
+        "link_counts": {
+            link.name: {"vertices": len(link.points), "hull_vertices": len(hull)}
+            for link, hull in zip(robot.collision_links, eng.link_hulls, strict=True)
+        },
+        "ee_link": robot.ee_link,
+        "ee_reason": robot.ee_reason,
+        "controlled_joints": [j.name for j in robot.joints],
+        "held_joints": [{"name": n, "value": v} for n, v in robot.held],
+        "start_pose": robot.home.tolist(),
+        "reach": {
+            "shoulder": robot.shoulder.tolist(),
+            "bound_m": robot.reach,
+            "sampled_m": None if ws is None else ws.reach,
+            "samples": None if ws is None else ws.samples,
+        },
+        "engine": eng.name,
+        "q": qv.tolist(),
+        "ee_position": x_ee.tolist(),
+        "link_poses": {n: poses[i].tolist() for i, n in enumerate(robot.frame_names)},
+        "link_distances": {n: _finite(v) for n, v in zip(names, d, strict=True)},
+        "min_distance": _finite(float(d.min())) if d.size else None,
+        "obstacles": [
+            {"name": o.name, "kind": o.kind, "pose": o.pose.tolist()} for o in world_scene.obstacles
+        ],
+        "scene": {
+            "path": None if world_scene.path is None else str(world_scene.path),
+            "default": scene is None,
+            "description": describe_scene(scene),
+        },
+        "obstacle_extents": {
+            o.name: {
+                "min": h.min(axis=0).tolist(),
+                "max": h.max(axis=0).tolist(),
+                "size": np.ptp(h, axis=0).tolist(),
+            }
+            for o, h in zip(world_scene.obstacles, obstacle_hulls, strict=True)
+        },
+        "warnings": warnings,
+    }
+    if geometry:
+        info["link_hulls"] = {
+            n: (hull @ T[:3, :3].T + T[:3, 3]).tolist()
+            for n, hull, T in zip(names, eng.link_hulls, T_links, strict=True)
+        }
+        info["obstacle_hulls"] = {
+            o.name: h.tolist() for o, h in zip(world_scene.obstacles, obstacle_hulls, strict=True)
+        }
+    return info
