@@ -35,7 +35,7 @@ def inspect_model(
     Args:
         urdf: Robot URDF (None: the shipped iiwa14).
         scene: Scene YAML (None: the shipped default scene).
-        ee_link: End-effector link (None: the default of :func:`~baornn_cli.robot.model.load_robot`).
+        ee_link: End-effector link (None: the default, see :mod:`baornn_cli.robot.model`).
         package_paths: Directories searched for ``package://`` meshes.
         q: Joint positions [rad or m] (None: the default start pose, ``robot.home``).
         geometry: Also return world-frame hull vertices of links and obstacles.
