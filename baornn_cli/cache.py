@@ -11,7 +11,9 @@ The directory is ``$BAORNN_CACHE_DIR``, else ``$XDG_CACHE_HOME/baornn``, else
 ``~/.cache/baornn``; ``BAORNN_CACHE_DIR=off`` disables the cache. It keeps the
 :data:`MAX_ENTRIES` most recently written entries (a few MB). Deleting the directory is
 always safe. A cache that cannot be read or written is skipped silently: it only ever
-saves time.
+saves time. Convex decompositions of scene meshes (``decompose:``) are kept apart, in
+``<cache>/coacd/`` (:mod:`baornn_cli.geometry.decompose`), keyed by the mesh bytes and the
+parameters, and are not pruned.
 """
 
 from __future__ import annotations
@@ -37,7 +39,16 @@ _BUILDERS = (
     "robot/kinematics.py",
     "robot/link_geometry.py",
     "robot/model.py",
+    "robot/loader.py",
+    "robot/end_effector.py",
     "inputs/scene.py",
+    "inputs/shapes.py",
+    "inputs/motion.py",
+    "inputs/trajectory.py",
+    "inputs/trajectory_files.py",
+    "inputs/curves.py",
+    "inputs/pointcloud.py",
+    "geometry/decompose.py",
     "robot/urdf.py",
 )
 

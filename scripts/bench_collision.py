@@ -15,7 +15,7 @@ import numpy as np
 from baornn_cli.geometry.collision import CollisionWorld
 from baornn_cli.inputs.scene import load_scene
 from baornn_cli.inputs.trajectory import load_trajectory
-from baornn_cli.robot.model import load_robot
+from baornn_cli.robot.loader import load_robot
 
 
 def path_configurations(robot, name: str, n: int = 40) -> np.ndarray:

@@ -1,4 +1,8 @@
-"""Shared fixtures: in-memory sinks and short experiments on the shipped defaults."""
+"""Shared test helpers: files written for a test, the shipped robot and its collision world,
+in-memory sinks and short experiments on the shipped defaults.
+
+Every helper that writes a file or builds a robot and a collision world lives here once.
+"""
 
 from __future__ import annotations
 
@@ -6,11 +10,17 @@ import atexit
 import os
 import shutil
 import tempfile
+from functools import cache
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+from baornn_cli.geometry.collision import CollisionWorld
 from baornn_cli.inputs.config import load_run_config
+from baornn_cli.inputs.scene import load_scene
+from baornn_cli.robot.loader import load_robot
+from baornn_cli.robot.model import Robot
 from baornn_cli.sim.loop import Experiment, prepare
 
 # The tests load many robots from temporary directories: keep their load-cache entries out of
@@ -30,9 +40,11 @@ class MemorySink:
         return False
 
     def write_step(self, **fields: object) -> None:
-        row = dict(fields)
-        for k in ("q", "x_ref", "x_ee", "link_distances"):
-            row[k] = np.array(row[k], copy=True)
+        # Vectors are copied: a writer may pass buffers it reuses for the next step.
+        row = {
+            k: np.array(v, copy=True) if isinstance(v, np.ndarray | list | tuple) else v
+            for k, v in fields.items()
+        }
         self.rows.append(row)
 
     def column(self, name: str) -> np.ndarray:
@@ -49,3 +61,19 @@ def short_experiment(**overrides: object) -> Experiment:
     values = {"traj": "circle", "duration": 0.2}
     values.update(overrides)
     return prepare(load_run_config(None, values))
+
+
+def write_file(directory: Path, name: str, text: str) -> Path:
+    """Write ``text`` to ``directory / name`` (parent directories created); return the path."""
+    path = Path(directory) / name
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text)
+    return path
+
+
+@cache
+def default_world() -> tuple[Robot, CollisionWorld]:
+    """The shipped iiwa14 and a python-fcl collision world of its links against the shipped
+    scene: an independent reference for what the engine and the log say."""
+    robot = load_robot()
+    return robot, CollisionWorld([link.points for link in robot.collision_links], load_scene())

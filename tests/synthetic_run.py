@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from baornn_cli.robot.model import load_robot
+from baornn_cli.robot.loader import load_robot
 from baornn_cli.runlog.writer import Recorder, StaticScene
 
 BOX_CENTER = np.array([0.0, 0.35, 0.55])

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,8 +12,10 @@ from conftest import MemorySink, short_experiment
 
 from baornn_cli.control.baornn import Baornn, BaornnGains
 from baornn_cli.errors import ConfigError
-from baornn_cli.inputs.trajectory import waypoints
+from baornn_cli.runlog.reader import read_run
+from baornn_cli.runlog.runparams import run_config
 from baornn_cli.sim.loop import simulate
+from baornn_cli.sim.runner import record_run
 
 
 @dataclass
@@ -75,15 +78,15 @@ def test_objective_monotone_and_antenna_law():
     obj = QuadraticObjective()
     q = np.zeros(5)
     ctrl = Baornn(obj, gains, np.random.default_rng(3))  # type: ignore[arg-type]
-    previous = obj.value(obj.state(q), x)
+    g_k = float(np.linalg.norm(q[:3] - x))
     for _ in range(500):
-        g_k = obj.value(obj.state(q), x)
         res = ctrl.step(q, x, np.zeros(3))
-        assert res.objective <= previous + 1e-15
+        g_next = float(np.linalg.norm(res.q[:3] - x))  # recomputed, not res.objective
+        assert g_next <= g_k
         assert res.antenna_length == pytest.approx(0.05 * math.sqrt(g_k))
         assert res.step_size == pytest.approx(1.5 * res.antenna_length)
         assert res.accepted == (res.q is not q)
-        previous, q = res.objective, res.q
+        g_k, q = g_next, res.q
 
 
 def test_steps_against_the_worse_antenna():
@@ -137,16 +140,25 @@ def test_same_seed_same_q_different_seed_differs():
     assert not np.array_equal(runs[0], runs[2])
 
 
-def test_theorem1_monotone_on_the_arm_with_fixed_reference():
-    """On the iiwa14 with obstacle penalty and a single-waypoint path, g never increases."""
-    exp = short_experiment(**{"lambda": 0.005, "duration": 0.3})
-    fixed = waypoints([0.0], [[0.1, 0.5, 0.6]], duration=0.3, name="point")
-    exp = type(exp)(exp.config, exp.robot, exp.scene, exp.engine, fixed, exp.q0, exp.times)
-    sink = MemorySink()
-    simulate(exp, sink)
-    g = sink.column("objective")
-    assert np.all(np.diff(g) <= 0.0)
-    assert g[-1] < g[0]
+def test_theorem1_monotone_on_the_arm_with_fixed_reference(tmp_path: Path):
+    """Theorem 1 on the iiwa14 (shipped `point` path, penalty and d_min on): g recomputed from
+    the log's `error` and `link_distances` as error + Lambda / (min_i d_i)^beta never
+    increases, and it does decrease (the arm moves). The controller's own `objective` field
+    is not used: a controller that logged a monotone number while moving uphill fails here."""
+    exp = short_experiment(traj="point", duration=0.5, **{"lambda": 0.005, "beta": 1.0})
+    log = tmp_path / "point.mcap"
+    record_run(exp, log, command_line=["test"])
+    run = read_run(log)
+    cfg = run_config(run.meta)
+    Lambda, beta = float(cfg["lambda"]), float(cfg["beta"])
+    error = run.steps["error"].to_numpy()
+    d = np.array(run.steps["link_distances"].to_list()).min(axis=1)
+    assert Lambda > 0 and (d > 0).all()
+    g = error + Lambda / d**beta
+    # The log's distances are queried apart from the controller's: they may differ from the
+    # ones it compared in the last bits (coal's warm start, <= 1e-12 m), i.e. ~1e-11 in g.
+    assert np.diff(g).max() <= 1e-9
+    assert g[-1] < g[0] - 1e-3
 
 
 def test_dmin_and_limits_hold_on_the_default_scene():

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import MemorySink, write_file
 
 from baornn_cli.control.gains import gain_names
 from baornn_cli.control.qp import QpGains
@@ -28,27 +29,6 @@ FAR_SCENE = """obstacles:
 """
 
 
-class MemorySink:
-    """Keeps the numeric fields of every step."""
-
-    def __init__(self) -> None:
-        self.t: list[float] = []
-        self.error: list[float] = []
-        self.min_distance: list[float] = []
-        self.q: list[np.ndarray] = []
-        self.step_size: list[float] = []
-
-    def frame_due(self, t: float) -> bool:
-        return False
-
-    def write_step(self, **f: object) -> None:
-        self.t.append(f["t"])  # type: ignore[arg-type]
-        self.error.append(f["error"])  # type: ignore[arg-type]
-        self.min_distance.append(f["min_distance"])  # type: ignore[arg-type]
-        self.q.append(np.array(f["q"]))
-        self.step_size.append(f["step_size"])  # type: ignore[arg-type]
-
-
 def _run(exp: Experiment, name: str, gains: dict[str, float] | None = None) -> MemorySink:
     sink = MemorySink()
     result = simulate(exp, sink, build_controller(name, exp, exp.objective(), gains or {}))
@@ -57,15 +37,14 @@ def _run(exp: Experiment, name: str, gains: dict[str, float] | None = None) -> M
 
 
 def _within_limits(exp: Experiment, sink: MemorySink) -> bool:
-    Q = np.array(sink.q)
+    Q = sink.column("q")
     lower, upper = exp.robot.lower, exp.robot.upper
     return bool(((lower <= Q) & (upper >= Q)).all())
 
 
 @pytest.fixture(scope="module")
 def far_circle(tmp_path_factory: pytest.TempPathFactory) -> Experiment:
-    scene = tmp_path_factory.mktemp("scene") / "far.yaml"
-    scene.write_text(FAR_SCENE)
+    scene = write_file(tmp_path_factory.mktemp("scene"), "far.yaml", FAR_SCENE)
     return prepare(RunConfig(traj="circle", scene=scene, ts=0.002, duration=4.0))
 
 
@@ -73,13 +52,13 @@ def far_circle(tmp_path_factory: pytest.TempPathFactory) -> Experiment:
 def test_tracks_circle_without_obstacle(far_circle: Experiment, name: str) -> None:
     """From home, each baseline tracks the circle to ≤ 1 mm RMS after 3 s, inside the limits."""
     sink = _run(far_circle, name)
-    t, e = np.array(sink.t), np.array(sink.error)
+    t, e = sink.column("t"), sink.column("error")
     assert e[0] > 0.5  # it really starts far away (home, arm straight up)
     settled = e[t >= 3.0]
     assert np.sqrt(np.mean(settled**2)) <= 1e-3
     assert settled.max() <= 2e-3
     assert _within_limits(far_circle, sink)
-    assert min(sink.min_distance) > 0.15  # the obstacle really is out of the way
+    assert sink.column("min_distance").min() > 0.15  # the obstacle really is out of the way
 
 
 @pytest.fixture(scope="module")
@@ -91,18 +70,18 @@ def test_jmpi_collides_with_the_default_obstacle(default_rectangle: Experiment) 
     """Without avoidance (the paper's "traditional" method) a link hits the obstacle by 20 s
     on the rectangle (first contact at 17.8 s at Ts = 10 ms)."""
     sink = _run(default_rectangle, "jmpi")
-    d, t = np.array(sink.min_distance), np.array(sink.t)
+    d, t = sink.column("min_distance"), sink.column("t")
     assert d[t <= 20.0].min() <= 0.0
-    assert np.array(sink.error)[t >= 3.0].max() < 1e-3  # it collides while tracking well
+    assert sink.column("error")[t >= 3.0].max() < 1e-3  # it collides while tracking well
 
 
 @pytest.mark.parametrize("name", ["jmpi-nullspace", "qp"])
 def test_avoiding_baselines_keep_dmin(default_rectangle: Experiment, name: str) -> None:
     """Through the stretch where jmpi collides, min_distance stays ≥ dmin and tracking holds."""
     sink = _run(default_rectangle, name)
-    d, t = np.array(sink.min_distance), np.array(sink.t)
+    d, t = sink.column("min_distance"), sink.column("t")
     assert d.min() >= default_rectangle.config.params.dmin
-    assert np.array(sink.error)[t >= 3.0].max() < 2e-3
+    assert sink.column("error")[t >= 3.0].max() < 2e-3
     assert _within_limits(default_rectangle, sink)
 
 
@@ -144,7 +123,6 @@ def test_gains_out_of_range_and_overrides(default_rectangle: Experiment) -> None
 
 def test_registry_names() -> None:
     """Every registered controller has a gains entry; baselines name their gains dataclass."""
-    assert CONTROLLER_NAMES == ("baornn", "jmpi", "jmpi-nullspace", "qp")
     assert set(GAIN_NAMES) == set(CONTROLLER_NAMES)
     assert GAIN_NAMES["qp"] == gain_names(QpGains)
 

@@ -13,7 +13,7 @@ import pytest
 
 from baornn_cli import cache
 from baornn_cli.inputs.scene import load_scene
-from baornn_cli.robot.model import load_robot
+from baornn_cli.robot.loader import load_robot
 
 DATA = Path(__file__).parent / "data"
 

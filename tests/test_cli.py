@@ -11,10 +11,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import default_world, write_file
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
-from baornn_cli.robot.model import load_robot
 from baornn_cli.runlog.reader import read_run
 
 BAORNN = [sys.executable, "-m", "baornn_cli"]
@@ -69,11 +69,7 @@ def short_run(tmp_path_factory) -> Path:
 
 def test_run_log_is_consistent_with_the_robot(short_run: Path):
     """Every decoded /baornn/step: x_ee = f(q), error = ||x_ref - x_ee||, min = min(links)."""
-    from baornn_cli.geometry.collision import CollisionWorld
-    from baornn_cli.inputs.scene import load_scene
-
-    robot = load_robot()
-    world = CollisionWorld([link.points for link in robot.collision_links], load_scene())
+    robot, world = default_world()
     rows = []
     with short_run.open("rb") as f:
         reader = make_reader(f, decoder_factories=[DecoderFactory()])
@@ -115,29 +111,37 @@ def test_report_json_and_plot(short_run: Path, tmp_path: Path):
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def _write(tmp_path: Path, name: str, text: str) -> Path:
-    p = tmp_path / name
-    p.write_text(text)
-    return p
-
-
 @pytest.mark.parametrize(
     ("make_args", "needle"),
     [
         (lambda tp: ["run", "--traj", "nosuchpath"], "nosuchpath"),
         (
-            lambda tp: ["run", "--traj", str(_write(tp, "t.yaml", "type: circle\nradius: -1\n"))],
+            lambda tp: [
+                "run",
+                "--traj",
+                str(write_file(tp, "t.yaml", "type: circle\nradius: -1\n")),
+            ],
             "t.yaml",
         ),
         (
-            lambda tp: ["run", "--traj", str(_write(tp, "far.csv", "t,x,y,z\n0,0,0,3\n1,0,0,3\n"))],
+            lambda tp: [
+                "run",
+                "--traj",
+                str(write_file(tp, "far.csv", "t,x,y,z\n0,0,0,3\n1,0,0,3\n")),
+            ],
             "far.csv",
         ),
         (lambda tp: ["run", "--traj", "circle", "--lambda", "-1"], "lambda"),
         (lambda tp: ["run", "--traj", "circle", "--q0", "1,2"], "q0"),
         (lambda tp: ["run", "--traj", "circle", "--controller", "pid"], "controller"),
         (
-            lambda tp: ["run", "--traj", "circle", "--urdf", str(_write(tp, "r.urdf", "<robot"))],
+            lambda tp: [
+                "run",
+                "--traj",
+                "circle",
+                "--urdf",
+                str(write_file(tp, "r.urdf", "<robot")),
+            ],
             "r.urdf",
         ),
         (
@@ -146,7 +150,7 @@ def _write(tmp_path: Path, name: str, text: str) -> Path:
                 "--traj",
                 "circle",
                 "--scene",
-                str(_write(tp, "s.yaml", "- box: {size: [1, 1]}\n")),
+                str(write_file(tp, "s.yaml", "- box: {size: [1, 1]}\n")),
             ],
             "s.yaml",
         ),
@@ -156,12 +160,14 @@ def _write(tmp_path: Path, name: str, text: str) -> Path:
                 "--traj",
                 "circle",
                 "--scene",
-                str(_write(tp, "hit.yaml", "- sphere: {radius: 0.2}\n  position: [0, 0, 0.8]\n")),
+                str(
+                    write_file(tp, "hit.yaml", "- sphere: {radius: 0.2}\n  position: [0, 0, 0.8]\n")
+                ),
             ],
             "hit.yaml",
         ),
         (lambda tp: ["run", "--traj", "circle", "--dmin", "0.5"], "dmin"),
-        (lambda tp: ["report", str(_write(tp, "x.mcap", "not an mcap"))], "x.mcap"),
+        (lambda tp: ["report", str(write_file(tp, "x.mcap", "not an mcap"))], "x.mcap"),
         (lambda tp: ["inspect", "--q", "0,0"], "--q"),
     ],
 )
@@ -263,7 +269,7 @@ def test_sigkill_then_repair(tmp_path: Path):
 
 def test_start_in_collision_is_an_error_even_without_the_constraint(tmp_path: Path):
     """An obstacle touching the arm at the start names the link, also with --no-dmin-constraint."""
-    scene = _write(tmp_path, "hit.yaml", "- sphere: {radius: 0.2}\n  position: [0, 0, 0.8]\n")
+    scene = write_file(tmp_path, "hit.yaml", "- sphere: {radius: 0.2}\n  position: [0, 0, 0.8]\n")
     line = one_line_error(
         baornn(
             "run",
@@ -278,3 +284,94 @@ def test_start_in_collision_is_an_error_even_without_the_constraint(tmp_path: Pa
         )
     )
     assert "hit.yaml" in line and "link_" in line and "collides" in line
+
+
+@pytest.mark.parametrize("where", ["/proc/baornn-test/run.mcap", "FILE/run.mcap"])
+def test_out_that_cannot_be_written_fails_before_the_run(tmp_path: Path, where: str):
+    """--out under /proc or under a regular file is one line naming --out, exit 2, and
+    nothing is run (no progress bar, no summary)."""
+    (tmp_path / "FILE").write_text("not a directory\n")
+    proc = baornn("run", "--traj", "circle", "--duration", "0.1", "--out", where, cwd=tmp_path)
+    line = one_line_error(proc)
+    assert line.startswith(f"error: command line: --out: {where}: cannot "), line
+    assert proc.stdout == ""
+
+
+def test_inspect_at_a_time_with_self_collision():
+    """inspect --t S --self-collision: the JSON has the time and the self pairs; the tables
+    list every pair with its distance; a negative --t is one line naming --t."""
+    proc = baornn("inspect", "--t", "2", "--self-collision", "--json")
+    assert proc.returncode == 0, proc.stderr
+    info = json.loads(proc.stdout)
+    assert info["time"] == 2.0 and info["self_collision"] is True
+    pairs = info["self_pairs"]
+    assert pairs and len(info["self_distances"]) == len(pairs)
+    text = baornn("inspect", "--self-collision").stdout
+    assert f"self-collision pairs ({len(pairs)})" in text
+    a, b = pairs[0]
+    assert any(a in line and b in line for line in text.splitlines())
+    assert "self-collision pairs" not in baornn("inspect").stdout
+    assert one_line_error(baornn("inspect", "--t", "-1")).startswith("error: --t: -1.0 ")
+
+
+def test_sweep_progress_keeps_the_run_name_and_eta_at_80_columns():
+    """The sweep's progress display at 80 columns shows the last run's whole name and the
+    bar's count and ETA (a long name wraps onto its own line, it is not cut)."""
+    import io
+
+    from rich.console import Console
+
+    from baornn_cli.cli.sweep_cmd import sweep_progress_bar
+
+    name = "circle-baornn-lambda0.0005-dmin0.02-iterations4-antennafromtrackingtrue-seed12"
+    for width in (80, 120):
+        console = Console(file=io.StringIO(), width=width, force_terminal=False)
+        bar = sweep_progress_bar(console, auto_refresh=False)
+        task = bar.add_task("sweep", total=50)
+        bar.update(task, completed=13)
+        bar.last = f"last run: {name} (complete)"
+        for renderable in bar.get_renderables():
+            console.print(renderable)
+        text = console.file.getvalue()  # type: ignore[attr-defined]
+        lines = text.splitlines()
+        assert all(len(line) <= width for line in lines), text
+        assert "13/50" in lines[0] and "ETA" in lines[0] and "…" not in text, text
+        assert name in "".join(lines[1:]), text
+
+
+@pytest.mark.parametrize("columns", ["80", "120"])
+def test_every_help_reads_whole_at_80_and_120_columns(columns: str):
+    """Each command's --help fits the width and shows no typer type labels (<list[Path]>,
+    <float>, ...): every value has a metavar saying what it looks like."""
+    import os
+
+    env = {**os.environ, "COLUMNS": columns}
+    commands = ["", "run", "report", "plot", "sweep", "inspect", "repair", "layout"]
+    for command in commands:
+        args = [*BAORNN, *command.split(), "--help"]
+        proc = subprocess.run(args, capture_output=True, text=True, env=env, check=False)
+        assert proc.returncode == 0, proc.stderr
+        lines = proc.stdout.splitlines()
+        assert all(len(line) <= int(columns) for line in lines), (command, proc.stdout)
+        assert "<list" not in proc.stdout and "<float>" not in proc.stdout, proc.stdout
+        assert "<int>" not in proc.stdout and "<str>" not in proc.stdout, proc.stdout
+
+
+def test_run_progress_bar_fits_80_columns():
+    """The run's progress bar at 80 columns keeps the path name, sim time, rate and ETA."""
+    import io
+
+    from rich.console import Console
+    from rich.progress import Progress
+
+    from baornn_cli.cli.run_cmd import progress_columns
+
+    console = Console(file=io.StringIO(), width=80, force_terminal=False)
+    bar = Progress(*progress_columns(), console=console, auto_refresh=False)
+    task = bar.add_task("rectangle", total=50_000, sim=12.5, rate=41_000.0)
+    bar.update(task, completed=12_500)
+    console.print(bar.make_tasks_table(bar.tasks))
+    (line,) = console.file.getvalue().splitlines()  # type: ignore[attr-defined]
+    assert len(line) <= 80 and "…" not in line, line
+    for part in ("rectangle", "sim  12.50 s", "41,000 steps/s", "ETA"):
+        assert part in line, line

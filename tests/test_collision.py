@@ -6,12 +6,13 @@ import itertools
 
 import numpy as np
 import pytest
+from conftest import default_world
 from scipy.optimize import linprog
 from scipy.spatial import ConvexHull
 from scipy.spatial.transform import Rotation
 
 from baornn_cli.geometry.collision import CollisionWorld
-from baornn_cli.inputs.scene import Obstacle, Scene, load_scene
+from baornn_cli.inputs.scene import Obstacle, Scene
 
 CUBE = np.array(list(itertools.product((-0.5, 0.5), repeat=3)), dtype=float)
 TOL = 2e-6
@@ -303,10 +304,8 @@ def test_flat_link_is_rejected():
 
 
 def test_iiwa14_home_is_clear_of_the_default_obstacle():
-    """Integration (optional): the shipped iiwa14 at home does not touch the default rock."""
-    robot_mod = pytest.importorskip("baornn_cli.robot.model")
-    robot = robot_mod.load_robot()
-    world = CollisionWorld([link.points for link in robot.collision_links], load_scene(None))
+    """The shipped iiwa14 at home does not touch the default rock."""
+    robot, world = default_world()
     T = robot.fk(robot.home)[0][robot.collision_frames]
     d, _ = world.min_distance(T)
     assert d > 0.05

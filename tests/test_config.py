@@ -7,21 +7,18 @@ import json
 from pathlib import Path
 
 import pytest
+from conftest import write_file
 
+from baornn_cli.control.registry import check_controller
 from baornn_cli.errors import ConfigError, InputError
 from baornn_cli.inputs.config import (
-    CONTROLLERS,
     RUN_KEYS,
     ControllerParams,
     RunConfig,
     load_run_config,
+    run_command,
 )
-
-
-def write(tmp_path: Path, text: str, name: str = "run.yaml") -> Path:
-    p = tmp_path / name
-    p.write_text(text)
-    return p
+from baornn_cli.inputs.run_options import RUN_OPTIONS
 
 
 def config_error(path: Path | None, overrides: dict[str, object]) -> str:
@@ -47,7 +44,6 @@ def test_defaults_are_the_papers_and_ours() -> None:
         None,
     )
     assert (cfg.urdf, cfg.scene, cfg.ee_link, cfg.package_paths) == (None, None, None, ())
-    assert CONTROLLERS == ("baornn", "jmpi", "jmpi-nullspace", "qp")
     assert cfg.gains == {}
 
 
@@ -99,7 +95,7 @@ def test_boundary_values_are_accepted_and_ints_become_floats() -> None:
         ({"ts": 0.0}, "ts", "ts > 0"),
         ({"seed": -1}, "seed", "integer ≥ 0"),
         ({"duration": -2.0}, "duration", "duration ≥ 0"),
-        ({"controller": "pid"}, "controller", "allowed: baornn"),
+        ({"controller": " "}, "controller", "expected a controller name"),
         ({"traj": ""}, "traj", "trajectory name or file path"),
         ({"q0": ()}, "q0", "non-empty"),
         ({"q0": (0.0, float("inf"))}, "q0", "finite"),
@@ -117,8 +113,9 @@ def test_run_config_range_errors_name_the_field(
 
 def test_yaml_values_then_overrides_win(tmp_path: Path) -> None:
     """Run-file values replace defaults; non-None overrides replace run-file values."""
-    path = write(
+    path = write_file(
         tmp_path,
+        "run.yaml",
         "traj: rectangle\nlambda: 0.002\nseed: 7\nc2: 3\nts: 1e-3\n"
         "dmin_constraint: false\nq0: [0, 0.5, 0, 0, 0, 0, 0]\n",
     )
@@ -133,8 +130,9 @@ def test_yaml_values_then_overrides_win(tmp_path: Path) -> None:
 def test_relative_paths_in_a_run_file_are_relative_to_it(tmp_path: Path) -> None:
     """urdf/scene/out/package_paths/traj paths resolve against the run file; built-in names stay."""
     (tmp_path / "exp").mkdir()
-    path = write(
+    path = write_file(
         tmp_path / "exp",
+        "run.yaml",
         "traj: paths/p.csv\nurdf: ../robots/r.urdf\nscene: s.yaml\n"
         "out: runs/x.mcap\npackage_paths: [pkgs, /abs/pkgs]\n",
     )
@@ -144,7 +142,7 @@ def test_relative_paths_in_a_run_file_are_relative_to_it(tmp_path: Path) -> None
     assert cfg.urdf == base / "../robots/r.urdf"
     assert (cfg.scene, cfg.out) == (base / "s.yaml", base / "runs/x.mcap")
     assert cfg.package_paths == (base / "pkgs", Path("/abs/pkgs"))
-    assert load_run_config(write(tmp_path, "traj: circle\n"), {}).traj == "circle"
+    assert load_run_config(write_file(tmp_path, "run.yaml", "traj: circle\n"), {}).traj == "circle"
     # Command-line paths are taken as given (relative to the current directory).
     cli = load_run_config(path, {"urdf": Path("mine.urdf"), "traj": "local.yaml"})
     assert (cli.urdf, cli.traj) == (Path("mine.urdf"), "local.yaml")
@@ -167,7 +165,6 @@ def test_q0_accepts_a_comma_separated_string() -> None:
         ("traj: circle\nlambda: -1\n", "lambda", "Lambda ≥ 0"),
         ("traj: circle\nc2: 20\n", "c2", "0 < c2 ≤ 10"),
         ("traj: circle\nts: 0\n", "ts", "ts > 0"),
-        ("traj: circle\ncontroller: rmp\n", "controller", "allowed: baornn"),
         ("lambda: 0.1\n", "traj", "missing"),
         ("traj: circle\nts: null\n", "ts", "expected a number"),
     ],
@@ -176,7 +173,7 @@ def test_bad_run_file_names_file_key_and_expectation(
     tmp_path: Path, text: str, key: str, fragment: str
 ) -> None:
     """Unknown keys, wrong types and out-of-range values in a run file name the file and key."""
-    path = write(tmp_path, text)
+    path = write_file(tmp_path, "run.yaml", text)
     msg = config_error(path, {})
     assert msg.startswith(f"{path}: {key}: "), msg
     assert fragment in msg, msg
@@ -184,7 +181,7 @@ def test_bad_run_file_names_file_key_and_expectation(
 
 def test_bad_override_is_labelled_as_a_flag(tmp_path: Path) -> None:
     """A bad command-line value is reported as 'command line: --flag-name: ...'."""
-    path = write(tmp_path, "traj: circle\n")
+    path = write_file(tmp_path, "run.yaml", "traj: circle\n")
     assert config_error(path, {"lambda": -1.0}).startswith("command line: --lambda: ")
     assert config_error(path, {"ee_link": ""}).startswith("command line: --ee-link: empty")
     assert config_error(None, {}).startswith("command line: --traj: missing")
@@ -192,12 +189,12 @@ def test_bad_override_is_labelled_as_a_flag(tmp_path: Path) -> None:
 
 def test_malformed_or_non_mapping_run_file(tmp_path: Path) -> None:
     """Invalid YAML names its line and column; a list instead of a mapping is rejected."""
-    msg = config_error(write(tmp_path, "traj: circle\n\tx: 1\n"), {})
+    msg = config_error(write_file(tmp_path, "run.yaml", "traj: circle\n\tx: 1\n"), {})
     assert (
         msg
         == f"{tmp_path / 'run.yaml'}:2:1: invalid YAML: tab character (allowed: indent with spaces)"
     )
-    assert "expected a mapping" in config_error(write(tmp_path, "- traj\n"), {})
+    assert "expected a mapping" in config_error(write_file(tmp_path, "run.yaml", "- traj\n"), {})
 
 
 BROKEN_YAML = "obstacles:\n  - 1\n  b: 2\n"  # a mapping key inside a list: line 3, column 3
@@ -218,7 +215,7 @@ def test_every_yaml_reader_says_file_line_column(tmp_path: Path) -> None:
         "sweep.yaml": (ConfigError, load_sweep),
     }
     for name, (error, read) in readers.items():
-        path = write(tmp_path, BROKEN_YAML, name)
+        path = write_file(tmp_path, name, BROKEN_YAML)
         with pytest.raises(error) as info:
             read(path)
         msg = str(info.value)
@@ -231,7 +228,7 @@ def test_every_yaml_reader_says_file_line_column(tmp_path: Path) -> None:
 def test_config_remembers_where_each_value_was_set(tmp_path: Path) -> None:
     """origin(key) names the flag or the run-file key a value came from (for messages about
     values that are allowed but look wrong); a default is just the key."""
-    path = write(tmp_path, "traj: circle\ndmin: 20\n")
+    path = write_file(tmp_path, "run.yaml", "traj: circle\ndmin: 20\n")
     cfg = load_run_config(path, {"ts": 1.0, "gains": ["K=1"], "package_paths": [Path("p")]})
     assert cfg.origin("dmin") == f"{path}: dmin"
     assert cfg.origin("ts") == "command line: --ts"
@@ -244,8 +241,9 @@ def test_config_remembers_where_each_value_was_set(tmp_path: Path) -> None:
 def test_to_dict_is_json_and_round_trips(tmp_path: Path) -> None:
     """to_dict() is JSON-able with run-file keys; from_dict(to_dict()) is the same config."""
     cfg = load_run_config(
-        write(
+        write_file(
             tmp_path,
+            "run.yaml",
             "traj: figure8\nurdf: r.urdf\npackage_paths: [p]\nq0: [0.1, 0.2]\nduration: 2\n",
         ),
         {"lambda": 0},
@@ -267,3 +265,92 @@ def test_gains_from_yaml_and_command_line(tmp_path):
     assert RunConfig.from_dict(cfg.to_dict()) == cfg
     with pytest.raises(ConfigError, match=r"--gain: expected NAME=VALUE"):
         load_run_config(None, {"traj": "circle", "gains": ["K20"]})
+
+
+@pytest.mark.parametrize(
+    ("text", "key", "fragment"),
+    [
+        ("traj: circle\ncontroller: rmp\n", "controller", "unknown 'rmp' (allowed: baornn,"),
+        ("traj: circle\ncontroller: nowhere.py:C\n", "controller", "no such file"),
+        ("traj: circle\ngains: {K: 1}\n", "gains", "K: unknown gain for controller 'baornn'"),
+        (
+            "traj: circle\ncontroller: qp\ngains: {limit_gain: 2}\n",
+            "gains",
+            "limit_gain: 2.0 out of range",
+        ),
+    ],
+)
+def test_bad_controller_or_gain_in_a_run_file_names_file_and_key(
+    tmp_path: Path, text: str, key: str, fragment: str
+) -> None:
+    """The controller and its gains are checked by the registry, naming the run file's key."""
+    path = write_file(tmp_path, "run.yaml", text)
+    with pytest.raises(ConfigError) as info:
+        check_controller(load_run_config(path, {}))
+    assert str(info.value).startswith(f"{path}: {key}: "), info.value
+    assert fragment in str(info.value)
+
+
+def test_bad_gain_flag_is_labelled_as_the_flag() -> None:
+    """A gain given with --gain is reported as 'command line: --gain: NAME: ...'."""
+    cfg = load_run_config(None, {"traj": "circle", "controller": "jmpi", "gains": ["Kp=1"]})
+    with pytest.raises(ConfigError, match=r"^command line: --gain: Kp: unknown gain for "):
+        check_controller(cfg)
+
+
+def test_plugin_file_in_a_run_file_is_relative_to_it(tmp_path: Path) -> None:
+    """controller: FILE.py:CLASS resolves FILE against the run file; names stay as given."""
+    path = write_file(tmp_path, "run.yaml", "traj: circle\ncontroller: ctl/mine.py:Mine\n")
+    assert load_run_config(path, {}).controller == f"{tmp_path / 'ctl/mine.py'}:Mine"
+    cfg = load_run_config(path, {"controller": "pkg.mod:Mine"})
+    assert cfg.controller == "pkg.mod:Mine"
+
+
+def test_self_collision_keys() -> None:
+    """self_collision (bool) and dself_min (m, ≥ 0) are run keys with flags of their own."""
+    cfg = load_run_config(None, {"traj": "circle", "self_collision": True, "dself_min": 0.01})
+    assert (cfg.self_collision, cfg.dself_min) == (True, 0.01)
+    assert (RunConfig("circle").self_collision, RunConfig("circle").dself_min) == (False, 0.005)
+    msg = config_error(None, {"traj": "circle", "dself_min": -0.001})
+    assert msg.startswith("command line: --dself-min: ") and "dself_min ≥ 0" in msg
+
+
+def test_every_config_field_has_one_run_option() -> None:
+    """The run-option table covers every RunConfig and ControllerParams field exactly once."""
+    fields = [f.name for f in dataclasses.fields(RunConfig) if f.name not in ("params", "origins")]
+    fields += [f.name for f in dataclasses.fields(ControllerParams)]
+    assert sorted(o.field for o in RUN_OPTIONS) == sorted(fields)
+    assert [o.key for o in RUN_OPTIONS] == list(RUN_KEYS)
+
+
+def test_run_command_makes_the_same_config(tmp_path: Path) -> None:
+    """run_command(cfg) lists the non-default flags; parsing them back gives cfg again."""
+    from baornn_cli.cli.app import app
+
+    cfg = load_run_config(
+        None,
+        {
+            "traj": "circle",
+            "lambda": 0.0125,
+            "dmin_constraint": False,
+            "controller": "jmpi",
+            "gains": ["K=20"],
+            "q0": "0,0.5,0,-1,0,1,0",
+            "package_paths": [Path("p1"), Path("p2")],
+            "out": tmp_path / "x.mcap",
+            "self_collision": True,
+        },
+    )
+    argv = run_command(cfg)
+    assert argv[:4] == ["baornn", "run", "--traj", "circle"] and "--seed" not in argv
+    import typer.main
+
+    command = typer.main.get_command(app).commands["run"]  # type: ignore[attr-defined]
+    ctx = command.make_context("run", argv[2:])
+    keys = {o.key: o for o in RUN_OPTIONS}
+    given = {
+        k: ctx.params[k + "_" if k == "lambda" else k]
+        for k in keys
+        if ctx.get_parameter_source(k + "_" if k == "lambda" else k).name == "COMMANDLINE"
+    }
+    assert load_run_config(None, given) == cfg

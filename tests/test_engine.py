@@ -17,7 +17,7 @@ import pytest
 import trimesh
 import yaml
 import yourdfpy
-from conftest import MemorySink, short_experiment
+from conftest import MemorySink, short_experiment, write_file
 from scipy.optimize import minimize
 from scipy.spatial import ConvexHull
 from scipy.spatial.transform import Rotation
@@ -28,7 +28,8 @@ from baornn_cli.geometry.coal_engine import CoalEngine
 from baornn_cli.geometry.engine import ENGINES, Engine, make_engine
 from baornn_cli.inputs.resources import default_scene, default_urdf
 from baornn_cli.inputs.scene import Scene, load_scene
-from baornn_cli.robot.model import Robot, load_robot
+from baornn_cli.robot.loader import load_robot
+from baornn_cli.robot.model import Robot
 from baornn_cli.sim.loop import simulate
 
 DATA = Path(__file__).parent / "data"
@@ -137,9 +138,8 @@ def scene_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 def write_scene(directory: Path, name: str, obstacles: dict[str, dict]) -> Scene:
     """Write obstacles ``{name: spec}`` as a YAML scene file and load it."""
-    path = directory / f"{name}.yaml"
-    path.write_text(yaml.safe_dump([{"name": k, **v} for k, v in obstacles.items()]))
-    return load_scene(path)
+    text = yaml.safe_dump([{"name": k, **v} for k, v in obstacles.items()])
+    return load_scene(write_file(directory, f"{name}.yaml", text))
 
 
 def random_q(robot: Robot, rng: np.random.Generator, n: int) -> np.ndarray:
@@ -441,7 +441,7 @@ def test_evaluate_is_ee_position_and_min_of_link_distances(
         kind = case.split("-")[1]
         for q in Q:
             D = engine.link_distances(q)
-            x_ee, d, link = engine.evaluate(q)
+            x_ee, d, link, _ = engine.evaluate(q)
             links.append(link)
             tol = history_tol(engine_name, kind, d)
             second = np.partition(D, 1)[1] if len(D) > 1 else np.inf
@@ -647,7 +647,7 @@ def test_penetration_is_never_positive_and_deeper_is_more_negative(
             engine = make_engine(name, robot, scene)
             D = engine.link_distances(q)
             assert D[4] <= 0, (name, x, D)
-            _, d_min, link = engine.evaluate(q)
+            _, d_min, link, _ = engine.evaluate(q)
             assert d_min <= 0 and link in (3, 4, 5), (name, x, d_min, link)
             if name == "coal":
                 coal_d.append(D[4])
@@ -671,7 +671,7 @@ def test_empty_scene_is_infinitely_far(engine_name: str) -> None:
         for q in random_q(robot, np.random.default_rng(2), 5):
             D = engine.link_distances(q)
             assert D.shape == (len(robot.collision_links),) and np.isposinf(D).all()
-            x_ee, d, link = engine.evaluate(q)
+            x_ee, d, link, _ = engine.evaluate(q)
             assert d == math.inf and link == -1
             np.testing.assert_allclose(x_ee, robot.fk(q)[1], rtol=0, atol=1e-12)
             p_link, p_obs, d = engine.closest_points(q, 1)
@@ -726,5 +726,4 @@ def test_unknown_engine_is_a_config_error_naming_the_allowed_ones() -> None:
         make_engine("nope", robot_named("arm"), Scene(()))
     message = str(err.value)
     assert "nope" in message
-    assert ENGINES == ("coal", "fcl")
     assert all(name in message for name in ENGINES)

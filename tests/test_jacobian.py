@@ -7,7 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from baornn_cli.robot.model import Robot, load_robot
+from baornn_cli.robot.loader import load_robot
+from baornn_cli.robot.model import Robot
 
 DATA = Path(__file__).parent / "data"
 

@@ -22,9 +22,10 @@ from rich.console import Console
 from baornn_cli.cli.render import inspection_tables, summary_table
 from baornn_cli.errors import ConfigError
 from baornn_cli.inputs.config import load_run_config
+from baornn_cli.inputs.reach import check_workspace
 from baornn_cli.inputs.resources import default_urdf
-from baornn_cli.inputs.trajectory import check_workspace, waypoints
-from baornn_cli.robot.model import default_start, load_robot
+from baornn_cli.inputs.trajectory import waypoints
+from baornn_cli.robot.loader import default_start, load_robot
 from baornn_cli.robot.workspace import MARGIN_M, MARGIN_REL, Workspace, sample_workspace, workspace
 from baornn_cli.sim.loop import Experiment, prepare, simulate
 

@@ -1,4 +1,4 @@
-"""Run log writer, reader and repair (DESIGN.md "The run log"), checked with the STANDARD
+"""Run log writer, reader and repair (docs/method.md, "The run log"), checked with the STANDARD
 mcap reader and its protobuf decoder, never with our own classes."""
 
 from __future__ import annotations
@@ -9,7 +9,6 @@ import signal
 import subprocess
 import sys
 import textwrap
-import time
 from pathlib import Path
 
 import numpy as np
@@ -27,7 +26,7 @@ from baornn_cli.runlog.reader import read_run, repair
 from baornn_cli.runlog.writer import T0_NS, Recorder, StaticScene
 
 TS = 0.001
-M, L = 7, 8
+M, L, NO = 7, 8, 2
 FRAMES = tuple(f"link_{i}" for i in range(9))
 TETRA_V = np.array([[0, 0, 0], [0.1, 0, 0], [0, 0.1, 0], [0, 0, 0.1]], dtype=float)
 TETRA_F = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
@@ -51,7 +50,8 @@ def step_values(k: int) -> dict:
         x_ee=rng.normal(size=3), error=float(rng.random()), min_distance=float(ld.min()),
         link_distances=ld, objective=float(rng.random()), accepted=bool(k % 3),
         antenna_length=float(rng.random()), step_size=float(rng.random()),
-        compute_us=float(rng.random() * 100),
+        compute_us=float(rng.random() * 100), obstacle_distances=rng.random(NO) + 0.01,
+        self_distance=float(rng.random()),
     )  # fmt: skip
 
 
@@ -116,14 +116,16 @@ def test_encoder_bytes_identical_to_official_serializer() -> None:
     step numbers (multi-byte varints) and long vectors (two-byte lengths) included."""
     cls = step_message_class()
     rng = np.random.default_rng(1)
-    for m, nl, step in ((7, 8, 0), (7, 8, 127), (7, 8, 20000), (20, 3, 2**40), (1, 0, 5)):
+    cases = ((7, 8, 1, 0), (7, 8, 0, 127), (7, 8, 3, 20000), (20, 3, 20, 2**40), (1, 0, 1, 5))
+    for m, nl, no, step in cases:
         for zeros in (False, True):
             v = dict(step=step, t=0.0 if zeros else 1.5, q=rng.normal(size=m).tolist(),
                      x_ref=[0.0, 1.0, -2.0], x_ee=[1.0, 2.0, 3.0], error=0.0 if zeros else 0.1,
                      min_distance=float("inf"), link_distances=rng.random(nl).tolist(),
                      objective=-0.0 if zeros else 2.0, accepted=not zeros, antenna_length=1e-9,
-                     step_size=0.0, compute_us=12.5)  # fmt: skip
-            ours = StepEncoder(m, nl).encode(**v)
+                     step_size=0.0, compute_us=12.5, obstacle_distances=rng.random(no).tolist(),
+                     self_distance=0.0 if zeros else float("inf"))  # fmt: skip
+            ours = StepEncoder(m, nl, no).encode(**v)
             if nl:  # proto serializers omit an empty packed field; decoding still agrees
                 assert ours == cls(**v).SerializeToString()
             back = cls.FromString(ours)
@@ -270,35 +272,40 @@ CHILD = textwrap.dedent(
     while True:
         rec.write_step(k, k * 0.001, q, x, x, 0.1, 1.0, ld, 0.2, True, 0.1, 0.1, 5.0,
                        poses=np.eye(4)[None], closest=None)
+        print(k, time.monotonic(), flush=True)  # the writer's clock when step k was written
         k += 1
-        if k % 100 == 0:
-            print(k, flush=True)
         time.sleep(0.0003)  # ~2-3k steps/s: a 1 MB chunk would take longer than 1 s to fill
     """
 )
 
 
 def test_sigkill_loses_at_most_about_one_second(tmp_path: Path) -> None:
-    """A writer SIGKILLed after > 2 s of wall time has on disk every step but those of
-    the last ~1 s (flush_interval_s = 1), and read_run reads them as truncated."""
+    """A writer SIGKILLed after 2.3 s of its own clock has on disk every step but those of
+    the last flush interval (1 s, plus the 64 steps between two clock reads), and read_run
+    reads them as truncated. Times are the writer's clock at each step, as the child reports
+    them, so a slow or loaded machine changes how many steps are lost, not the verdict."""
     path = tmp_path / "killed.mcap"
     env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[1])}
+    times: list[float] = []
     with subprocess.Popen([sys.executable, "-c", CHILD, str(path)], stdout=subprocess.PIPE,
                           text=True, env=env) as proc:  # fmt: skip
         assert proc.stdout is not None
         assert proc.stdout.readline().strip() == "ready"
-        t0 = time.monotonic()
-        time.sleep(2.3)
+        for line in proc.stdout:
+            k, t = line.split()
+            assert int(k) == len(times)
+            times.append(float(t))
+            if times[-1] - times[0] >= 2.3:
+                break
         proc.send_signal(signal.SIGKILL)
-        wall = time.monotonic() - t0
-        counts = [int(line) for line in proc.stdout.read().split()]
-    written = counts[-1]
-    rate = written / wall  # steps per second of wall time
+        times += [float(line.split()[1]) for line in proc.stdout.read().splitlines()]
+    t = np.array(times)  # t[k]: when step k was written (a step after the last line is lost)
     recovered = read_run(path)
-    assert recovered.status == "truncated"
-    lost_s = (written - recovered.steps.height) / rate
-    print(f"written {written}, recovered {recovered.steps.height}, lost {lost_s:.2f} s")
-    assert recovered.steps.height > 0 and lost_s <= 1.2
+    assert recovered.status == "truncated" and recovered.steps.height > 0
+    check_span = (t[64:] - t[:-64]).max()  # longest time between two flush checks
+    lost_s = t[-1] - t[recovered.steps.height - 1]
+    print(f"written {t.size}, recovered {recovered.steps.height}, lost {lost_s:.2f} s")
+    assert lost_s <= 1.0 + check_span
 
 
 def test_close_interrupted_round_trips(tmp_path: Path) -> None:
@@ -351,15 +358,16 @@ def test_fast_decoder_matches_generic_decoder() -> None:
     """The vectorised decode of our own layout equals the per-message protobuf decode, which
     is used for any other encoding (here: the official serializer, zeros omitted)."""
     cls = step_message_class()
-    enc = StepEncoder(M, L)
+    enc = StepEncoder(M, L, NO)
     vals = [step_values(k) for k in (0, 1, 127, 128, 16383, 16384, 70000)]
     ours = [enc.encode(**{k: v.tolist() if isinstance(v, np.ndarray) else v
                           for k, v in d.items()}) for d in vals]  # fmt: skip
     official = [cls(**{k: v.tolist() if isinstance(v, np.ndarray) else v
                        for k, v in d.items()}).SerializeToString() for d in vals]  # fmt: skip
     official[0] = cls(step=0, q=[0.0] * M, x_ref=[0.0] * 3, x_ee=[0.0] * 3,
-                      link_distances=[1.0] * L).SerializeToString()  # fmt: skip
-    fast, slow = decode_steps(ours, M, L), decode_steps(official, M, L)
+                      link_distances=[1.0] * L,
+                      obstacle_distances=[1.0] * NO).SerializeToString()  # fmt: skip
+    fast, slow = decode_steps(ours, M, L, NO), decode_steps(official, M, L, NO)
     for name in fast:
         if name != "t":
             assert np.array_equal(fast[name][1:], slow[name][1:]), name

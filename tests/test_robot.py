@@ -1,4 +1,7 @@
-"""Tests of baornn_cli.robot.model: URDF loading, geometry, FK, Jacobians, the shipped iiwa14."""
+"""The robot: URDF loading, geometry, FK, Jacobians, the shipped iiwa14.
+
+Tests of baornn_cli.robot (model, loader, end_effector).
+"""
 
 from __future__ import annotations
 
@@ -11,10 +14,12 @@ import numpy as np
 import pytest
 import trimesh
 import yourdfpy
+from conftest import write_file
 
 from baornn_cli.errors import ModelError
 from baornn_cli.inputs.resources import default_urdf
-from baornn_cli.robot.model import Robot, load_robot
+from baornn_cli.robot.loader import load_robot
+from baornn_cli.robot.model import Robot
 
 DATA = Path(__file__).parent / "data"
 MIXED = DATA / "mixed.urdf"
@@ -52,12 +57,6 @@ def mixed() -> Robot:
     return load_robot(MIXED)
 
 
-def write(tmp_path: Path, text: str, name: str = "r.urdf") -> Path:
-    p = tmp_path / name
-    p.write_text(text)
-    return p
-
-
 def urdf(body: str) -> str:
     return f'<?xml version="1.0"?>\n<robot name="t">\n{body}\n</robot>\n'
 
@@ -93,7 +92,7 @@ def test_rpy_is_fixed_axis_xyz(tmp_path: Path) -> None:
     body = ONE_JOINT.replace(
         '<child link="b"/>', f'<child link="b"/><origin xyz="1 2 3" rpy="{r} {p} {y}"/>'
     )
-    robot = load_robot(write(tmp_path, urdf(body)))
+    robot = load_robot(write_file(tmp_path, "r.urdf", urdf(body)))
     cr, sr, cp, sp, cy, sy = np.cos(r), np.sin(r), np.cos(p), np.sin(p), np.cos(y), np.sin(y)
     Rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
     Ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
@@ -109,7 +108,7 @@ def test_axes_are_normalised(tmp_path: Path) -> None:
 <joint name="p" type="prismatic"><parent link="a"/><child link="b"/><axis xyz="0 0 2"/>
 <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
 <joint name="r" type="continuous"><parent link="b"/><child link="c"/><axis xyz="0 0 5"/></joint>"""
-    robot = load_robot(write(tmp_path, urdf(body)))
+    robot = load_robot(write_file(tmp_path, "r.urdf", urdf(body)))
     poses, x = robot.fk(np.array([0.25, 0.5]))
     np.testing.assert_allclose(x, [0, 0, 0.25], atol=1e-12)
     np.testing.assert_allclose(poses[2, :2, 0], [np.cos(0.5), np.sin(0.5)], atol=1e-12)
@@ -295,7 +294,7 @@ def test_package_path_and_file_uri(tmp_path: Path) -> None:
         ' scale="2 2 2"/></geometry></collision></link>',
     )
     (tmp_path / "elsewhere").mkdir()
-    path = write(tmp_path / "elsewhere", urdf(body))
+    path = write_file(tmp_path / "elsewhere", "r.urdf", urdf(body))
     with pytest.raises(ModelError, match="mesh file not found"):
         load_robot(path)
     robot = load_robot(path, package_paths=[tmp_path / "pkgs"])
@@ -341,7 +340,7 @@ def test_default_ee_longest_chain_then_deepest(tmp_path: Path) -> None:
     body = links + rev("ja1", "r", "a1") + rev("ja2", "a1", "a2") + rev("jb1", "r", "b1")
     body += rev("jb2", "b1", "b2")
     body += '<joint name="fx" type="fixed"><parent link="b2"/><child link="b3"/></joint>'
-    robot = load_robot(write(tmp_path, urdf(body)))
+    robot = load_robot(write_file(tmp_path, "r.urdf", urdf(body)))
     assert robot.ee_link == "b3" and [j.name for j in robot.joints] == ["jb1", "jb2"]
     chosen = load_robot(tmp_path / "r.urdf", ee_link="a2")
     assert [j.name for j in chosen.joints] == ["ja1", "ja2"]
@@ -387,7 +386,7 @@ def test_default_ee_longest_chain_then_deepest(tmp_path: Path) -> None:
 )
 def test_bad_urdf_errors(tmp_path: Path, text: str, match: str) -> None:
     """Each unusable URDF gives one ModelError line naming the file and the reason."""
-    path = write(tmp_path, text)
+    path = write_file(tmp_path, "r.urdf", text)
     with pytest.raises(ModelError, match=match) as info:
         load_robot(path)
     msg = str(info.value)
@@ -397,7 +396,7 @@ def test_bad_urdf_errors(tmp_path: Path, text: str, match: str) -> None:
 
 def test_unknown_ee_link_lists_links(tmp_path: Path) -> None:
     """An unknown --ee-link names the file and lists the available links."""
-    path = write(tmp_path, urdf(ONE_JOINT))
+    path = write_file(tmp_path, "r.urdf", urdf(ONE_JOINT))
     with pytest.raises(ModelError, match=r"ee link 'hand' .*\(links: a, b\)"):
         load_robot(path, ee_link="hand")
 
@@ -409,7 +408,7 @@ def test_missing_package_mesh_names_searched_paths(tmp_path: Path) -> None:
         '<link name="b"><collision><geometry>'
         '<mesh filename="package://ghost/x.obj"/></geometry></collision></link>',
     )
-    path = write(tmp_path, urdf(body))
+    path = write_file(tmp_path, "r.urdf", urdf(body))
     with pytest.raises(ModelError, match=rf"searched {tmp_path}/ghost/x.obj"):
         load_robot(path)
 

@@ -44,3 +44,14 @@ def test_never_settling_run():
     for k in range(10):
         s.add(k * 1e-3, 0.01, 0.1, 0, False, 10.0)
     assert not s.converged and math.isnan(s.steady_rms) and math.isnan(s.settle_time)
+
+
+def test_self_min_distance():
+    """The smallest self distance seen; +inf (self-collision off) leaves it +inf."""
+    s = RunStats()
+    for k in range(5):
+        s.add(k * 1e-3, 0.01, 0.1, 0, True, 10.0)
+    assert s.self_min_distance == math.inf
+    for d in (0.3, 0.02, 0.05):
+        s.add(0.01, 0.01, 0.1, 0, True, 10.0, d)
+    assert s.self_min_distance == 0.02

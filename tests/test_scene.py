@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 import trimesh
+from conftest import write_file
 from scipy.spatial.transform import Rotation
 
 from baornn_cli.errors import InputError, SceneError
@@ -28,12 +28,6 @@ def Ry(a):
 def Rz(a):
     c, s = math.cos(a), math.sin(a)
     return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
-
-
-def write(tmp_path: Path, text: str, name: str = "scene.yaml") -> Path:
-    path = tmp_path / name
-    path.write_text(text)
-    return path
 
 
 @pytest.fixture
@@ -64,8 +58,10 @@ def test_default_scene_is_one_nonconvex_mesh_clear_of_the_arm_at_home():
 def test_rpy_is_fixed_axis_xyz_like_urdf(tmp_path):
     """rpy [r, p, y] gives R = Rz(y) Ry(p) Rx(r) (not Rx Ry Rz) for pose and vertices."""
     rpy = [0.3, -0.5, 1.2]
-    path = write(
-        tmp_path, f"- box: {{size: [0.1, 0.2, 0.3]}}\n  position: [1, 2, 3]\n  rpy: {rpy}\n"
+    path = write_file(
+        tmp_path,
+        "scene.yaml",
+        f"- box: {{size: [0.1, 0.2, 0.3]}}\n  position: [1, 2, 3]\n  rpy: {rpy}\n",
     )
     (box,) = load_scene(path).obstacles
     R = Rz(rpy[2]) @ Ry(rpy[1]) @ Rx(rpy[0])
@@ -80,17 +76,24 @@ def test_quaternion_is_xyzw(tmp_path):
     """quaternion [x, y, z, w] gives the same rotation as scipy's from_quat (scalar last)."""
     q = np.array([0.1, -0.4, 0.3, 0.8])
     q /= np.linalg.norm(q)
-    path = write(tmp_path, f"- sphere: {{radius: 0.1}}\n  quaternion: {q.tolist()}\n")
+    path = write_file(
+        tmp_path, "scene.yaml", f"- sphere: {{radius: 0.1}}\n  quaternion: {q.tolist()}\n"
+    )
     (ball,) = load_scene(path).obstacles
     assert np.allclose(ball.pose[:3, :3], Rotation.from_quat(q).as_matrix())
-    path = write(tmp_path, "- sphere: {radius: 0.1}\n  quaternion: [0, 0, 0.7071068, 0.7071068]\n")
+    path = write_file(
+        tmp_path,
+        "scene.yaml",
+        "- sphere: {radius: 0.1}\n  quaternion: [0, 0, 0.7071068, 0.7071068]\n",
+    )
     assert np.allclose(load_scene(path).obstacles[0].pose[:3, :3], Rz(math.pi / 2), atol=1e-6)
 
 
 def test_mesh_scale_and_pose_are_applied(tmp_path, tetra):
     """A 3-vector scale multiplies the mesh in its own frame before rotation and translation."""
-    path = write(
+    path = write_file(
         tmp_path,
+        "scene.yaml",
         "obstacles:\n  - mesh: tetra.stl\n    scale: [1, 2, 3]\n"
         "    rpy: [0, 0, 1.5707963267948966]\n    position: [1, 0, 0]\n",
     )
@@ -98,15 +101,18 @@ def test_mesh_scale_and_pose_are_applied(tmp_path, tetra):
     expected = (tetra.vertices * [1, 2, 3]) @ Rz(math.pi / 2).T + [1, 0, 0]
     assert np.allclose(np.sort(obs.core, axis=0), np.sort(expected, axis=0), atol=1e-7)
     assert obs.name == "obstacle_0" and obs.radius == 0
-    scaled = load_scene(write(tmp_path, "- mesh: tetra.stl\n  scale: 2\n")).obstacles[0]
+    scaled = load_scene(
+        write_file(tmp_path, "scene.yaml", "- mesh: tetra.stl\n  scale: 2\n")
+    ).obstacles[0]
     assert np.ptp(scaled.vertices, axis=0) == pytest.approx([0.2, 0.4, 0.6])
 
 
 def test_primitive_geometry(tmp_path):
     """Box corners exact; sphere/capsule are a point/segment plus radius; the cylinder prism
     circumscribes the circle; primitive scale scales size, radius and length."""
-    path = write(
+    path = write_file(
         tmp_path,
+        "scene.yaml",
         """
 - {name: b, box: {size: [0.2, 0.4, 0.6]}, scale: [1, 1, 2]}
 - {name: s, sphere: {radius: 0.1}, position: [1, 0, 0], scale: 2}
@@ -127,13 +133,15 @@ def test_primitive_geometry(tmp_path):
 @pytest.mark.parametrize("text", ["", "[]\n", "obstacles: []\n", "obstacles:\n"])
 def test_empty_scene_is_allowed(tmp_path, text):
     """An empty file, an empty list or an empty obstacles key give a scene with no obstacles."""
-    assert load_scene(write(tmp_path, text)).obstacles == ()
+    assert load_scene(write_file(tmp_path, "scene.yaml", text)).obstacles == ()
 
 
 def test_obj_meshes_load(tmp_path, tetra):
     """OBJ files are read like STL."""
     tetra.export(tmp_path / "tetra.obj")
-    (obs,) = load_scene(write(tmp_path, "- {mesh: tetra.obj, name: t}\n")).obstacles
+    (obs,) = load_scene(
+        write_file(tmp_path, "scene.yaml", "- {mesh: tetra.obj, name: t}\n")
+    ).obstacles
     assert obs.name == "t" and len(obs.core) == 4
 
 
@@ -160,7 +168,7 @@ BAD = [
     (
         "- {box: {size: [1, 1, 1]}, convex_decomposition: true}\n",
         "obstacles[0].convex_decomposition",
-        "not supported",
+        "allowed: decompose",
     ),
     ("- {sphere: {radius: 1}, scale: [1, 2, 1]}\n", "obstacles[0].sphere", "uniform scale"),
     ("- {box: {size: [1, 1, 1]}, scale: 0}\n", "obstacles[0].scale", "> 0"),
@@ -182,7 +190,7 @@ BAD = [
 def test_bad_scene_files_give_one_line_naming_file_and_field(tmp_path, text, field, problem):
     """Each bad scene is a SceneError (exit 2) whose one-line message names file and field."""
     (tmp_path / "empty.stl").write_bytes(b"")
-    path = write(tmp_path, text)
+    path = write_file(tmp_path, "scene.yaml", text)
     with pytest.raises(SceneError) as info:
         load_scene(path)
     msg = str(info.value)
@@ -193,7 +201,7 @@ def test_bad_scene_files_give_one_line_naming_file_and_field(tmp_path, text, fie
 def test_missing_mesh_error_gives_the_resolved_path(tmp_path):
     """A missing mesh names the absolute path it was looked for at (relative to the scene)."""
     (tmp_path / "sub").mkdir()
-    path = write(tmp_path / "sub", "- {mesh: ../meshes/rock.stl}\n")
+    path = write_file(tmp_path / "sub", "scene.yaml", "- {mesh: ../meshes/rock.stl}\n")
     with pytest.raises(SceneError, match=str((tmp_path / "meshes" / "rock.stl").resolve())):
         load_scene(path)
 
@@ -202,7 +210,7 @@ def test_flat_mesh_is_rejected(tmp_path):
     """A mesh with no volume (a single triangle) cannot make a hull: clear error."""
     trimesh.Trimesh([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]]).export(tmp_path / "flat.stl")
     with pytest.raises(SceneError, match=r"obstacles\[0\]\.mesh: .*no volume"):
-        load_scene(write(tmp_path, "- {mesh: flat.stl}\n"))
+        load_scene(write_file(tmp_path, "scene.yaml", "- {mesh: flat.stl}\n"))
 
 
 def test_missing_scene_file(tmp_path):

@@ -298,3 +298,26 @@ def test_grid_keys_keep_their_names_in_tables_and_report(tmp_path: Path) -> None
     assert [(g["beta"], g["n_runs"]) for g in by_beta["groups"]] == [(1.0, 4)]
     with pytest.raises(ConfigError, match=r"--group-by: 'lamda'.*run-file key: .*lambda"):
         render_report(logs, "json", group_by="lamda")
+
+
+def test_a_sweep_run_records_the_baornn_run_that_redoes_it(tmp_path: Path) -> None:
+    """Each sweep log's command_line is a `baornn run` (sweep has no option to redo one
+    point); run as recorded, it gives the same steps."""
+    import subprocess
+    import sys
+
+    from baornn_cli.runlog.reader import read_run
+
+    path = _sweep(tmp_path, "cmd", {"lambda": [0.002]}, seeds=[3], duration=0.05, c2=2.5)
+    res = run_sweep(path, workers=0)
+    (log_path,) = sorted(res.spec.out.glob("*.mcap"))
+    log = read_run(log_path)
+    argv = log.meta["command_line"]
+    assert argv[:2] == ["baornn", "run"] and "--run" not in argv
+    assert {"--lambda", "--seed", "--c2", "--duration", "--out"} <= set(argv)
+    again = tmp_path / "again.mcap"
+    argv[argv.index("--out") + 1] = str(again)
+    cmd = [sys.executable, "-m", "baornn_cli", *argv[1:], "--quiet"]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120, check=False)
+    assert proc.returncode == 0, proc.stderr
+    assert read_run(again).steps["q"].to_list() == log.steps["q"].to_list()

@@ -1,4 +1,7 @@
-"""Tests for trajectory.py / trajectory_files.py: exact sampling, file formats, validation."""
+"""Trajectories: exact sampling, file formats, validation, reach checks.
+
+Tests of inputs/trajectory.py, trajectory_files.py and reach.py.
+"""
 
 from __future__ import annotations
 
@@ -6,26 +9,16 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import write_file
 
 from baornn_cli.errors import InputError, TrajectoryError
+from baornn_cli.inputs.reach import check_reach
 from baornn_cli.inputs.resources import builtin_trajectories
-from baornn_cli.inputs.trajectory import (
-    check_reach,
-    circle,
-    load_trajectory,
-    rectangle,
-    waypoints,
-)
+from baornn_cli.inputs.trajectory import circle, load_trajectory, rectangle, waypoints
 
 SHOULDER = np.array([0.0, 0.0, 0.36])
 REACH = 0.946
 PAPER_CORNERS = np.array([[0.2, 0.6, 0.8], [-0.1, 0.6, 0.8], [-0.1, 0.6, 0.2], [0.2, 0.6, 0.2]])
-
-
-def write(tmp_path: Path, name: str, text: str) -> Path:
-    p = tmp_path / name
-    p.write_text(text)
-    return p
 
 
 def error_of(path: Path) -> str:
@@ -162,9 +155,11 @@ def test_figure8_is_a_smooth_closed_loop() -> None:
 def test_csv_and_yaml_with_file_and_inline_are_the_same_path(tmp_path: Path) -> None:
     """A bare CSV, a YAML pointing at it (relative path) and the inline YAML sample identically."""
     (tmp_path / "sub").mkdir()
-    csv = write(tmp_path / "sub", "p.csv", "t,x,y,z\n0,0,0.6,0.5\n2,0.1,0.6,0.5\n5,0.1,0.6,0.7\n\n")
-    via_file = write(tmp_path, "f.yaml", "type: waypoints\nfile: sub/p.csv\n")
-    inline = write(
+    csv = write_file(
+        tmp_path / "sub", "p.csv", "t,x,y,z\n0,0,0.6,0.5\n2,0.1,0.6,0.5\n5,0.1,0.6,0.7\n\n"
+    )
+    via_file = write_file(tmp_path, "f.yaml", "type: waypoints\nfile: sub/p.csv\n")
+    inline = write_file(
         tmp_path,
         "i.yaml",
         "type: waypoints\ntimes: [0, 2, 5]\n"
@@ -179,7 +174,7 @@ def test_csv_and_yaml_with_file_and_inline_are_the_same_path(tmp_path: Path) -> 
 
 def test_yaml_accepts_exponent_floats_and_a_name(tmp_path: Path) -> None:
     """``5e1`` is read as the number 50 (YAML 1.2), and ``name`` sets the display name."""
-    p = write(
+    p = write_file(
         tmp_path,
         "c.yaml",
         "type: circle\nname: small\ncenter: [0, 0.6, 0.5]\n"
@@ -293,7 +288,7 @@ def test_bad_yaml_gives_one_line_naming_file_and_field(
     tmp_path: Path, text: str, field: str, fragment: str
 ) -> None:
     """Every malformed YAML trajectory gives one InputError line: '<file>: <field>: ...'."""
-    path = write(tmp_path, "bad.yaml", text)
+    path = write_file(tmp_path, "bad.yaml", text)
     msg = error_of(path)
     assert msg.startswith(f"{path}: {field}"), msg
     assert fragment in msg, msg
@@ -318,7 +313,7 @@ def test_bad_csv_gives_one_line_with_line_number(
     tmp_path: Path, text: str, line: int, fragment: str
 ) -> None:
     """A malformed CSV names the file and the line number (and column where there is one)."""
-    path = write(tmp_path, "bad.csv", text)
+    path = write_file(tmp_path, "bad.csv", text)
     msg = error_of(path)
     assert msg.startswith(f"{path}: line {line}: "), msg
     assert fragment in msg, msg
@@ -326,14 +321,14 @@ def test_bad_csv_gives_one_line_with_line_number(
 
 def test_bad_csv_behind_yaml_names_the_csv(tmp_path: Path) -> None:
     """An error in a CSV referenced by a YAML file names the CSV file and its line."""
-    csv = write(tmp_path, "p.csv", "t,x,y,z\n0,0,0.6,0.5\n1,0,0.6,nope\n")
-    msg = error_of(write(tmp_path, "w.yaml", "type: waypoints\nfile: p.csv\n"))
+    csv = write_file(tmp_path, "p.csv", "t,x,y,z\n0,0,0.6,0.5\n1,0,0.6,nope\n")
+    msg = error_of(write_file(tmp_path, "w.yaml", "type: waypoints\nfile: p.csv\n"))
     assert msg.startswith(f"{csv}: line 3: z: not a number"), msg
 
 
 def test_unknown_suffix_and_missing_file(tmp_path: Path) -> None:
     """A .txt file and a path that does not exist are one-line TrajectoryErrors."""
-    assert "unknown file type" in error_of(write(tmp_path, "p.txt", "t,x,y,z\n"))
+    assert "unknown file type" in error_of(write_file(tmp_path, "p.txt", "t,x,y,z\n"))
     assert "file not found" in error_of(tmp_path / "absent.yaml")
 
 

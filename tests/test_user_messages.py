@@ -123,8 +123,8 @@ def _help_entries(text: str) -> dict[str, str]:
         if m:
             key = m.group(2)
             entries[key] = line[m.end() :]
-        elif key and line.startswith("    "):
-            entries[key] += " " + line.strip()
+        elif key and line.startswith("    "):  # a word broken at its hyphen joins up again
+            entries[key] += ("" if entries[key].endswith("-") else " ") + line.strip()
     return {k: " ".join(v.split()) for k, v in entries.items()}
 
 
@@ -153,8 +153,6 @@ def test_help_is_complete_and_not_cut_off() -> None:
         for gain in gains:
             assert gain in run["--gain"]
     for key in ("lambda", "dmin", "beta", "c1", "c2", "ts", "seed", "iterations", "controller"):
-        value = RUN_DEFAULTS[key]
-        text = f"{value:g}" if isinstance(value, float) else str(value)
-        assert f"[default: {text}]" in run["--" + key], run["--" + key]
+        assert f"[default: {RUN_DEFAULTS[key]}]" in run["--" + key], run["--" + key]
     undocumented = [k for k, v in run.items() if "default" not in v and "required" not in v]
     assert undocumented == ["--config", "--force", "--quiet", "--help"], undocumented

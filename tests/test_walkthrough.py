@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import re
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 from test_cli import baornn
@@ -47,3 +49,26 @@ def test_readme_walkthrough_runs_as_written(tmp_path: Path) -> None:
     assert "7: panda_joint1" in run and "converged (3 mm)" in run and "at t = " in run
     assert "arm" in report
     assert (tmp_path / "runs" / "arm.pdf").read_bytes().startswith(b"%PDF")
+
+
+def _python_api_example() -> str:
+    """The README's "Python API" example, as written."""
+    text = (ROOT / "README.md").read_text()
+    block = text.split("<!-- python-api:start")[1].split("<!-- python-api:end -->")[0]
+    lines = block.split("\n")[1:]  # after the marker's own line
+    return "\n".join(line[4:] for line in lines) + "\n"
+
+
+def test_readme_python_api_example_runs_as_written(tmp_path: Path) -> None:
+    """The example runs in a fresh interpreter, and its first line prints what its comment
+    says: the status, the step count and the log path."""
+    code = _python_api_example()
+    assert "baornn.run(" in code and "baornn.read_steps(" in code
+    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=300, check=False)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    first = code.split("print(result.status, result.steps, result.path)  # ")[1].split("\n")[0]
+    assert proc.stdout.splitlines()[0] == first
+    assert (tmp_path / "runs" / "api.mcap").is_file()
+    assert "min_distance" in proc.stdout
+    assert proc.stdout.splitlines()[-1].startswith("7 flange 50.0 [")  # joints, ee, path [s]

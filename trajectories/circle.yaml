@@ -1,5 +1,5 @@
 # The paper's circular path, eq. 26: x = center + r cos(2 pi t/T) axis_a + r sin(2 pi t/T) axis_b.
-# The paper gives no radius or duration; we use r = 0.2 m and T = 50 s (see PAPER.md).
+# The paper gives no radius or duration; we use r = 0.2 m and T = 50 s (docs/method.md, "Decisions").
 # Units: metres (world frame, robot base at the origin) and seconds.
 type: circle
 name: circle

@@ -2,9 +2,9 @@
 
 Every function here is pure: it reads the decoded ``/baornn/step`` columns of a
 run log (see ``runlog.read_run``) and its ``baornn.run`` metadata, and
-returns numbers. Rendering to text lives in ``report_render.py``.
+returns numbers. Rendering to text lives in :mod:`baornn_cli.analysis.report`.
 
-Conventions (also in ``report_render.JSON_KEYS``):
+Conventions (docs/method.md, "Report definitions"; every key in ``report.JSON_KEYS``):
 
 - A step is *settled* from the first time after which ``error <= settle_tol``
   holds at every remaining step (as in ``runstats``); ``t_converge_s`` is the sim
@@ -37,6 +37,7 @@ __all__ = [
     "joint_limit_metrics",
     "link_table",
     "list_width",
+    "obstacle_table",
     "report_table",
     "run_metrics",
     "run_row",
@@ -126,7 +127,7 @@ def _error_stats(e: np.ndarray, comp: np.ndarray, prefix: str) -> dict[str, floa
 
 
 def tracking_metrics(log: RunLogLike, settle_tol: float = DEFAULT_SETTLE_TOL) -> dict[str, Any]:
-    """Return the tracking-error metrics of one run (keys: see ``report_render.JSON_KEYS``).
+    """Return the tracking-error metrics of one run (keys: see ``report.JSON_KEYS``).
 
     Args:
         log: A decoded run log.
@@ -180,8 +181,18 @@ def distance_metrics(log: RunLogLike) -> dict[str, Any]:
     out["time_in_collision_s"] = float(hit.sum() * ts)
     out["fraction_in_collision"] = float(hit.mean()) if n else None
     out["collision_episodes"] = episodes(hit)
+    out["self_min_distance_m"] = _self_min(steps)
     out.update(joint_limit_metrics(log))
     return out
+
+
+def _self_min(steps: pl.DataFrame) -> float | None:
+    """Smallest logged ``self_distance`` [m]; None if self-collision was off (+inf) or unlogged."""
+    if "self_distance" not in steps.columns or steps.height == 0:
+        return None
+    d = steps["self_distance"].to_numpy().astype(float)
+    d = d[~np.isnan(d)]
+    return float(d.min()) if d.size and np.isfinite(d.min()) else None
 
 
 def joint_limit_metrics(log: RunLogLike) -> dict[str, Any]:
@@ -245,7 +256,7 @@ def run_row(log: RunLogLike, name: str, settle_tol: float = DEFAULT_SETTLE_TOL) 
 def report_table(
     logs: Sequence[RunLogLike], names: Sequence[str], settle_tol: float = DEFAULT_SETTLE_TOL
 ) -> pl.DataFrame:
-    """Return one row per run with every metric (columns: ``report_render.JSON_KEYS``)."""
+    """Return one row per run with every metric (columns: ``report.JSON_KEYS``)."""
     from baornn_cli.analysis.report import JSON_KEYS
 
     rows = [run_row(log, name, settle_tol) for log, name in zip(logs, names, strict=True)]
@@ -269,6 +280,42 @@ def link_table(logs: Sequence[RunLogLike], names: Sequence[str]) -> pl.DataFrame
                 {"run": name, "link": link, "min_distance_m": float(ld[i, j]), "t_s": float(t[i])}
             )
     schema = {"run": pl.String, "link": pl.String, "min_distance_m": pl.Float64, "t_s": pl.Float64}
+    return pl.DataFrame(rows, schema=schema, orient="row")
+
+
+def obstacle_table(logs: Sequence[RunLogLike], names: Sequence[str]) -> pl.DataFrame:
+    """Return the per-obstacle minimum distance, long format (run, obstacle, ..., link).
+
+    Columns run, obstacle, min_distance_m, t_s, link. Per obstacle (metadata
+    ``obstacle_names`` order): the smallest logged ``obstacle_distances`` entry over the
+    run, its sim time (the first step if tied) and the link closest to it then: the link
+    whose logged distance equals it (its nearest obstacle is this one), None if every link
+    is nearer to another obstacle at that step.
+    """
+    rows: list[dict[str, Any]] = []
+    for log, name in zip(logs, names, strict=True):
+        steps = log.steps
+        if "obstacle_distances" not in steps.columns or steps.height == 0:
+            continue
+        od = _vec(steps, "obstacle_distances")
+        ld = _vec(steps, "link_distances")
+        t = steps["t"].to_numpy()
+        obstacles = list(log.meta.get("obstacle_names") or log.meta.get("obstacles") or [])
+        links = list(log.meta.get("link_names") or [])
+        for o in range(od.shape[1]):
+            i = int(np.argmin(od[:, o]))
+            d = float(od[i, o])
+            match = np.flatnonzero(ld[i] == d) if ld.shape[1] else np.zeros(0, int)
+            j = int(match[0]) if match.size else -1
+            rows.append({
+                "run": name,
+                "obstacle": obstacles[o] if o < len(obstacles) else str(o),
+                "min_distance_m": d,
+                "t_s": float(t[i]),
+                "link": None if j < 0 else (links[j] if j < len(links) else str(j)),
+            })  # fmt: skip
+    schema = {"run": pl.String, "obstacle": pl.String, "min_distance_m": pl.Float64,
+              "t_s": pl.Float64, "link": pl.String}  # fmt: skip
     return pl.DataFrame(rows, schema=schema, orient="row")
 
 

@@ -104,6 +104,13 @@ JSON_KEYS: dict[str, tuple[Any, str, str, str]] = {
         "distance",
         "maximal runs of consecutive steps with min_distance <= 0",
     ),
+    "self_min_distance_m": (
+        pl.Float64,
+        "m",
+        "distance",
+        "smallest self_distance over the run (minimum over the self-collision link pairs); "
+        "null with self-collision off",
+    ),
     "joint_limit_margin": (
         pl.Float64,
         "rad or m",
@@ -120,7 +127,11 @@ The JSON report is ``{"schema": JSON_SCHEMA, "settle_tol_m": float,
 "runs": [run, ...]}`` where each ``run`` has exactly the keys above plus
 ``"link_min_distance"``: a list of ``{"link": str, "min_distance_m": float,
 "t_s": float}`` (per collision link, in ``link_distances`` order: the
-link's smallest distance over the run and when). With ``group_by`` it is
+link's smallest distance over the run and when) and ``"obstacle_min_distance"``: a list
+of ``{"obstacle": str, "min_distance_m": float, "t_s": float, "link": str | null}`` (per
+obstacle, in metadata ``obstacle_names`` order: its smallest distance to any link over
+the run, when, and the link closest to it then; null if that is not in the log). With
+``group_by`` it is
 ``{"schema", "settle_tol_m", "group_by": [keys], "groups": [group, ...]}`` where
 each group has the ``group_by`` keys, ``n_runs`` and ``<key>_mean`` /
 ``<key>_std`` for every numeric key above. Missing values are ``null``; floats
@@ -195,7 +206,11 @@ def _headers(table: pl.DataFrame, group_keys: Sequence[str]) -> list[str]:
 
 
 def render_text(
-    table: pl.DataFrame, links: pl.DataFrame, fmt: str, group_keys: Sequence[str] = ()
+    table: pl.DataFrame,
+    links: pl.DataFrame,
+    fmt: str,
+    group_keys: Sequence[str] = (),
+    obstacles: pl.DataFrame | None = None,
 ) -> str:
     """Return the report as a transposed rich table (``fmt="table"``) or markdown.
 
@@ -215,6 +230,8 @@ def render_text(
                 cells = by_link.setdefault(f"min distance {r['link']} [mm]", ["—"] * len(runs))
                 cells[runs.index(r["run"])] = _fmt("min_distance_m", r["min_distance_m"])
             sections.append(("Per-link minimum distance", list(by_link.items())))
+        if obstacles is not None and obstacles.height:
+            sections.append(("Per-obstacle minimum distance", _obstacle_rows(table, obstacles)))
     if fmt == "markdown":
         lines: list[str] = []
         for title, rows in sections:
@@ -244,18 +261,37 @@ def render_text(
     return buf.getvalue()
 
 
+def _obstacle_rows(table: pl.DataFrame, obstacles: pl.DataFrame) -> list[tuple[str, list[str]]]:
+    """Rows "min distance <obstacle> [mm]" and "... at [s] (link)" with one cell per run."""
+    runs = list(table["run"])
+    out: dict[str, list[str]] = {}
+    for r in obstacles.iter_rows(named=True):
+        if r["run"] not in runs:
+            continue
+        k = runs.index(r["run"])
+        d = out.setdefault(f"min distance {r['obstacle']} [mm]", ["—"] * len(runs))
+        d[k] = _fmt("min_distance_m", r["min_distance_m"])
+        at = out.setdefault(f"  at [s] (closest link) {r['obstacle']}", ["—"] * len(runs))
+        at[k] = f"{_fmt('t_s', r['t_s'])} ({r['link'] or '—'})"
+    return list(out.items())
+
+
 def render_tables(
     table: pl.DataFrame,
     links: pl.DataFrame,
     fmt: str,
     settle_tol: float,
     group_keys: Sequence[str] = (),
+    obstacles: pl.DataFrame | None = None,
 ) -> str:
-    """Return already computed report tables as text in format ``fmt`` (see FORMATS)."""
+    """Return already computed report tables as text in format ``fmt`` (see FORMATS).
+
+    ``obstacles``: the per-obstacle table (``metrics.obstacle_table``); None: none shown.
+    """
     if fmt not in FORMATS:
         raise ValueError(f"format: {fmt!r} (allowed: {', '.join(FORMATS)})")
     if fmt in ("table", "markdown"):
-        return render_text(table, links, fmt, group_keys)
+        return render_text(table, links, fmt, group_keys, obstacles)
     if fmt == "csv":
         return table.write_csv()
     doc: dict[str, Any] = {"schema": JSON_SCHEMA, "settle_tol_m": settle_tol}
@@ -268,6 +304,11 @@ def render_tables(
             r["link_min_distance"] = [
                 {k: _clean(v) for k, v in lr.items() if k != "run"}
                 for lr in links.filter(pl.col("run") == r["run"]).iter_rows(named=True)
+            ]
+            mine = () if obstacles is None else obstacles.filter(pl.col("run") == r["run"])
+            r["obstacle_min_distance"] = [
+                {k: _clean(v) for k, v in orow.items() if k != "run"}
+                for orow in (mine.iter_rows(named=True) if isinstance(mine, pl.DataFrame) else ())
             ]
         doc["runs"] = rows
     return json.dumps(doc, indent=2, allow_nan=False) + "\n"
@@ -303,6 +344,7 @@ def render_report(
     names = _unique_names([Path(p) for p in paths])
     table = report.report_table(logs, names, settle_tol)
     links = report.link_table(logs, names)
+    obstacles = report.obstacle_table(logs, names)
     keys: list[str] = []
     if group_by is not None:
         table = _group_column(table, logs, group_by)
@@ -319,7 +361,7 @@ def render_report(
             if group_by == report.GROUP_CONFIG
             else [group_by]
         )
-    return render_tables(table, links, fmt, settle_tol, keys)
+    return render_tables(table, links, fmt, settle_tol, keys, obstacles)
 
 
 def _group_column(table: pl.DataFrame, logs: Sequence[Any], key: str) -> pl.DataFrame:

@@ -181,7 +181,8 @@ def inspection_tables(info: dict[str, Any]) -> list[Table | str]:
     empty = "" if info["obstacles"] else " (no obstacles)"
     out.append(f"scene: {escape(info['scene']['description'])}{empty}")
     if info["obstacles"]:
-        obstacles = Table(title=f"obstacles ({len(info['obstacles'])}), world bounding boxes")
+        at = f" at t = {info['time']:g} s" if info.get("time") else ""
+        obstacles = Table(title=f"obstacles ({len(info['obstacles'])}), world bounding boxes{at}")
         for col in ("name", "kind", "centre [m]", "size [m]"):
             obstacles.add_column(
                 escape(col), justify="left" if col in ("name", "kind") else "right"
@@ -193,7 +194,24 @@ def inspection_tables(info: dict[str, Any]) -> list[Table | str]:
         out.append(obstacles)
     if info["min_distance"] is not None:
         out.append(f"minimum distance {_num(info['min_distance'])} m")
+    if info.get("self_collision"):
+        out.append(_self_table(info))
     return out
+
+
+def _self_table(info: dict[str, Any]) -> Table | str:
+    """The link pairs checked for self-collision and their distances, closest first."""
+    pairs = info.get("self_pairs") or []
+    if not pairs:
+        return "self-collision: no link pairs to check (every pair is adjacent)"
+    distances = info.get("self_distances", {})
+    rows = sorted(pairs, key=lambda p: distances.get(f"{p[0]}|{p[1]}", math.inf))
+    table = Table(title=f"self-collision pairs ({len(pairs)})", caption="closest first")
+    for col in ("link A", "link B", "distance [m]"):
+        table.add_column(escape(col), justify="right" if col.startswith("distance") else "left")
+    for a, b in rows:
+        table.add_row(a, b, _num(distances.get(f"{a}|{b}")))
+    return table
 
 
 def _xyz(v: list[float]) -> str:

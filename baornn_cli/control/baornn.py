@@ -1,5 +1,8 @@
 """BAORNN: beetle-antennae search as a recurrent network (paper eqs. 14–23, Algorithm 1).
 
+docs/method.md, "The BAORNN update (Algorithm 1)", maps each step below to this code;
+"Decisions the paper leaves open" says why ``g_k`` is re-evaluated and how antennae are sized.
+
 Each iteration, at the current configuration ``q_k`` against the reference ``x_ref``:
 
 1. ``g_k = g(q_k, x_ref)``, ``lambda_k = c1 sqrt(g_k)``, ``delta_k = c2 lambda_k`` (22, 23);
@@ -9,9 +12,12 @@ Each iteration, at the current configuration ``q_k`` against the reference ``x_r
 5. keep the candidate only if ``g`` improves (19–21).
 
 ``P`` is the projection onto the feasible set (16): clip to the joint limits; a point that
-violates the distance constraint collapses to ``q_k``. ``g_k`` is re-evaluated every step
-against the moving reference (a stale ``g_k`` from the last step freezes the arm); its distance
-part is reused while ``q_k`` is unchanged, so it costs only the tracking term.
+violates a distance constraint (``d_min``, and ``d_self`` with self-collision) collapses to
+``q_k``. ``g_k`` is re-evaluated every step against the moving reference (a stale ``g_k``
+freezes the arm); its distance part is reused while ``q_k`` is unchanged and the obstacles
+stand still. **Moving obstacles**: one that comes within ``d_min`` of a resting ``q_k`` makes
+``q_k`` infeasible; an antenna collapsed to it then counts as worse (``g = inf``) and step 5
+keeps any feasible candidate, better or not (the arm gives way; else ``q_k`` stays).
 """
 
 from __future__ import annotations
@@ -58,17 +64,12 @@ class Baornn:
     name = "baornn"
 
     def __init__(self, objective: Objective, gains: BaornnGains, rng: np.random.Generator):
-        """Create the controller.
-
-        Args:
-            objective: The objective to minimise (owns the joint limits).
-            gains: Step-size law.
-            rng: Source of the search directions; the only randomness used.
-        """
+        """Create the controller; ``rng`` gives the directions, the only randomness used."""
         self.objective = objective
         self.gains = gains
         self.rng = rng
         self._state: State | None = None  # the current configuration's state
+        self._moving = getattr(objective, "moving", False)  # obstacles move: no state lasts
         self._directions = np.zeros((0, len(objective.lower)))  # drawn ahead, in draw order
         self._margin: tuple[State | None, float] = (None, 0.0)  # a state's distance to a limit
 
@@ -80,8 +81,8 @@ class Baornn:
             x_ref: Reference position of this step [m], shape (3,).
             xdot_ref: Unused (BAORNN is position-level); part of the common interface.
         """
-        state = self._state
-        if state is None or state.q is not q:  # the one cache: an unchanged configuration
+        state = self._state  # the one cache: an unchanged configuration in a still scene
+        if state is None or state.q is not q or self._moving:
             state = self.objective.state(q)
         accepted, g, lam, delta = False, 0.0, 0.0, 0.0
         x = x_ref.tolist()  # three floats: the objective's tracking term is one math.dist
@@ -104,12 +105,14 @@ class Baornn:
         left = self._project(state, state.q + antenna, clip)
         right = self._project(state, state.q - antenna, clip)
         g_l, g_r = obj.value(left, x_ref), obj.value(right, x_ref)
+        if not state.feasible:  # q_k infeasible (a moving obstacle): so are antennae at q_k
+            g_l, g_r = (math.inf if a is state else g for a, g in ((left, g_l), (right, g_r)))
         direction = 1.0 if g_l > g_r else -1.0 if g_l < g_r else 0.0  # sign(g_L - g_R)
         if lam == 0.0 or direction == 0.0:  # no step, a tie, or both antennae in contact
             return state, False, g_k, lam, delta
         candidate = self._project(state, state.q - (delta * direction) * b, clip)
         g_c = obj.value(candidate, x_ref)
-        if candidate is not state and g_c < g_k:
+        if candidate is not state and (g_c < g_k or not state.feasible):  # (21)
             return candidate, True, g_c, lam, delta
         return state, False, g_k, lam, delta
 

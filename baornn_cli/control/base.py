@@ -1,12 +1,16 @@
-"""The interface every controller implements, and what one control step returns."""
+"""The controller interface: one control step, its output, and what a controller is built from.
+
+A plugin's ``from_setup`` receives a :class:`Setup` (see :class:`ControllerClass`).
+"""
 
 from __future__ import annotations
 
-from typing import NamedTuple, Protocol
+from typing import Any, NamedTuple, Protocol
 
 import numpy as np
 
-from baornn_cli.control.objective import State
+from baornn_cli.control.objective import Objective, State
+from baornn_cli.inputs.config import ControllerParams
 
 
 class StepOutput(NamedTuple):
@@ -44,4 +48,44 @@ class Controller(Protocol):
             x_ref: Reference end-effector position at this step [m], shape (3,).
             xdot_ref: Reference velocity at this step [m/s], shape (3,).
         """
+        ...
+
+
+class Setup(NamedTuple):
+    """What a controller is built from: one per run (see :mod:`baornn_cli.control.registry`).
+
+    Attributes:
+        objective: The run's objective ``g(q) = tracking + penalty`` with its joint limits
+            and feasibility test (shared with the loop's logging).
+        ts: Control period Ts [s].
+        rng: Random generator seeded from the run's ``seed`` (the only randomness to use,
+            so the same seed gives the same run).
+        params: The run's BAORNN parameters (``--c1``, ``--c2``, ``--iterations``, ...),
+            a :class:`~baornn_cli.inputs.config.ControllerParams`.
+        gains: The controller's ``gains`` dataclass filled from the run's ``--gain NAME=VALUE``
+            / ``gains:`` values (unspecified gains keep their defaults); None for a
+            controller without gains (see :class:`ControllerClass`).
+    """
+
+    objective: Objective
+    ts: float
+    rng: np.random.Generator
+    params: ControllerParams
+    gains: Any
+
+
+class ControllerClass(Protocol):
+    """What ``--controller MODULE:CLASS`` must name: a class building a :class:`Controller`.
+
+    ``gains`` (optional class attribute) is a frozen dataclass of floats with defaults: the
+    names ``--gain NAME=VALUE`` accepts for this controller (absent or None: no gains; a
+    range check goes in its ``__post_init__``). ``from_setup`` builds the controller for one
+    run; ``setup.gains`` is that dataclass, filled from the run's values.
+    """
+
+    __name__: str
+
+    @classmethod
+    def from_setup(cls, setup: Setup) -> Controller:
+        """Build the controller for one run."""
         ...

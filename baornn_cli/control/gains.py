@@ -22,11 +22,12 @@ def gain_names(cls: type) -> tuple[str, ...]:
     return tuple(f.name for f in dataclasses.fields(cls))
 
 
-def build_gains(cls: Callable[..., G], values: Mapping[str, float], controller: str) -> G:
+def build_gains(cls: Callable[..., G] | None, values: Mapping[str, float], controller: str) -> G:
     """Build a gains dataclass from user values; unspecified gains keep their defaults.
 
     Args:
-        cls: The gains dataclass (every field a float with a default).
+        cls: The gains dataclass (every field a float with a default), or None for a
+            controller without gains (then ``values`` must be empty and None is returned).
         values: Gain name -> value.
         controller: Controller name, for the error message.
 
@@ -34,18 +35,18 @@ def build_gains(cls: Callable[..., G], values: Mapping[str, float], controller: 
         ConfigError: Unknown gain name (the message lists the allowed ones), a value that is
             not a finite number, or one outside its range (from the dataclass).
     """
-    allowed = gain_names(cls)  # type: ignore[arg-type]
+    allowed = () if cls is None else gain_names(cls)  # type: ignore[arg-type]
     kwargs: dict[str, float] = {}
     for name, value in values.items():
         if name not in allowed:
             raise ConfigError(
                 f"gains: {name}: unknown gain for controller '{controller}' "
-                f"(allowed: {', '.join(allowed)})"
+                f"(allowed: {', '.join(allowed) or 'none; use its own options'})"
             )
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise ConfigError(f"gains: {name}: expected a number, got {value!r}")
         kwargs[name] = float(value)
-    return cls(**kwargs)
+    return None if cls is None else cls(**kwargs)  # type: ignore[return-value]
 
 
 def check_ranges(obj: Any, ranges: Mapping[str, tuple[Callable[[float], bool], str]]) -> None:

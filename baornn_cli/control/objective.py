@@ -1,11 +1,17 @@
-"""The BAORNN objective (paper eqs. 11–13) and the distance constraint (eq. 12).
+"""The BAORNN objective (paper eqs. 11–13) and the distance constraints (eq. 12).
 
 ``g(q, x_ref) = ||x_ref - f(q)|| + Lambda / (min_i d_i(q))^beta``
 
+docs/method.md: "Objective and constraint"; the contact (``d <= 0``) policy is item 2 of
+"Decisions the paper leaves open".
+
 A :class:`State` is what one engine query says about a configuration: the end effector, the
-minimum link distance, its penalty and whether the constraint holds. It does not depend on
-the reference, so re-evaluating ``g`` at an unchanged configuration against a moved
-reference needs only the tracking term (:meth:`Objective.value` on the same state).
+minimum link distance, its penalty and whether the constraints hold (``d_min > dmin``, and
+with self-collision on ``d_self > dself_min``). It does not depend on the reference, so
+re-evaluating ``g`` at an unchanged configuration against a moved reference needs only the
+tracking term (:meth:`Objective.value` on the same state). It does depend on the obstacle
+poses: in a scene that moves (:attr:`Objective.moving`) a state is valid only for the time
+the engine was set to (``engine.set_time``).
 """
 
 from __future__ import annotations
@@ -29,12 +35,17 @@ class ObjectiveParams:
         beta: Exponent of the minimum distance in the penalty.
         dmin: Minimum admissible link–obstacle distance [m] (constraint 12).
         dmin_constraint: Whether configurations with ``min d <= dmin`` are infeasible.
+        self_collision: Whether configurations with ``d_self <= dself_min`` are infeasible
+            (the engine must have been made with its self pairs).
+        dself_min: Minimum admissible distance between the self pairs' links [m].
     """
 
     Lambda: float
     beta: float
     dmin: float
     dmin_constraint: bool
+    self_collision: bool = False
+    dself_min: float = 0.005
 
 
 class State(NamedTuple):
@@ -51,7 +62,9 @@ class State(NamedTuple):
             distances: ``Lambda = 0`` without the constraint).
         closest_link: Collision-link index of that minimum, -1 if unknown.
         penalty: ``Lambda / min_distance**beta`` (inf in contact with ``Lambda > 0``).
-        feasible: Whether the distance constraint holds.
+        feasible: Whether the distance constraints hold.
+        self_distance: Minimum distance over the self pairs [m] (+inf with self-collision
+            off: no pairs).
     """
 
     q: np.ndarray
@@ -60,6 +73,7 @@ class State(NamedTuple):
     closest_link: int
     penalty: float
     feasible: bool
+    self_distance: float = math.inf
 
 
 class Objective:
@@ -70,6 +84,7 @@ class Objective:
         params: Weights and constraint.
         lower: Lower joint limits, shape (m,).
         upper: Upper joint limits, shape (m,).
+        moving: Whether the engine's obstacles move (a state is then valid for one time).
     """
 
     def __init__(self, engine: Engine, params: ObjectiveParams) -> None:
@@ -77,9 +92,12 @@ class Objective:
         self.params = params
         self.lower = engine.robot.lower
         self.upper = engine.robot.upper
+        self.moving = engine.moving
         self._needs_distance = params.Lambda > 0.0 or params.dmin_constraint
+        self._needs_distance |= params.self_collision
         self._Lambda, self._beta, self._dmin = params.Lambda, params.beta, params.dmin
         self._constraint = params.dmin_constraint
+        self._self, self._dself_min = params.self_collision, params.dself_min
 
     def state(self, q: np.ndarray) -> State:
         """Evaluate configuration ``q`` (one engine query).
@@ -89,13 +107,15 @@ class Objective:
         """
         if not self._needs_distance:
             return State(q, tuple(self.engine.ee_position(q).tolist()), math.nan, -1, 0.0, True)
-        x_ee, d, link = self.engine.evaluate(q)
+        x_ee, d, link, d_self = self.engine.evaluate(q)
         if self._Lambda > 0.0:
             penalty = self._Lambda / d**self._beta if d > 0.0 else math.inf
         else:
             penalty = 0.0
-        feasible = not self._constraint or d > self._dmin
-        return State(q, tuple(x_ee.tolist()), d, link, penalty, feasible)
+        feasible = (not self._constraint or d > self._dmin) and (
+            not self._self or d_self > self._dself_min
+        )
+        return State(q, tuple(x_ee.tolist()), d, link, penalty, feasible, d_self)
 
     @staticmethod
     def tracking(state: State, x_ref: Sequence[float]) -> float:

@@ -1,50 +1,162 @@
-"""Controllers by name: the single place that maps ``--controller NAME`` to a class."""
+"""Controllers by name: the one table of the controllers and their gains.
+
+:data:`CONTROLLERS` lists the built-in controllers, each with the gains dataclass whose
+fields ``--gain NAME=VALUE`` / ``gains:`` accept and the function building it from a
+:class:`~baornn_cli.control.base.Setup`. ``--controller`` also takes an installed plugin's
+name (entry-point group ``baornn.controllers``) or a class, ``MODULE:CLASS`` or
+``FILE.py:CLASS`` (:mod:`baornn_cli.control.plugins`); :func:`resolve` turns any of these
+into the same kind of entry.
+"""
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from typing import TYPE_CHECKING
+import dataclasses
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from baornn_cli.control.baornn import Baornn, BaornnGains
-from baornn_cli.control.base import Controller
+from baornn_cli.control.base import Controller, Setup
 from baornn_cli.control.gains import build_gains, gain_names
 from baornn_cli.control.jmpi import Jmpi, JmpiGains, JmpiNullspace, NullspaceGains
 from baornn_cli.control.objective import Objective
+from baornn_cli.control.plugins import installed, is_spec, load_entry_point, load_spec
 from baornn_cli.control.qp import Qp, QpGains
 from baornn_cli.errors import ConfigError
 
 if TYPE_CHECKING:
+    from baornn_cli.inputs.config import RunConfig
     from baornn_cli.sim.loop import Experiment
 
-CONTROLLER_NAMES: tuple[str, ...] = ("baornn", "jmpi", "jmpi-nullspace", "qp")
-"""Names ``--controller`` accepts; ``baornn`` (the paper's method) is the default."""
 
-GAIN_NAMES: dict[str, tuple[str, ...]] = {
-    "baornn": (),
-    "jmpi": gain_names(JmpiGains),
-    "jmpi-nullspace": gain_names(NullspaceGains),
-    "qp": gain_names(QpGains),
+@dataclass(frozen=True, slots=True)
+class ControllerEntry:
+    """One controller ``--controller`` can name.
+
+    Attributes:
+        name: What ``--controller`` was given (a built-in name, plugin name or class spec).
+        summary: One line for ``baornn run --help``.
+        gains: Its gains dataclass (the names ``--gain`` accepts), or None: no gains.
+        build: Builds the controller for one run.
+    """
+
+    name: str
+    summary: str
+    gains: type | None
+    build: Callable[[Setup], Controller]
+
+    @property
+    def gain_names(self) -> tuple[str, ...]:
+        """The gain names ``--gain NAME=VALUE`` accepts, in declaration order."""
+        return () if self.gains is None else gain_names(self.gains)
+
+
+def _baornn(s: Setup) -> Controller:
+    p = s.params
+    return Baornn(
+        s.objective, BaornnGains(p.c1, p.c2, p.iterations, p.antenna_from_tracking), s.rng
+    )
+
+
+CONTROLLERS: dict[str, ControllerEntry] = {
+    "baornn": ControllerEntry(
+        "baornn", "the paper's beetle-antennae search; options --c1, --c2, ...", None, _baornn
+    ),
+    "jmpi": ControllerEntry(
+        "jmpi",
+        "Jacobian pseudoinverse tracking, no avoidance",
+        JmpiGains,
+        lambda s: Jmpi(s.objective, s.gains, s.ts),
+    ),
+    "jmpi-nullspace": ControllerEntry(
+        "jmpi-nullspace",
+        "pseudoinverse with obstacle avoidance in the null space",
+        NullspaceGains,
+        lambda s: JmpiNullspace(s.objective, s.gains, s.ts),
+    ),
+    "qp": ControllerEntry(
+        "qp",
+        "velocity QP with distance constraints",
+        QpGains,
+        lambda s: Qp(s.objective, s.gains, s.ts),
+    ),
 }
-"""Gain names each controller accepts in ``gains:`` / ``--gain NAME=VALUE``. BAORNN's
-parameters are the run's own options (``--c1``, ``--c2``, ...), not gains."""
+"""The built-in controllers by name; ``baornn`` (the paper's method) is the default."""
+
+CONTROLLER_NAMES: tuple[str, ...] = tuple(CONTROLLERS)
+"""Built-in names ``--controller`` accepts."""
+
+GAIN_NAMES: dict[str, tuple[str, ...]] = {n: e.gain_names for n, e in CONTROLLERS.items()}
+"""Gain names each built-in controller accepts (from :data:`CONTROLLERS`)."""
 
 
-def check_gains(controller: str, gains: Mapping[str, float]) -> None:
-    """Raise :class:`ConfigError` if ``gains`` holds a name ``controller`` does not accept.
+def resolve(spec: str, where: str = "controller") -> ControllerEntry:
+    """Return the controller ``spec`` names: built-in, installed plugin, or class spec.
 
     Args:
-        controller: One of :data:`CONTROLLER_NAMES`.
-        gains: Gain name -> value.
+        spec: A built-in name, an entry-point name of group ``baornn.controllers``,
+            ``MODULE:CLASS`` or ``FILE.py:CLASS``.
+        where: Prefix of error messages (``command line: --controller``).
+
+    Raises:
+        ConfigError: Unknown name, or a plugin that does not load (one line).
     """
-    allowed = GAIN_NAMES[controller]
-    for name in gains:
-        if name not in allowed:
-            raise ConfigError(
-                f"gains: {name}: unknown gain for controller '{controller}' "
-                f"(allowed: {', '.join(allowed) or 'none; use its own options'})"
-            )
+    if spec in CONTROLLERS:
+        return CONTROLLERS[spec]
+    cls = load_spec(spec, where) if is_spec(spec) else load_entry_point(spec, where)
+    if cls is None:
+        plugins = installed()
+        extra = f", installed plugins ({', '.join(plugins)})" if plugins else ""
+        raise ConfigError(
+            f"{where}: unknown {spec!r} (allowed: {', '.join(CONTROLLERS)}{extra}, "
+            "or a class as MODULE:CLASS or FILE.py:CLASS)"
+        )
+    gains = getattr(cls, "gains", None)
+    if gains is not None and not (isinstance(gains, type) and dataclasses.is_dataclass(gains)):
+        raise ConfigError(f"{where}: {spec}: its gains attribute must be a dataclass or None")
+    doc = (cls.__doc__ or "").strip().splitlines()
+    build: Callable[[Setup], Controller] = cls.from_setup  # type: ignore[attr-defined]
+    return ControllerEntry(spec, doc[0] if doc else cls.__name__, gains, build)
+
+
+def check_gains(
+    controller: str | ControllerEntry, gains: Mapping[str, float], where: str = "gains"
+) -> Any:
+    """Return ``controller``'s gains dataclass filled from ``gains`` (None if it has none).
+
+    Args:
+        controller: A name :func:`resolve` accepts, or its entry.
+        gains: Gain name -> value.
+        where: Prefix of error messages: the file key or flag (``run.yaml: gains``, ``--gain``).
+
+    Raises:
+        ConfigError: A gain the controller does not accept, or one out of range.
+    """
+    entry = controller if isinstance(controller, ControllerEntry) else resolve(controller)
+    try:
+        return build_gains(entry.gains, gains, entry.name)
+    except (ConfigError, ValueError, TypeError) as exc:  # messages "[gains: ]NAME: ..."
+        text = " ".join(str(exc).split())
+        raise ConfigError(f"{where}: {text.removeprefix('gains: ')}") from None
+
+
+def check_controller(config: RunConfig) -> ControllerEntry:
+    """Resolve a run's controller and check its gains, naming the file or flag that set them.
+
+    Raises:
+        ConfigError: ``run.yaml: controller: ...``, ``command line: --gain: K: ...``, ...
+    """
+    entry = resolve(config.controller, config.origin("controller"))
+    check_gains(entry, config.gains, config.origin("gains"))
+    return entry
+
+
+def setup(exp: Experiment, objective: Objective, gains: Any) -> Setup:
+    """Return the :class:`Setup` controllers of ``exp`` are built from."""
+    cfg = exp.config
+    return Setup(objective, cfg.ts, np.random.default_rng(cfg.seed), cfg.params, gains)
 
 
 def make_controller(exp: Experiment, objective: Objective) -> Controller:
@@ -58,8 +170,8 @@ def make_controller(exp: Experiment, objective: Objective) -> Controller:
         ConfigError: A gain the controller does not accept, or one out of range.
     """
     cfg = exp.config
-    gains: Mapping[str, float] = getattr(cfg, "gains", None) or {}
-    return build_controller(cfg.controller, exp, objective, gains)
+    entry = resolve(cfg.controller, cfg.origin("controller"))
+    return entry.build(setup(exp, objective, check_gains(entry, cfg.gains, cfg.origin("gains"))))
 
 
 def build_controller(
@@ -68,7 +180,7 @@ def build_controller(
     """Build controller ``name`` for ``exp`` with ``gains``, whatever the config names.
 
     Args:
-        name: One of :data:`CONTROLLER_NAMES`.
+        name: A name :func:`resolve` accepts.
         exp: The prepared experiment (sampling time, seed, BAORNN parameters).
         objective: The objective bound to the experiment.
         gains: Gain name -> value; unspecified gains keep their defaults.
@@ -76,16 +188,10 @@ def build_controller(
     Raises:
         ConfigError: Unknown controller, a gain it does not accept, or one out of range.
     """
-    cfg = exp.config
-    if name not in CONTROLLER_NAMES:
-        raise ConfigError(f"controller: unknown {name!r} (allowed: {', '.join(CONTROLLER_NAMES)})")
-    check_gains(name, gains)
-    if name == "jmpi":
-        return Jmpi(objective, build_gains(JmpiGains, gains, name), cfg.ts)
-    if name == "jmpi-nullspace":
-        return JmpiNullspace(objective, build_gains(NullspaceGains, gains, name), cfg.ts)
-    if name == "qp":
-        return Qp(objective, build_gains(QpGains, gains, name), cfg.ts)
-    p = cfg.params
-    bg = BaornnGains(p.c1, p.c2, p.iterations, p.antenna_from_tracking)
-    return Baornn(objective, bg, np.random.default_rng(cfg.seed))
+    entry = resolve(name)
+    return entry.build(setup(exp, objective, check_gains(entry, gains)))
+
+
+def short_name(spec: str) -> str:
+    """A controller's name for file names: the class of ``MODULE:CLASS``, else ``spec``."""
+    return spec.rpartition(":")[2] if is_spec(spec) else spec

@@ -1,8 +1,10 @@
-"""Exact link–obstacle distances between convex hulls (python-fcl stays in here).
+"""Exact link–obstacle and link–link distances between convex hulls (python-fcl stays in here).
 
 Every link is the convex hull of its collision points (link frame); every
-obstacle is the convex hull of its core points grown by a radius (see
-:mod:`baornn_cli.inputs.scene`). Only fcl ``Convex``–``Convex`` queries are used — fcl
+obstacle part is the convex hull of its core points grown by a radius (see
+:mod:`baornn_cli.inputs.scene`); a link's distance to an obstacle is the minimum over its
+parts. Moving obstacles are placed by :meth:`CollisionWorld.set_pose`.
+Only fcl ``Convex``–``Convex`` queries are used — fcl
 gets ``Convex`` against its primitives wrong (a unit cube as ``Convex`` 3 m from
 a unit ``Box``: 2.449 instead of 2.0), so spheres and capsules are a 1- or
 2-vertex ``Convex`` plus a radius, boxes their 8 corners.
@@ -75,8 +77,9 @@ class CollisionWorld:
     Attributes:
         n_links: Number of links L.
         link_hulls: Hull vertices of each link, link frame [m], each (V, 3).
-        obstacle_hulls: Hull vertices of each obstacle, world frame [m], each (V, 3)
-            (for spheres and capsules: of their display mesh).
+        obstacle_hulls: Hull vertices of each obstacle part, world frame at the current
+            poses [m], each (V, 3) (for spheres and capsules: of their display mesh).
+        part_obstacle: Obstacle index of each part, shape (J,).
     """
 
     def __init__(self, link_points: Sequence[np.ndarray], scene: Scene) -> None:
@@ -108,31 +111,67 @@ class CollisionWorld:
             [np.vstack([v, np.repeat(v[:1], vmax - len(v), axis=0)]) for v in self.link_hulls]
         ).reshape(-1, vmax, 3)
 
+        # One entry per obstacle part (obstacle-major), world frame at t = 0 (see set_pose).
         self._obs_core: list[np.ndarray] = []
         self._obs_hull: list[Hull | None] = []
         self._obs_radius: list[float] = []
         self._obs_core_t: list[np.ndarray] = []  # (3, V) for batched supports
         self._obs_objs = []
         self.obstacle_hulls: list[np.ndarray] = []
-        for o in scene.obstacles:
-            if o.radius > 0:
-                hull = None
-                core = np.asarray(o.core, float)
-                self._obs_objs.append(_fcl_convex(core, None))
-                try:
-                    self.obstacle_hulls.append(convex_hull(o.vertices).vertices)
-                except ValueError:  # no display mesh: show the core
+        part_obstacle: list[int] = []
+        self._pose0: list[np.ndarray] = []  # inverse world pose of each obstacle at t = 0
+        for i, o in enumerate(scene.obstacles):
+            R0, t0 = o.pose[:3, :3], o.pose[:3, 3]
+            inv = np.eye(4)  # the inverse of the rigid pose at t = 0
+            inv[:3, :3], inv[:3, 3] = R0.T, -R0.T @ t0
+            self._pose0.append(inv)
+            for part in o.parts:
+                world = np.asarray(part, float) @ R0.T + t0
+                if o.radius > 0:
+                    hull = None
+                    core = world
+                    self._obs_objs.append(_fcl_convex(core, None))
+                    try:
+                        self.obstacle_hulls.append(convex_hull(o.vertices).vertices)
+                    except ValueError:  # no display mesh: show the core
+                        self.obstacle_hulls.append(core)
+                else:
+                    hull = convex_hull(world)
+                    core = hull.vertices
+                    self._obs_objs.append(_fcl_convex(core, hull.faces))
                     self.obstacle_hulls.append(core)
-            else:
-                hull = convex_hull(o.core)
-                core = hull.vertices
-                self._obs_objs.append(_fcl_convex(core, hull.faces))
-                self.obstacle_hulls.append(core)
-            self._obs_core.append(core)
-            self._obs_core_t.append(np.ascontiguousarray(core.T))
-            self._obs_hull.append(hull)
-            self._obs_radius.append(float(o.radius))
+                self._obs_core.append(core)
+                self._obs_core_t.append(np.ascontiguousarray(core.T))
+                self._obs_hull.append(hull)
+                self._obs_radius.append(float(o.radius))
+                part_obstacle.append(i)
+        self.part_obstacle = np.array(part_obstacle, dtype=np.intp)
+        self._parts_of = [
+            [j for j, i in enumerate(part_obstacle) if i == k] for k in range(len(scene.obstacles))
+        ]
+        self._core0 = list(self._obs_core)
+        self._hull0 = list(self._obs_hull)
+        self._shown0 = list(self.obstacle_hulls)
         self._req = fcl.DistanceRequest(enable_nearest_points=True, enable_signed_distance=True)
+
+    def set_pose(self, obstacle: int, pose: np.ndarray) -> None:
+        """Move obstacle ``obstacle`` (scene index) to world pose ``pose``, shape (4, 4).
+
+        Every part, its bounds and its fcl object follow; poses are absolute (not incremental).
+        """
+        D = np.asarray(pose, float) @ self._pose0[obstacle]
+        R, t = D[:3, :3], D[:3, 3]
+        for j in self._parts_of[obstacle]:
+            core = self._core0[j] @ R.T + t
+            self._obs_core[j] = core
+            self._obs_core_t[j] = np.ascontiguousarray(core.T)
+            self.obstacle_hulls[j] = self._shown0[j] @ R.T + t
+            h0 = self._hull0[j]
+            if h0 is not None:
+                n = h0.normals @ R.T
+                self._obs_hull[j] = Hull(core, h0.faces, n, h0.offsets + n @ t)
+            self._obs_objs[j].setRotation(R)
+            self._obs_objs[j].setTranslation(t)
 
     # ---------------------------------------------------------------- bounds
     def lower_bounds(self, T_links_batch: np.ndarray) -> np.ndarray:
@@ -184,9 +223,24 @@ class CollisionWorld:
         Returns:
             ``(d (k,), p_link (k, 3), p_obstacle (k, 3))`` [m], world frame.
         """
+        d, pa, pb = self._part_table(R, t, links)
+        if d.shape[1] == 1:
+            return d[:, 0], pa[:, 0], pb[:, 0]
+        j = np.argmin(d, axis=1)
+        k = np.arange(len(j))
+        return d[k, j], pa[k, j], pb[k, j]
+
+    def _part_table(
+        self, R: np.ndarray, t: np.ndarray, links: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Exact distance of link ``links[i]`` at pose ``(R[i], t[i])`` to every obstacle part.
+
+        Returns:
+            ``(d (k, J), p_link (k, J, 3), p_obstacle (k, J, 3))`` [m], world frame.
+        """
         objs = [self._link_objs[li] for li in links]
         req, distance, result = self._req, fcl.distance, fcl.DistanceResult
-        best = best_a = best_b = np.zeros(0)
+        ds, pas, pbs = [], [], []
         for j, oobj in enumerate(self._obs_objs):
             dl: list[float] = []
             wl: list[np.ndarray] = []
@@ -205,12 +259,83 @@ class CollisionWorld:
                 side = np.where(d[:, None] > 0, 1.0, -1.0)
                 pb = pb + side * gap * (r / np.where(norm > 0, norm, 1.0))
                 d = d - r
-            if j == 0:
-                best, best_a, best_b = d, pa, pb
-                continue
-            better = d < best
-            best[better], best_a[better], best_b[better] = d[better], pa[better], pb[better]
-        return best, best_a, best_b
+            ds.append(d)
+            pas.append(pa)
+            pbs.append(pb)
+        return np.stack(ds, axis=1), np.stack(pas, axis=1), np.stack(pbs, axis=1)
+
+    def part_distances(self, T_links: np.ndarray) -> np.ndarray:
+        """Exact distance of every link to every obstacle part [m], shape (L, J).
+
+        Args:
+            T_links: World poses of the links, shape (L, 4, 4).
+        """
+        if not self._obs_objs or not self.n_links:
+            return np.full((self.n_links, len(self._obs_objs)), np.inf)
+        T = np.asarray(T_links, float)
+        return self._part_table(T[:, :3, :3], T[:, :3, 3], np.arange(self.n_links))[0]
+
+    # ------------------------------------------------------------------ self
+    def self_distances(self, T_links: np.ndarray, pairs: Sequence[tuple[int, int]]) -> np.ndarray:
+        """Exact distance between the link hulls of each pair ``(a, b)`` [m], shape (P,).
+
+        fcl's answer is certified as for obstacles (a separating slab of the same width),
+        else recomputed by the numpy GJK; ``<= 0`` in contact (fcl's EPA depth, or 0).
+
+        Args:
+            T_links: World poses of the links, shape (L, 4, 4).
+            pairs: Link index pairs.
+        """
+        T = np.asarray(T_links, float)
+        out = np.empty(len(pairs))
+        for n, (a, b) in enumerate(pairs):
+            oa, ob = self._link_objs[a], self._link_objs[b]
+            for obj, li in ((oa, a), (ob, b)):
+                obj.setRotation(T[li, :3, :3])
+                obj.setTranslation(T[li, :3, 3])
+            res = fcl.DistanceResult()
+            d = fcl.distance(oa, ob, self._req, res)
+            wa = self.link_hulls[a] @ T[a, :3, :3].T + T[a, :3, 3]
+            wb = self.link_hulls[b] @ T[b, :3, :3].T + T[b, :3, 3]
+            pa, pb = (np.asarray(p, float) for p in res.nearest_points)
+            gap = float(np.linalg.norm(pb - pa))
+            if d > 0 and gap > 0 and abs(gap - d) <= EXACT_TOL:
+                u = (pb - pa) / gap
+                lower = float((wb @ u).min() - (wa @ u).max())
+                if d - lower <= EXACT_TOL:
+                    out[n] = d
+                    continue
+            g = gjk_distance(wa, wb)[0]
+            out[n] = g if g > 0 else min(d, 0.0)
+        return out
+
+    def self_lower_bounds(
+        self, T_links: np.ndarray, pairs: Sequence[tuple[int, int]]
+    ) -> np.ndarray:
+        """Lower bounds of each pair's distance from the links' bounding capsules [m], (P,)."""
+        T = np.asarray(T_links, float)
+        ends = self._cap @ np.swapaxes(T[:, :3, :3], -1, -2) + T[:, None, :3, 3]  # (L, 2, 3)
+        a = np.array([p for p, _ in pairs], dtype=np.intp)
+        b = np.array([q for _, q in pairs], dtype=np.intp)
+        d = segment_segment_distance(ends[a, 0], ends[a, 1], ends[b, 0], ends[b, 1])
+        return np.asarray(d - self._cap_r[a] - self._cap_r[b])
+
+    def self_min_distance(self, T_links: np.ndarray, pairs: Sequence[tuple[int, int]]) -> float:
+        """Exact minimum of :meth:`self_distances`, skipping pairs whose bound cannot win.
+
+        Returns:
+            The minimum [m]; +inf without pairs.
+        """
+        if not len(pairs):
+            return float("inf")
+        lb = self.self_lower_bounds(T_links, pairs)
+        order = np.argsort(lb).tolist()
+        best = float("inf")
+        for k in order:
+            if lb[k] - (EXACT_TOL + BOUND_EPS) > best and lb[k] > 0:
+                break
+            best = min(best, float(self.self_distances(T_links, [pairs[k]])[0]))
+        return best
 
     def _certify(
         self,

@@ -1,8 +1,11 @@
 """Geometry engines: the only way the objective, controllers, loop and ``inspect`` see the world.
 
 For a configuration ``q`` an engine gives the end-effector position, every collision link's
-distance to the obstacles (the minimum over obstacles and their parts), the witness points of
-a link's closest pair, frame poses and point Jacobians. Two engines implement it:
+distance to the obstacles (the minimum over obstacles and their convex parts; per obstacle in
+:meth:`Engine.distance_table`), the distances of the self-collision pairs, the witness points
+of a link's closest pair, frame poses and point Jacobians. Obstacles are placed at the time
+given to :meth:`Engine.set_time` (once per control step; nothing to do for a static scene).
+Two engines implement it:
 
 - ``coal`` (the default, :mod:`baornn_cli.geometry.coal_engine`): a pinocchio model of the compiled
   chain and coal shapes; one ``computeDistances`` call does FK and every link–obstacle pair
@@ -25,70 +28,159 @@ import numpy as np
 
 from baornn_cli.errors import ConfigError
 from baornn_cli.geometry.convex import convex_hull
+from baornn_cli.geometry.self_pairs import adjacent_links
 from baornn_cli.inputs.config import ENGINES
 from baornn_cli.inputs.scene import Obstacle, Scene
 from baornn_cli.robot.model import Robot
 
-__all__ = ["ENGINES", "Engine", "make_engine", "obstacle_hull"]
+__all__ = ["ENGINES", "Engine", "adjacent_links", "make_engine", "obstacle_hull", "part_names"]
 
 
-def obstacle_hull(o: Obstacle) -> np.ndarray:
-    """World-frame vertices of an obstacle's hull as drawn by ``inspect`` [m], shape (V, 3).
+def obstacle_hull(o: Obstacle, part: int = 0, pose: np.ndarray | None = None) -> np.ndarray:
+    """World-frame vertices of one convex part of an obstacle as drawn by ``inspect`` [m], (V, 3).
 
-    A polytope's collision hull; for spheres and capsules the hull of their display mesh.
+    A polytope part's collision hull; for spheres and capsules the hull of their display mesh.
+
+    Args:
+        o: The obstacle.
+        part: Index into ``o.parts``.
+        pose: World pose of the obstacle frame, shape (4, 4); default ``o.pose`` (t = 0).
     """
+    T = o.pose if pose is None else np.asarray(pose, float)
     if o.radius > 0:
         try:
-            return convex_hull(o.vertices).vertices
+            local = (np.asarray(o.vertices, float) - o.pose[:3, 3]) @ o.pose[:3, :3]
+            pts = convex_hull(local).vertices
         except ValueError:  # no display mesh: show the core
-            return np.asarray(o.core, float)
-    return convex_hull(o.core).vertices
+            pts = np.asarray(o.parts[part], float)
+    else:
+        pts = convex_hull(o.parts[part]).vertices
+    return pts @ T[:3, :3].T + T[:3, 3]
+
+
+def part_names(scene: Scene) -> list[str]:
+    """Name of every obstacle part: ``name`` for a one-part obstacle, else ``name#k``."""
+    return [
+        o.name if len(o.parts) == 1 else f"{o.name}#{k}"
+        for o in scene.obstacles
+        for k in range(len(o.parts))
+    ]
 
 
 class Engine(ABC):
-    """Robot geometry against a static scene, queried by configuration.
+    """Robot geometry against a scene (static or moving), queried by configuration.
 
     Kinematics (poses, Jacobians) come from the robot's compiled chain in both engines;
-    subclasses answer the distance queries.
+    subclasses answer the distance queries. Obstacles are at their poses at the time last
+    given to :meth:`set_time` (t = 0 after construction).
 
     Attributes:
         robot: The robot (joints, limits, link names).
         scene: The obstacles.
         n_links: Number of collision links L (the order of every distance list).
+        n_obstacles: Number of obstacles O.
         link_hulls: Hull vertices of each collision link, link frame [m], each (V, 3).
+        part_obstacle: Obstacle index of each obstacle part, shape (J,) (parts obstacle-major).
+        self_collision: Whether self pairs are evaluated.
+        self_pairs: The self-collision pairs ``(a, b)`` of collision-link indices, ``a < b``:
+            not adjacent (:func:`adjacent_links`) and apart (distance > 0) at
+            ``robot.home``; empty when ``self_collision`` is off.
+        time: The time of the obstacle poses [s].
     """
 
     name: ClassVar[str]
 
-    def __init__(self, robot: Robot, scene: Scene) -> None:
+    def __init__(self, robot: Robot, scene: Scene, self_collision: bool = False) -> None:
         self.robot = robot
         self.scene = scene
         self.n_links = len(robot.collision_links)
+        self.n_obstacles = len(scene.obstacles)
         self.link_hulls = [link.hull for link in robot.collision_links]
         self._frames = np.asarray(robot.collision_frames, dtype=np.intp)
+        self.part_obstacle = np.array(
+            [i for i, o in enumerate(scene.obstacles) for _ in o.parts], dtype=np.intp
+        )
+        self._part_starts = np.searchsorted(self.part_obstacle, np.arange(self.n_obstacles))
+        self.self_collision = bool(self_collision)
+        self.self_pairs: list[tuple[int, int]] = []
+        self.time = 0.0
+        self._moving = [i for i, o in enumerate(scene.obstacles) if o.moving]
+
+    def _candidate_self_pairs(self) -> list[tuple[int, int]]:
+        """Non-adjacent collision-link pairs (before the home check), ``a < b``."""
+        adjacent = adjacent_links(self.robot)
+        n = self.n_links
+        return [(a, b) for a in range(n) for b in range(a + 1, n) if (a, b) not in adjacent]
+
+    @property
+    def moving(self) -> bool:
+        """Whether any obstacle moves (else :meth:`set_time` does nothing)."""
+        return bool(self._moving)
+
+    def set_time(self, t: float) -> None:
+        """Place every moving obstacle at its pose at time ``t`` [s] (no-op for a static scene).
+
+        Call once per control step, before its evaluations.
+        """
+        self.time = float(t)
+        if self._moving:
+            self._place([(i, self.scene.obstacles[i].pose_at(t)) for i in self._moving])
+
+    def _place(self, poses: list[tuple[int, np.ndarray]]) -> None:  # noqa: B027
+        """Move obstacles ``i`` to world poses ``(4, 4)`` (subclasses update their geometry)."""
+
+    def obstacle_poses(self) -> np.ndarray:
+        """World pose of every obstacle frame at :attr:`time`, shape (O, 4, 4)."""
+        return np.array([o.pose_at(self.time) for o in self.scene.obstacles], dtype=float).reshape(
+            -1, 4, 4
+        )
 
     @abstractmethod
     def ee_position(self, q: np.ndarray) -> np.ndarray:
         """End-effector position [m], shape (3,), for joint values ``q``, shape (m,)."""
 
     @abstractmethod
-    def evaluate(self, q: np.ndarray) -> tuple[np.ndarray, float, int]:
-        """End effector and minimum link distance in one query.
+    def evaluate(self, q: np.ndarray) -> tuple[np.ndarray, float, int, float]:
+        """End effector, minimum link–obstacle distance and minimum self distance in one query.
 
         Args:
             q: Joint values [rad or m], shape (m,).
 
         Returns:
-            ``(x_ee (3,), d_min, link)``: end-effector position [m], the smallest link
-            distance [m] and its link index; ``(x_ee, inf, -1)`` without obstacles or links.
+            ``(x_ee (3,), d_min, link, d_self)``: end-effector position [m], the smallest
+            distance between a collision link and an obstacle part [m], its link index
+            (``(inf, -1)`` without obstacles or links), and the smallest distance over
+            :attr:`self_pairs` [m] (``inf`` when self-collision is off or there are no pairs).
         """
 
     @abstractmethod
+    def distance_table(self, q: np.ndarray) -> np.ndarray:
+        """Distance of every collision link to every obstacle [m], shape (L, O).
+
+        Entry ``[l, o]`` is the minimum over obstacle o's parts.
+        """
+
     def link_distances(self, q: np.ndarray) -> np.ndarray:
         """Distance of every collision link to its nearest obstacle part [m], shape (L,).
 
         +inf everywhere for an empty scene.
         """
+        if not self.n_obstacles:
+            return np.full(self.n_links, np.inf)
+        return self.distance_table(q).min(axis=1)
+
+    def obstacle_distances(self, q: np.ndarray) -> np.ndarray:
+        """Distance of every obstacle to its nearest collision link [m], shape (O,).
+
+        +inf everywhere without collision links.
+        """
+        if not self.n_links:
+            return np.full(self.n_obstacles, np.inf)
+        return self.distance_table(q).min(axis=0)
+
+    @abstractmethod
+    def self_distances(self, q: np.ndarray) -> np.ndarray:
+        """Distance of each self pair (:attr:`self_pairs` order) [m], shape (P,)."""
 
     @abstractmethod
     def closest_points(self, q: np.ndarray, link: int) -> tuple[np.ndarray, np.ndarray, float]:
@@ -127,12 +219,31 @@ class Engine(ABC):
         return self.robot.point_jacobian(q, int(self._frames[link]), p_world, poses=poses)
 
     def obstacle_hulls(self) -> list[np.ndarray]:
-        """World-frame hull vertices of each obstacle [m] (see :func:`obstacle_hull`)."""
-        return [obstacle_hull(o) for o in self.scene.obstacles]
+        """World-frame hull vertices of each obstacle part at :attr:`time` [m], each (V, 3).
+
+        One entry per convex part, obstacle-major (see :func:`obstacle_hull`); named by
+        :meth:`obstacle_hull_names`.
+        """
+        poses = self.obstacle_poses()
+        return [
+            obstacle_hull(o, k, poses[i])
+            for i, o in enumerate(self.scene.obstacles)
+            for k in range(len(o.parts))
+        ]
+
+    def obstacle_hull_names(self) -> list[str]:
+        """Name of each :meth:`obstacle_hulls` entry: ``name``, or ``name#k`` for part k."""
+        return part_names(self.scene)
 
 
-def make_engine(name: str, robot: Robot, scene: Scene) -> Engine:
+def make_engine(name: str, robot: Robot, scene: Scene, self_collision: bool = False) -> Engine:
     """Build engine ``name`` (one of :data:`ENGINES`) for a robot and scene.
+
+    Args:
+        name: ``"coal"`` or ``"fcl"``.
+        robot: The robot.
+        scene: The obstacles (at t = 0 until :meth:`Engine.set_time`).
+        self_collision: Also evaluate the self pairs (:attr:`Engine.self_pairs`).
 
     Raises:
         ConfigError: Unknown engine name.
@@ -140,9 +251,9 @@ def make_engine(name: str, robot: Robot, scene: Scene) -> Engine:
     if name == "coal":
         from baornn_cli.geometry.coal_engine import CoalEngine
 
-        return CoalEngine(robot, scene)
+        return CoalEngine(robot, scene, self_collision)
     if name == "fcl":
         from baornn_cli.geometry.fcl_engine import FclEngine
 
-        return FclEngine(robot, scene)
+        return FclEngine(robot, scene, self_collision)
     raise ConfigError(f"engine: unknown {name!r} (allowed: {', '.join(ENGINES)})")

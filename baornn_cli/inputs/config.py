@@ -4,11 +4,12 @@ Values come from a run YAML file (``--config``) whose keys are the command-line
 flag names with underscores (``lambda``, ``dmin``, ``ee_link``, ...), then from
 command-line overrides, which win. Relative paths in a run file are relative to
 that file, except ``traj`` when it is a built-in name such as ``circle``.
-Defaults are the paper's, and our choices where it is silent (README, "Defaults").
+Defaults are the paper's, and our choices where it is silent (docs/method.md, "Defaults
+and why").
 
-To add a controller: append its name to :data:`CONTROLLERS`; to add a gain:
-add a field with a default to :class:`ControllerParams`, a range check in
-``_RANGES``, and the key is accepted by run files and overrides automatically.
+The keys, their flags and help are one table, :data:`~baornn_cli.inputs.run_options.RUN_OPTIONS`;
+to add an option, add a field with a default here (a range check in ``_RANGES`` if it needs
+one) and a row there. Controllers are listed in :mod:`baornn_cli.control.registry`.
 """
 
 from __future__ import annotations
@@ -21,10 +22,21 @@ from pathlib import Path
 from typing import Any
 
 from baornn_cli.errors import ConfigError
-from baornn_cli.inputs.userfiles import as_bool, as_int, as_mapping, as_number, as_str, read_yaml
+from baornn_cli.inputs.run_options import OPTION_OF_KEY, RUN_OPTIONS, flag_name
+from baornn_cli.inputs.userfiles import as_mapping, read_yaml
 
-CONTROLLERS: tuple[str, ...] = ("baornn", "jmpi", "jmpi-nullspace", "qp")
-"""Controller names ``RunConfig.controller`` may take."""
+__all__ = [
+    "DMIN_PLAUSIBLE",
+    "ENGINES",
+    "RUN_DEFAULTS",
+    "RUN_KEYS",
+    "TS_DESIGN_RANGE",
+    "ControllerParams",
+    "RunConfig",
+    "flag_name",
+    "load_run_config",
+    "run_command",
+]
 
 ENGINES: tuple[str, ...] = ("coal", "fcl")
 """Geometry engines ``RunConfig.engine`` may take (see :mod:`baornn_cli.geometry.engine`)."""
@@ -57,6 +69,7 @@ _RANGES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "ts": (lambda v: v > 0, "ts > 0 [s]"),
     "seed": (lambda v: v >= 0, "integer ≥ 0"),
     "duration": (lambda v: v is None or v >= 0, "duration ≥ 0 [s], or null for the whole path"),
+    "dself_min": (lambda v: v >= 0, "dself_min ≥ 0 [m]"),
 }
 
 
@@ -84,7 +97,7 @@ def _validate(obj: Any) -> None:
 
 @dataclass(frozen=True, slots=True)
 class ControllerParams:
-    """Parameters of the BAORNN controller (eqs. 13, 16, 22, 23 of the paper).
+    """Parameters of the BAORNN controller (eqs. 13, 16, 22, 23; docs/method.md).
 
     Attributes:
         Lambda: Weight of the obstacle penalty ``Lambda / d^beta``, ≥ 0; 0 turns
@@ -122,7 +135,9 @@ class RunConfig:
         ee_link: End-effector link; None = the URDF's default.
         scene: Scene YAML; None = the shipped default scene.
         package_paths: Directories searched for ``package://`` meshes.
-        controller: One of :data:`CONTROLLERS`.
+        controller: A controller of :mod:`baornn_cli.control.registry`: a built-in or
+            plugin name, or ``MODULE:CLASS`` / ``FILE.py:CLASS`` (checked when the run
+            is prepared, not here).
         params: Controller parameters.
         ts: Control period Ts [s], > 0.
         seed: Seed of the controller's random generator, ≥ 0.
@@ -134,6 +149,8 @@ class RunConfig:
         gains: Controller-specific gains by name (baseline controllers; see
             ``baornn_cli.control.registry.GAIN_NAMES``).
         engine: Geometry engine, one of :data:`ENGINES`.
+        self_collision: Also keep the arm's non-adjacent links apart (link–link pairs).
+        dself_min: Minimum link–link distance [m] with ``self_collision``, ≥ 0.
         origins: Where each value was set, by run-file key: the message prefix naming it
             (``"command line: --dmin"``, ``"run.yaml: dmin"``); keys left at their
             defaults are absent. Not part of the config's value (ignored by ``==``).
@@ -154,17 +171,15 @@ class RunConfig:
     out: Path | None = None
     gains: Mapping[str, float] = field(default_factory=dict)
     engine: str = "coal"
+    self_collision: bool = False
+    dself_min: float = 0.005
     origins: Mapping[str, str] = field(default_factory=dict, compare=False, repr=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.traj, str) or not self.traj.strip():
             raise _RangeError("RunConfig", "traj", "expected a trajectory name or file path")
-        if self.controller not in CONTROLLERS:
-            raise _RangeError(
-                "RunConfig",
-                "controller",
-                f"unknown {self.controller!r} (allowed: {', '.join(CONTROLLERS)})",
-            )
+        if not isinstance(self.controller, str) or not self.controller.strip():
+            raise _RangeError("RunConfig", "controller", "expected a controller name")
         if self.engine not in ENGINES:
             raise _RangeError(
                 "RunConfig", "engine", f"unknown {self.engine!r} (allowed: {', '.join(ENGINES)})"
@@ -226,93 +241,10 @@ class RunConfig:
         return _build({k: (v, source, k, base_dir) for k, v in data.items()}, source)
 
 
-def _as_path(value: Any, where: str, base: Path | None) -> Path:
-    p = Path(value).expanduser() if isinstance(value, Path) else Path(as_str(value, where, _E))
-    return p if base is None or p.is_absolute() else base / p.expanduser()
-
-
-def _as_traj(value: Any, where: str, base: Path | None) -> str:
-    from baornn_cli.inputs.trajectory import is_builtin_name  # deferred: keeps config light
-
-    text = str(value) if isinstance(value, Path) else as_str(value, where, _E)
-    if isinstance(value, str) and is_builtin_name(text):
-        return text
-    return str(_as_path(text, where, base))
-
-
-def _as_q0(value: Any, where: str, base: Path | None) -> tuple[float, ...]:
-    if isinstance(value, str):
-        try:
-            return tuple(float(v) for v in value.split(","))
-        except ValueError:
-            raise _E(f"{where}: expected comma-separated numbers, got {value!r}") from None
-    if not isinstance(value, list | tuple) or not value:
-        raise _E(f"{where}: expected a list of joint values, got {value!r}")
-    return tuple(as_number(v, f"{where}[{i}]", _E) for i, v in enumerate(value))
-
-
-def _as_gains(value: Any, where: str, base: Path | None) -> dict[str, float]:
-    if isinstance(value, list | tuple):  # command line: ["K=20", ...]
-        pairs: dict[str, Any] = {}
-        for item in value:
-            name, sep, number = str(item).partition("=")
-            if not sep or not name.strip():
-                raise _E(f"{where}: expected NAME=VALUE, got {item!r}")
-            try:
-                pairs[name.strip()] = float(number)
-            except ValueError:
-                raise _E(f"{where}: {name.strip()}: expected a number, got {number!r}") from None
-        value = pairs
-    data = as_mapping(value, where, _E)
-    return {str(k): as_number(v, f"{where}: {k}", _E) for k, v in data.items()}
-
-
-def _as_paths(value: Any, where: str, base: Path | None) -> tuple[Path, ...]:
-    items = value if isinstance(value, list | tuple) else [value]
-    return tuple(_as_path(v, f"{where}[{i}]", base) for i, v in enumerate(items))
-
-
 _E = ConfigError
-_Parse = Callable[[Any, str, Path | None], Any]
 _PARAM_FIELDS = {f.name for f in dataclasses.fields(ControllerParams)}
-
-
-def _scalar(check: Callable[[Any, str, type[ConfigError]], Any]) -> _Parse:
-    return lambda v, where, base: check(v, where, _E)
-
-
-def _key_table() -> dict[str, tuple[str, _Parse]]:
-    """Run-file key -> (dataclass field, parser); parameter keys derived from the fields."""
-    parse: dict[str, _Parse] = {
-        "float": _scalar(as_number),
-        "int": _scalar(as_int),
-        "bool": _scalar(as_bool),
-    }
-    keys: dict[str, tuple[str, _Parse]] = {
-        "traj": ("traj", _as_traj),
-        "urdf": ("urdf", _as_path),
-        "ee_link": ("ee_link", _scalar(as_str)),
-        "scene": ("scene", _as_path),
-        "package_paths": ("package_paths", _as_paths),
-        "controller": ("controller", _scalar(as_str)),
-    }
-    for f in dataclasses.fields(ControllerParams):
-        keys["lambda" if f.name == "Lambda" else f.name] = (f.name, parse[str(f.type)])
-    keys.update(
-        {
-            "ts": ("ts", parse["float"]),
-            "seed": ("seed", parse["int"]),
-            "q0": ("q0", _as_q0),
-            "duration": ("duration", parse["float"]),
-            "out": ("out", _as_path),
-            "gains": ("gains", _as_gains),
-            "engine": ("engine", _scalar(as_str)),
-        }
-    )
-    return keys
-
-
-_KEYS = _key_table()
+_KEYS = {o.key: (o.field, o.parse) for o in RUN_OPTIONS}
+"""Run-file key -> (dataclass field, parser)."""
 RUN_KEYS: tuple[str, ...] = tuple(_KEYS)
 """Keys a run YAML file (and ``load_run_config`` overrides) may use."""
 
@@ -350,14 +282,6 @@ def _build(entries: Mapping[str, tuple[Any, str, str, Path | None]], source: str
         raise ConfigError(f"{src}: {label}: {exc.problem}") from None
 
 
-_FLAGS = {"gains": "--gain", "package_paths": "--package-path"}  # flags not named like keys
-
-
-def flag_name(key: str) -> str:
-    """Return the ``baornn run`` flag of run-file key ``key`` (``ee_link`` -> ``--ee-link``)."""
-    return _FLAGS.get(key, "--" + key.replace("_", "-"))
-
-
 def load_run_config(path: Path | None, overrides: Mapping[str, Any]) -> RunConfig:
     """Read a run YAML file, then apply overrides (the command line), which win.
 
@@ -381,3 +305,28 @@ def load_run_config(path: Path | None, overrides: Mapping[str, Any]) -> RunConfi
             continue
         entries[key] = (value, "command line", flag_name(key), None)
     return _build(entries, str(path) if path is not None else "command line")
+
+
+def run_command(config: RunConfig) -> list[str]:
+    """Return a ``baornn run`` command line that makes ``config`` (its non-default options).
+
+    ``load_run_config(None, <that command line's options>) == config``; a sweep records it
+    in each run's metadata, so a single run of the sweep can be redone by hand.
+    """
+    argv = ["baornn", "run"]
+    default = RunConfig(traj=config.traj).to_dict()
+    for key, value in config.to_dict().items():
+        if value == default[key] and key != "traj":
+            continue
+        opt = OPTION_OF_KEY[key]
+        if opt.kind == "bool":
+            argv.append(opt.flags[0] if value else opt.flags[1])
+        elif key == "gains":
+            argv += [a for name, v in value.items() for a in (opt.flag, f"{name}={v!r}")]
+        elif key == "package_paths":
+            argv += [a for p in value for a in (opt.flag, p)]
+        elif key == "q0":
+            argv += [opt.flag, ",".join(repr(v) for v in value)]
+        else:
+            argv += [opt.flag, repr(value) if isinstance(value, float) else str(value)]
+    return argv

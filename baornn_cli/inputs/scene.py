@@ -1,32 +1,39 @@
-"""Obstacles from a scene YAML file: meshes or primitives, posed and scaled.
+"""Obstacles from a scene YAML file: meshes, point clouds or primitives, posed, scaled, moving.
 
 A scene file is a YAML list of obstacles, or a mapping with the key
 ``obstacles:`` holding that list. Each obstacle has::
 
     name: rock                   # optional, default obstacle_N (N = index)
-    mesh: obstacle.stl           # STL/OBJ, relative to the scene file, or one primitive:
+    mesh: obstacle.stl           # STL/OBJ, relative to the scene file, or one of:
+    # points: scan.ply           (a point cloud: .ply, .xyz, .csv or .npy (N, 3); its hull)
     # box: {size: [x, y, z]}  sphere: {radius: r}  cylinder: {radius: r, length: l}
     # capsule: {radius: r, length: l}     (length = of the straight part, along z)
     position: [x, y, z]          # [m], default [0, 0, 0]
     rpy: [roll, pitch, yaw]      # [rad], fixed axes XYZ as in URDF: R = Rz(y) Ry(p) Rx(r)
     quaternion: [x, y, z, w]     # alternative to rpy (not both); must have unit norm
     scale: 1.0                   # scalar or [sx, sy, sz], applied in the obstacle frame
-    convex_decomposition: false  # true is rejected: split the mesh into convex files
+    decompose: false             # meshes only: true or {threshold: 0.05, max_hulls: -1}
+    motion: ...                  # instead of position: the origin over time (any trajectory
+                                 # form, see baornn_cli.inputs.motion)
+    spin: [wx, wy, wz]           # [rad/s] about the origin, world axes; default none
 
-World point = R (scale * v) + position. The collision geometry of an obstacle is
-the convex hull of its vertices (a non-convex mesh is replaced by its hull, the
-paper's choice) or an exact primitive. The coal engine (the default) uses the
-primitives exactly (``Obstacle.dims``). The fcl engine uses ``core`` grown by
-``radius``: spheres and capsules are exactly a point or a segment plus a radius; a
-box is its 8 corners; a cylinder is the prism of a regular 32-gon *circumscribing*
-its circle (conservative: distances are at most ``radius * (1/cos(pi/32) - 1)``
-≈ 0.5 % of the radius too small).
+World point at time t = R(t) (scale * v) + p(t) (:meth:`Obstacle.pose_at`); without ``motion``
+and ``spin``, R and p are constant. The collision geometry of an obstacle is a list of convex
+parts (:attr:`Obstacle.parts`): one, the convex hull of its vertices (a non-convex mesh is
+replaced by its hull, the paper's choice; a point cloud by the hull of its points), or with
+``decompose`` the CoACD parts of a mesh (:mod:`baornn_cli.geometry.decompose`), or an exact
+primitive. The coal engine (the default) uses the primitives exactly (``Obstacle.dims``). The
+fcl engine uses ``core`` grown by ``radius``: spheres and capsules are exactly a point or a
+segment plus a radius; a box is its 8 corners; a cylinder is the prism of a regular 32-gon
+*circumscribing* its circle (conservative: distances are at most
+``radius * (1/cos(pi/32) - 1)`` ≈ 0.5 % of the radius too small).
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
+import sys
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -36,48 +43,65 @@ import numpy as np
 from baornn_cli.cache import cached
 from baornn_cli.errors import SceneError, where
 from baornn_cli.geometry.convex import convex_hull
+from baornn_cli.inputs.motion import Motion, parse_motion
+from baornn_cli.inputs.pointcloud import read_points
 from baornn_cli.inputs.resources import default_scene
+from baornn_cli.inputs.shapes import (
+    CYLINDER_SIDES,
+    SHAPES,
+    decompose_params,
+    positive,
+    quaternion_matrix,
+    rpy_matrix,
+    shape,
+    vector,
+)
 from baornn_cli.inputs.userfiles import read_yaml
 
-CYLINDER_SIDES = 32
+__all__ = [
+    "CYLINDER_SIDES",
+    "Obstacle",
+    "Scene",
+    "load_scene",
+    "quaternion_matrix",
+    "rpy_matrix",
+]
+
 _KEYS = (
     "name",
-    "mesh",
-    "box",
-    "sphere",
-    "cylinder",
-    "capsule",
+    *SHAPES,
     "position",
     "rpy",
     "quaternion",
     "scale",
-    "convex_decomposition",
+    "decompose",
+    "motion",
+    "spin",
 )
-_SHAPES = {
-    "mesh": (),
-    "box": ("size",),
-    "sphere": ("radius",),
-    "cylinder": ("radius", "length"),
-    "capsule": ("radius", "length"),
-}
 
 
 @dataclass(frozen=True, slots=True)
 class Obstacle:
-    """One static obstacle in the world frame.
+    """One obstacle; every world-frame array is at t = 0.
 
     Attributes:
         name: Obstacle name (unique within the scene).
-        kind: "mesh", "box", "sphere", "cylinder" or "capsule".
-        pose: World pose of the obstacle frame, shape (4, 4).
-        vertices: Display mesh vertices, world frame [m], shape (V, 3).
+        kind: "mesh", "points", "box", "sphere", "cylinder" or "capsule".
+        pose: World pose of the obstacle frame at t = 0, shape (4, 4).
+        vertices: Display mesh vertices, world frame at t = 0 [m], shape (V, 3).
         faces: Display mesh triangles, shape (F, 3).
-        core: Collision core points, world frame [m], shape (C, 3): the collision
-            geometry is conv(core) grown by ``radius`` (C = 1 sphere, 2 capsule).
+        core: Collision core points, world frame at t = 0 [m], shape (C, 3): the collision
+            geometry (of a single-part obstacle) is conv(core) grown by ``radius``
+            (C = 1 sphere, 2 capsule).
         radius: Growth radius of the core [m] (0 for polytopes).
-        source: The mesh file for kind "mesh", else None.
+        source: The mesh or point-cloud file, else None.
         dims: Exact primitive dimensions, scaled [m]: box ``(x, y, z)`` (full sizes),
-            sphere ``(r,)``, cylinder and capsule ``(r, length)``; ``()`` for meshes.
+            sphere ``(r,)``, cylinder and capsule ``(r, length)``; ``()`` for meshes and points.
+        parts: The convex parts of the collision geometry, each the points whose hull it is,
+            in the obstacle frame (scaled; world = ``pose_at(t)`` applied) [m], each (P, 3);
+            each part is grown by ``radius``. One part (the core) unless decomposed. Filled
+            from ``core`` when not given.
+        motion: How the obstacle frame moves; None when static.
     """
 
     name: str
@@ -89,11 +113,28 @@ class Obstacle:
     radius: float
     source: Path | None = None
     dims: tuple[float, ...] = ()
+    parts: tuple[np.ndarray, ...] = ()
+    motion: Motion | None = None
+
+    def __post_init__(self) -> None:
+        if not self.parts:
+            R, t = self.pose[:3, :3], self.pose[:3, 3]
+            local = (np.asarray(self.core, dtype=float) - t) @ R
+            object.__setattr__(self, "parts", (local,))
+
+    @property
+    def moving(self) -> bool:
+        """Whether the obstacle moves (has a ``motion`` or ``spin``)."""
+        return self.motion is not None
+
+    def pose_at(self, t: float) -> np.ndarray:
+        """World pose of the obstacle frame at time ``t`` [s], shape (4, 4)."""
+        return self.pose.copy() if self.motion is None else self.motion.pose(t)
 
 
 @dataclass(frozen=True, slots=True)
 class Scene:
-    """The static obstacles of a run (possibly none).
+    """The obstacles of a run (possibly none).
 
     Attributes:
         obstacles: The obstacles, file order.
@@ -103,47 +144,27 @@ class Scene:
     obstacles: tuple[Obstacle, ...]
     path: Path | None = None
 
-
-def rpy_matrix(rpy: np.ndarray) -> np.ndarray:
-    """Rotation matrix of URDF fixed-axis roll-pitch-yaw: ``Rz(yaw) Ry(pitch) Rx(roll)``."""
-    r, p, y = (float(v) for v in rpy)
-    cr, sr, cp, sp, cy, sy = (
-        math.cos(r),
-        math.sin(r),
-        math.cos(p),
-        math.sin(p),
-        math.cos(y),
-        math.sin(y),
-    )
-    return np.array(
-        [
-            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr],
-        ]
-    )
+    @property
+    def moving(self) -> bool:
+        """Whether any obstacle moves."""
+        return any(o.moving for o in self.obstacles)
 
 
-def quaternion_matrix(q: np.ndarray) -> np.ndarray:
-    """Rotation matrix of a unit quaternion ``[x, y, z, w]``."""
-    x, y, z, w = (float(v) for v in q)
-    return np.array(
-        [
-            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-        ]
-    )
+def _stderr(line: str) -> None:
+    print(line, file=sys.stderr, flush=True)
 
 
-def load_scene(path: Path | None = None) -> Scene:
+def load_scene(path: Path | None = None, progress: Callable[[str], None] | None = _stderr) -> Scene:
     """Load and validate a scene file.
 
     Args:
         path: Scene YAML; None loads the shipped default scene.
+        progress: Receives a one-line message while a mesh is decomposed (a slow CoACD run,
+            not a cached one); default: printed to stderr; None: silent.
 
     The loaded scene is kept in the load cache (:mod:`baornn_cli.cache`), validated by the
-    scene's and meshes' sizes and modification times.
+    sizes and modification times of the scene and the mesh, point-cloud and motion files it
+    names; decompositions are cached separately (:mod:`baornn_cli.geometry.decompose`).
 
     Raises:
         SceneError: One line naming the file and field of the first problem.
@@ -153,13 +174,17 @@ def load_scene(path: Path | None = None) -> Scene:
         raise SceneError(f"{path.resolve()}: scene file not found")
 
     def build() -> tuple[Scene, list[Path]]:
-        scene = _read_scene(path)
-        return scene, [path, *(o.source for o in scene.obstacles if o.source is not None)]
+        scene = _read_scene(path, progress)
+        files = [path]
+        for o in scene.obstacles:
+            files += [o.source] if o.source is not None else []
+            files += list(o.motion.files) if o.motion is not None else []
+        return scene, files
 
     return dataclasses.replace(cached("scene", (str(path.resolve()),), build), path=path)
 
 
-def _read_scene(path: Path) -> Scene:
+def _read_scene(path: Path, progress: Callable[[str], None] | None = None) -> Scene:
     """Parse and validate a scene file (see :func:`load_scene`)."""
     data = read_yaml(path, SceneError)  # the same reader (and 1e-3 floats) as run files
     if isinstance(data, dict):
@@ -171,7 +196,7 @@ def _read_scene(path: Path) -> Scene:
         data = []
     if not isinstance(data, list):
         raise SceneError(f"{where(path, 'obstacles')}: expected a list of obstacles")
-    obstacles = tuple(_obstacle(path, i, item) for i, item in enumerate(data))
+    obstacles = tuple(_obstacle(path, i, item, progress) for i, item in enumerate(data))
     names = [o.name for o in obstacles]
     for i, n in enumerate(names):
         if n in names[:i]:
@@ -179,85 +204,96 @@ def _read_scene(path: Path) -> Scene:
     return Scene(obstacles, path)
 
 
-def _vector(src: Path, field: str, value: Any, n: int) -> np.ndarray:
-    ok = (
-        isinstance(value, list)
-        and len(value) == n
-        and all(isinstance(v, int | float) and not isinstance(v, bool) for v in value)
-    )
-    if not ok:
-        raise SceneError(f"{where(src, field)}: expected a list of {n} numbers, got {value!r}")
-    arr = np.asarray(value, dtype=float)
-    if not np.isfinite(arr).all():
-        raise SceneError(f"{where(src, field)}: values must be finite, got {value!r}")
-    return arr
-
-
-def _positive(src: Path, field: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        raise SceneError(f"{where(src, field)}: expected a number, got {value!r}")
-    if not math.isfinite(value) or value <= 0:
-        raise SceneError(f"{where(src, field)}: must be finite and > 0, got {value!r}")
-    return float(value)
-
-
-def _obstacle(src: Path, i: int, item: Any) -> Obstacle:
-    at = f"obstacles[{i}]"
-    if not isinstance(item, dict):
-        raise SceneError(f"{where(src, at)}: expected a mapping with a shape and a pose")
-    for key in item:
-        if key not in _KEYS:
-            raise SceneError(
-                f"{where(src, f'{at}.{key}')}: unknown key (allowed: {', '.join(_KEYS)})"
-            )
-    shapes = [k for k in _SHAPES if k in item]
-    if len(shapes) != 1:
-        raise SceneError(
-            f"{where(src, at)}: needs exactly one of {', '.join(_SHAPES)}, got {shapes or 'none'}"
-        )
-    kind = shapes[0]
-    name = item.get("name", f"obstacle_{i}")
-    if not isinstance(name, str) or not name:
-        raise SceneError(f"{where(src, f'{at}.name')}: expected a non-empty string")
-    if item.get("convex_decomposition", False) not in (False, True):
-        raise SceneError(f"{where(src, f'{at}.convex_decomposition')}: expected true or false")
-    if item.get("convex_decomposition", False):
-        raise SceneError(
-            f"{where(src, f'{at}.convex_decomposition')}: not supported (allowed: "
-            "false; non-convex meshes use their convex hull — split the mesh into "
-            "convex files for a tighter fit)"
-        )
-    position = _vector(src, f"{at}.position", item.get("position", [0, 0, 0]), 3)
+def _rotation(src: Path, at: str, item: dict[str, Any]) -> np.ndarray:
     if "rpy" in item and "quaternion" in item:
         raise SceneError(f"{where(src, at)}: give rpy or quaternion, not both")
     if "quaternion" in item:
-        q = _vector(src, f"{at}.quaternion", item["quaternion"], 4)
+        q = vector(src, f"{at}.quaternion", item["quaternion"], 4)
         norm = float(np.linalg.norm(q))
         if abs(norm - 1) > 1e-3:
             raise SceneError(
                 f"{where(src, f'{at}.quaternion')}: norm {norm:.6g} is not 1 (order x, y, z, w)"
             )
-        rot = quaternion_matrix(q / norm)
-    else:
-        rot = rpy_matrix(_vector(src, f"{at}.rpy", item.get("rpy", [0, 0, 0]), 3))
+        return quaternion_matrix(q / norm)
+    return rpy_matrix(vector(src, f"{at}.rpy", item.get("rpy", [0, 0, 0]), 3))
+
+
+def _obstacle(
+    src: Path, i: int, item: Any, progress: Callable[[str], None] | None = None
+) -> Obstacle:
+    at = f"obstacles[{i}]"
+    if not isinstance(item, dict):
+        raise SceneError(f"{where(src, at)}: expected a mapping with a shape and a pose")
+    for key in item:
+        if key == "convex_decomposition":
+            raise SceneError(
+                f"{where(src, f'{at}.convex_decomposition')}: renamed (allowed: decompose: "
+                "true or {threshold: 0.05} on a mesh)"
+            )
+        if key not in _KEYS:
+            raise SceneError(
+                f"{where(src, f'{at}.{key}')}: unknown key (allowed: {', '.join(_KEYS)})"
+            )
+    shapes = [k for k in SHAPES if k in item]
+    if len(shapes) != 1:
+        raise SceneError(
+            f"{where(src, at)}: needs exactly one of {', '.join(SHAPES)}, got {shapes or 'none'}"
+        )
+    kind = shapes[0]
+    name = item.get("name", f"obstacle_{i}")
+    if not isinstance(name, str) or not name:
+        raise SceneError(f"{where(src, f'{at}.name')}: expected a non-empty string")
+    params = decompose_params(src, at, kind, item.get("decompose", False))
+    position = vector(src, f"{at}.position", item.get("position", [0, 0, 0]), 3)
+    rot = _rotation(src, at, item)
+    motion = parse_motion(src, at, item, position, rot)
+    if motion is not None:
+        position = motion.origin(0.0)
     raw_scale = item.get("scale", 1.0)
     if isinstance(raw_scale, list):
-        scale = _vector(src, f"{at}.scale", raw_scale, 3)
+        scale = vector(src, f"{at}.scale", raw_scale, 3)
         if (scale <= 0).any():
             raise SceneError(f"{where(src, f'{at}.scale')}: must be > 0, got {raw_scale!r}")
     else:
-        scale = np.full(3, _positive(src, f"{at}.scale", raw_scale))
+        scale = np.full(3, positive(src, f"{at}.scale", raw_scale))
     pose = np.eye(4)
     pose[:3, :3], pose[:3, 3] = rot, position
-    shape = _shape(src, f"{at}.{kind}", kind, item[kind], scale)
-    verts, faces, core, radius, mesh_path, dims = shape
+    parts: tuple[np.ndarray, ...] = ()
+    source: Path | None
+    dims: tuple[float, ...]
+    if kind == "points":
+        points, source = read_points(src, f"{at}.points", item["points"])
+        try:
+            hull = convex_hull(points * scale)
+        except ValueError as exc:
+            raise SceneError(
+                f"{where(src, f'{at}.points')}: point cloud {source} has no volume ({exc}; "
+                "allowed: points spanning 3-D)"
+            ) from exc
+        verts, faces, core = hull.vertices, hull.faces, hull.vertices
+        radius, dims = 0.0, ()
+    else:
+        verts, faces, core, radius, source, dims = shape(
+            src, f"{at}.{kind}", kind, item[kind], scale
+        )
     if kind == "mesh":
         try:
             convex_hull(core * scale)
         except ValueError as exc:
             raise SceneError(
-                f"{where(src, f'{at}.mesh')}: mesh {mesh_path} has no volume ({exc})"
+                f"{where(src, f'{at}.mesh')}: mesh {source} has no volume ({exc})"
             ) from exc
+        if params is not None:
+            assert source is not None
+            from baornn_cli.geometry.decompose import decompose_mesh
+
+            try:
+                raw = decompose_mesh(source, verts, faces, params, progress)
+            except (RuntimeError, ValueError) as exc:
+                raise SceneError(
+                    f"{where(src, f'{at}.decompose')}: CoACD failed on {source} ({exc})"
+                ) from exc
+            parts = tuple(p * scale for p in raw)
     to_world = rot @ np.diag(scale) if kind == "mesh" else rot
     return Obstacle(
         name,
@@ -267,89 +303,8 @@ def _obstacle(src: Path, i: int, item: Any) -> Obstacle:
         faces,
         core @ to_world.T + position,
         radius,
-        mesh_path,
+        source,
         dims,
+        parts,
+        motion,
     )
-
-
-def _shape(
-    src: Path, at: str, kind: str, spec: Any, scale: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, Path | None, tuple[float, ...]]:
-    """Return display (vertices, faces), core, radius, mesh file and exact dimensions.
-
-    Everything in the (scaled) obstacle frame.
-    """
-    import trimesh  # deferred: a cached scene needs no mesh library
-
-    if kind == "mesh":
-        return (*_mesh(src, at, spec), ())
-    if not isinstance(spec, dict):
-        raise SceneError(f"{where(src, at)}: expected a mapping with {', '.join(_SHAPES[kind])}")
-    for key in spec:
-        if key not in _SHAPES[kind]:
-            raise SceneError(
-                f"{where(src, f'{at}.{key}')}: unknown key (allowed: {', '.join(_SHAPES[kind])})"
-            )
-    for key in _SHAPES[kind]:
-        if key not in spec:
-            raise SceneError(f"{where(src, f'{at}.{key}')}: missing")
-    if kind == "box":
-        size = _vector(src, f"{at}.size", spec["size"], 3)
-        if (size <= 0).any():
-            raise SceneError(f"{where(src, f'{at}.size')}: must be > 0, got {spec['size']!r}")
-        box = trimesh.creation.box(extents=size * scale)
-        dims = tuple(float(v) for v in size * scale)
-        return box.vertices, box.faces, box.vertices.copy(), 0.0, None, dims
-    radius = _positive(src, f"{at}.radius", spec["radius"])
-    if kind == "sphere":
-        if np.ptp(scale) > 0:
-            raise SceneError(
-                f"{where(src, at)}: a sphere needs a uniform scale, got {scale.tolist()}"
-            )
-        r = radius * scale[0]
-        ball = trimesh.creation.icosphere(subdivisions=3, radius=r)
-        return ball.vertices, ball.faces, np.zeros((1, 3)), r, None, (float(r),)
-    if scale[0] != scale[1]:
-        raise SceneError(f"{where(src, at)}: a {kind} needs scale x == y, got {scale.tolist()}")
-    r, length = radius * scale[0], _positive(src, f"{at}.length", spec["length"]) * scale[2]
-    if kind == "capsule":
-        cap = trimesh.creation.capsule(height=length, radius=r, count=[32, 32])
-        core = np.array([[0.0, 0.0, -length / 2], [0.0, 0.0, length / 2]])
-        return cap.vertices, cap.faces, core, r, None, (float(r), float(length))
-    cyl = trimesh.creation.cylinder(radius=r, height=length, sections=64)
-    t = (np.arange(CYLINDER_SIDES) + 0.5) * 2 * np.pi / CYLINDER_SIDES
-    ring = np.c_[np.cos(t), np.sin(t)] * (r / math.cos(math.pi / CYLINDER_SIDES))
-    core = np.vstack(
-        [np.c_[ring, np.full(len(t), -length / 2)], np.c_[ring, np.full(len(t), length / 2)]]
-    )
-    return cyl.vertices, cyl.faces, core, 0.0, None, (float(r), float(length))
-
-
-def _mesh(
-    src: Path, at: str, spec: Any
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, Path | None]:
-    if not isinstance(spec, str) or not spec:
-        raise SceneError(f"{where(src, at)}: expected a file path (STL or OBJ)")
-    mesh_path = (src.parent / spec).resolve()
-    if mesh_path.suffix.lower() not in (".stl", ".obj"):
-        raise SceneError(
-            f"{where(src, at)}: unsupported mesh format '{mesh_path.suffix}' (allowed: .stl, .obj)"
-        )
-    if not mesh_path.is_file():
-        raise SceneError(f"{where(src, at)}: mesh file not found: {mesh_path}")
-    import trimesh
-
-    try:
-        mesh = trimesh.load(mesh_path, force="mesh")
-    except Exception as exc:  # trimesh raises many kinds on bad files
-        raise SceneError(
-            f"{where(src, at)}: cannot read {mesh_path} "
-            f"({' '.join(str(exc).split()) or type(exc).__name__})"
-        ) from exc
-    verts = np.asarray(getattr(mesh, "vertices", np.zeros((0, 3))), dtype=float).reshape(-1, 3)
-    faces = np.asarray(getattr(mesh, "faces", np.zeros((0, 3))), dtype=np.int64).reshape(-1, 3)
-    if len(verts) == 0 or len(faces) == 0:
-        raise SceneError(f"{where(src, at)}: mesh {mesh_path} is empty")
-    if not np.isfinite(verts).all():
-        raise SceneError(f"{where(src, at)}: mesh {mesh_path} has non-finite vertices")
-    return verts, faces, verts[np.unique(faces)], 0.0, mesh_path

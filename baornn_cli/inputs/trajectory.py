@@ -4,18 +4,18 @@ A :class:`Trajectory` maps time [s] to end-effector position [m] in the world
 frame, vectorised over many times at once (the run loop samples every control
 step in one call). Rectangles and circles are sampled exactly: the circle is
 ``x = c + r (cos(phi) a + sin(phi) b)`` with ``phi = phase + 2 pi t / T``
-(eq. 26 of the paper), never a polyline.
+(eq. 26 of the paper; radius and duration are ours, docs/method.md), never a polyline.
 
 Outside ``[0, duration]`` the reference holds its end points, so ``sample``
 clips ``t`` and ``velocity`` is zero there. File formats are read by
-:mod:`baornn_cli.inputs.trajectory_files`; :func:`load_trajectory` is the entry point.
+:mod:`baornn_cli.inputs.trajectory_files`; :func:`load_trajectory` is the entry point;
+whether the arm can reach the path is checked by :mod:`baornn_cli.inputs.reach`.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -23,9 +23,6 @@ from baornn_cli.errors import TrajectoryError
 from baornn_cli.inputs.curves import Circle, Curve, Polyline, Spline
 from baornn_cli.inputs.resources import builtin_trajectories
 from baornn_cli.inputs.trajectory_files import BOUNDARIES, TRAJECTORY_SUFFIXES, read_trajectory_file
-
-if TYPE_CHECKING:
-    from baornn_cli.robot.workspace import Workspace
 
 KINDS = ("rectangle", "circle", "waypoints")
 """Trajectory types a file's ``type`` key may name."""
@@ -44,7 +41,8 @@ class Trajectory:
         source: File it was read from, or None if built in code.
         curve: The curve evaluated by :meth:`sample` (internal).
         knots: Times [s] where the path has corners or waypoints, shape (K,)
-            (empty for a circle); :func:`check_reach` samples them exactly.
+            (empty for a circle); :func:`~baornn_cli.inputs.reach.check_reach` samples them
+            exactly.
 
     """
 
@@ -85,6 +83,11 @@ class Trajectory:
         tt = np.asarray(t, dtype=float)
         v = self.curve.velocity(np.clip(tt, 0.0, self.duration))
         return np.where(((tt < 0.0) | (tt > self.duration))[..., None], 0.0, v)
+
+    @property
+    def label(self) -> str:
+        """The trajectory in messages: its file, else its name."""
+        return _label(self.source, self.name)
 
     def x_ref(self, t: float) -> np.ndarray:
         """Return the reference position at one time ``t`` [s], shape (3,) [m]."""
@@ -303,96 +306,3 @@ def load_trajectory(spec: str | Path) -> Trajectory:
 def is_builtin_name(spec: str) -> bool:
     """Whether ``spec`` is read as a built-in trajectory name rather than a path."""
     return "/" not in spec and "\\" not in spec and Path(spec).suffix not in TRAJECTORY_SUFFIXES
-
-
-def check_reach(
-    traj: Trajectory, shoulder: np.ndarray, reach: float, source: object | None = None
-) -> None:
-    """Check that every point of the path is within ``reach`` of the shoulder.
-
-    Samples 20001 evenly spaced times plus every corner/waypoint time. For a
-    rectangle and linear waypoints this is exact (distance to a point is convex
-    along a segment); for a circle or spline the gap between samples is tiny.
-
-    Args:
-        traj: The trajectory.
-        shoulder: World position of the first actuated joint [m], shape (3,).
-        reach: Upper bound on the end effector's distance from ``shoulder`` [m].
-        source: Label for the message; default the trajectory's file or name.
-
-    Raises:
-        TrajectoryError: Naming the first offending time and point.
-
-    """
-    t = np.union1d(np.linspace(0.0, traj.duration, 20001), traj.knots)
-    x = traj.sample(t)
-    d = np.linalg.norm(x - np.asarray(shoulder, dtype=float), axis=1)
-    bad = np.flatnonzero(d > reach)
-    if len(bad) == 0:
-        return
-    i = int(bad[0])
-    label = source if source is not None else _label(traj.source, traj.name)
-    field = {"rectangle": "corners", "circle": "center"}.get(traj.kind, "points")
-    sh = ", ".join(f"{v:.3f}" for v in shoulder)
-    pt = ", ".join(f"{v:.3f}" for v in x[i])
-    raise TrajectoryError(
-        f"{label}: {field}: point [{pt}] at t = {t[i]:.3f} s is {d[i]:.3f} m from the "
-        f"shoulder [{sh}] (allowed: ≤ {reach:.3f} m, the arm's reach)"
-    )
-
-
-def check_workspace(
-    traj: Trajectory, workspace: Workspace, until: float | None = None, source: object | None = None
-) -> str | None:
-    """Return a warning when the path leaves the arm's sampled workspace, else None.
-
-    :func:`check_reach` rejects points beyond an upper bound on the reach; this looks for
-    points inside that bound that no sampled configuration reached
-    (:mod:`baornn_cli.robot.workspace`): farther from the shoulder than the sampled envelope in
-    their direction (plus :data:`~baornn_cli.robot.workspace.MARGIN_M` and
-    :data:`~baornn_cli.robot.workspace.MARGIN_REL` of the reach), or in an unvisited region.
-    Samples the path as :func:`check_reach` does, up to ``until``.
-
-    Args:
-        traj: The trajectory.
-        workspace: The arm's sampled workspace.
-        until: Last time of the run [s]; default the whole path.
-        source: Label for the message; default the trajectory's file or name.
-
-    Returns:
-        One line naming the first offending time and point and the sampled reach, or None.
-    """
-    from baornn_cli.robot.workspace import MARGIN_M, MARGIN_REL
-
-    end = traj.duration if until is None else min(until, traj.duration)
-    t = np.union1d(np.linspace(0.0, end, 20001), traj.knots[traj.knots <= end])
-    x = traj.sample(t)
-    d = np.linalg.norm(x - workspace.shoulder, axis=1)
-    allowed = workspace.allowed(x)
-    far = d > allowed + MARGIN_M + MARGIN_REL * workspace.reach
-    bad = np.flatnonzero(far | ~workspace.visited(x))
-    if len(bad) == 0:
-        return None
-    i = int(bad[0])
-    label = source if source is not None else _label(traj.source, traj.name)
-    field = {"rectangle": "corners", "circle": "center"}.get(traj.kind, "points")
-    sh = ", ".join(f"{v:.3f}" for v in workspace.shoulder)
-    pt = ", ".join(f"{v:.3f}" for v in x[i])
-    sampled = (
-        f"{workspace.samples:,} random configurations within the joint limits; "
-        f"the farthest reaches {workspace.reach:.3f} m"
-    )
-    if far[i]:
-        where = (
-            f"is {d[i]:.3f} m from the shoulder [{sh}], beyond the arm's sampled reach of "
-            f"{allowed[i]:.3f} m in that direction ({sampled})"
-        )
-    else:
-        where = (
-            f"lies where no sampled end-effector position came within about "
-            f"{2 * workspace.voxel:.2f} m ({sampled})"
-        )
-    return (
-        f"{label}: {field}: point [{pt}] at t = {t[i]:.3f} s {where}: the arm probably "
-        "cannot reach it and the error will grow there"
-    )

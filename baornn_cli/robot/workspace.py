@@ -1,7 +1,7 @@
 """The arm's sampled workspace: where the end effector can go, estimated once per robot.
 
-``Robot.reach`` (:mod:`baornn_cli.robot.model`) is the sum of the link offsets, an upper bound
-(a path beyond it is an error, :func:`~baornn_cli.inputs.trajectory.check_reach`). This module
+``Robot.reach`` (:mod:`baornn_cli.robot.loader`) is the sum of the link offsets, an upper bound
+(a path beyond it is an error, :func:`~baornn_cli.inputs.reach.check_reach`). This module
 estimates the reachable set itself: random configurations within the joint limits
 (vectorised FK), then a few rounds of perturbing each direction's farthest sample outward,
 give
@@ -12,7 +12,7 @@ give
 
 A path point farther from the shoulder than the envelope in its direction (plus a margin),
 or in a voxel whose neighbourhood no sample reached, is probably out of reach: the run goes
-ahead with a warning (:func:`~baornn_cli.inputs.trajectory.check_workspace`). The result is kept in
+ahead with a warning (:func:`~baornn_cli.inputs.reach.check_workspace`). The result is kept in
 the load cache (:mod:`baornn_cli.cache`), validated by the URDF's and this module's stamps,
 so the sampling (~0.5 s) is paid once per robot.
 """

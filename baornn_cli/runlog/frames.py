@@ -1,10 +1,10 @@
 """Read link-frame trajectories and obstacle geometry from a run log's Foxglove topics.
 
-A recording-family module: it reads ``/tf`` (``foxglove.FrameTransforms``) and the
-``foxglove.SceneUpdate`` topic(s) of a run MCAP with the standard ``mcap`` streaming reader
-and the ``mcap_protobuf`` decoder, and returns plain numpy arrays, so plots never see
-mcap or protobuf types. Transforms may be relative to any parent frame; they are
-composed to the world frame (the root of the tree).
+It reads ``/tf`` (``foxglove.FrameTransforms``) and the ``foxglove.SceneUpdate`` topic(s)
+of a run MCAP through :func:`baornn_cli.runlog.reader.records`, the one reader of complete
+and torn files, decodes them with the ``mcap_protobuf`` decoder of each channel's schema,
+and returns plain numpy arrays, so plots never see mcap or protobuf types. Transforms may be
+relative to any parent frame; they are composed to the world frame (the root of the tree).
 """
 
 from __future__ import annotations
@@ -15,10 +15,14 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from mcap.records import Channel, Message, Metadata, Schema
+from mcap_protobuf.decoder import DecoderFactory
+
+from baornn_cli.runlog.proto import RUN_META
+from baornn_cli.runlog.reader import decode_meta, records
 
 TF_SCHEMA = "foxglove.FrameTransforms"
 SCENE_SCHEMA = "foxglove.SceneUpdate"
-_MAGIC = b"\x89MCAP0\r\n"
 _NOT_OBSTACLE = {"link", "robot", "reference", "ref", "path", "closest", "ee", "trail", "segment"}
 
 
@@ -109,59 +113,61 @@ def read_frames(path: Path, t0_ns: int | None = None) -> RunFrames:
     """Read the frame trajectories and obstacle triangles of a run MCAP.
 
     Missing topics give empty arrays (T = 0 or K = 0), never an error, so a plot can
-    fall back to the end-effector path. Obstacles are SceneUpdate entities with
-    triangle lists in the world frame (not a link frame): those whose id contains
-    "obstacle" if any, else all but those whose id names a link, path or marker.
+    fall back to the end-effector path. Obstacles are the SceneUpdate entities the
+    recorder wrote for the run metadata's ``obstacles`` (id ``obstacle/<name>``, a moving
+    one frame-locked to its ``/tf`` frame and placed at its last pose). A log without that
+    metadata (not written by baornn) falls back to a guess: triangle-list entities in the
+    world frame whose id contains "obstacle" if any, else all but those whose id names a
+    link, path or marker.
 
     Args:
         path: The run log.
         t0_ns: Log time [ns] that maps to t = 0; None uses the first ``/tf`` message.
 
     Raises:
-        RunLogError: If the file cannot be read as MCAP.
+        RunLogError: If the file cannot be read as MCAP (see
+            :func:`~baornn_cli.runlog.reader.records`).
 
     """
-    from mcap.exceptions import McapError
-    from mcap.reader import NonSeekingReader
-    from mcap_protobuf.decoder import DecoderFactory
-
-    from baornn_cli.errors import RunLogError
-
     stamps: list[int] = []
     samples: list[dict[str, np.ndarray]] = []
     local: dict[str, tuple[str, np.ndarray]] = {}
     entities: dict[str, Any] = {}
-    try:
-        with Path(path).open("rb") as f:
-            if f.read(len(_MAGIC)) != _MAGIC:
-                raise RunLogError(f"{path}: not an MCAP file (allowed: a baornn run log .mcap)")
-            f.seek(0)
-            # Streaming (non-seeking) reader: needs no footer, so torn files read up to the tear.
-            reader = NonSeekingReader(f, decoder_factories=[DecoderFactory()])
-            try:
-                for schema, _channel, message, decoded in reader.iter_decoded_messages(
-                    log_time_order=False
-                ):
-                    if schema is None:
-                        continue
-                    if schema.name == TF_SCHEMA:
-                        for tf in decoded.transforms:
-                            local[tf.child_frame_id] = (tf.parent_frame_id, _pose(tf))
-                        if stamps and stamps[-1] == message.log_time:
-                            samples[-1] = _to_world(local)
-                        else:
-                            stamps.append(message.log_time)
-                            samples.append(_to_world(local))
-                    elif schema.name == SCENE_SCHEMA:
-                        for d in decoded.deletions:
-                            entities.pop(d.id, None)
-                        for ent in decoded.entities:
-                            if ent.triangles:
-                                entities.setdefault(ent.id, ent)
-            except (McapError, EOFError, ValueError, OSError, AssertionError):
-                pass  # a truncated tail: keep what was read
-    except OSError as exc:
-        raise RunLogError(f"{path}: cannot read ({exc.strerror or exc})") from exc
+    factory = DecoderFactory()
+    schemas: dict[int, Schema] = {}
+    decoders: dict[int, tuple[str, Any]] = {}  # channel id -> (schema name, decode)
+    obstacles: list[str] | None = None  # the run metadata's obstacle names
+    for record in records(path):  # None (a tear) ends the stream: keep what was read
+        if isinstance(record, Message):
+            if record.channel_id not in decoders:
+                continue
+            kind, decode = decoders[record.channel_id]
+            decoded = decode(record.data)
+            if kind == TF_SCHEMA:
+                for tf in decoded.transforms:
+                    local[tf.child_frame_id] = (tf.parent_frame_id, _pose(tf))
+                if stamps and stamps[-1] == record.log_time:
+                    samples[-1] = _to_world(local)
+                else:
+                    stamps.append(record.log_time)
+                    samples.append(_to_world(local))
+            else:
+                for d in decoded.deletions:
+                    entities.pop(d.id, None)
+                for ent in decoded.entities:
+                    if ent.triangles:
+                        entities.setdefault(ent.id, ent)
+        elif isinstance(record, Schema):
+            schemas[record.id] = record
+        elif isinstance(record, Metadata) and record.name == RUN_META:
+            listed = decode_meta(record.metadata).get("obstacles")
+            obstacles = [str(n) for n in listed] if isinstance(listed, list) else None
+        elif isinstance(record, Channel):
+            schema = schemas.get(record.schema_id)
+            if schema is not None and schema.name in (TF_SCHEMA, SCENE_SCHEMA):
+                decode = factory.decoder_for(record.message_encoding, schema)
+                if decode is not None:
+                    decoders[record.id] = (schema.name, decode)
     order = np.argsort(np.array(stamps, dtype=np.int64), kind="stable")
     stamps, samples = [stamps[i] for i in order], [samples[i] for i in order]
     names = tuple(dict.fromkeys(n for s in samples for n in s))
@@ -173,17 +179,9 @@ def read_frames(path: Path, t0_ns: int | None = None) -> RunFrames:
     base = t0_ns if t0_ns is not None else (stamps[0] if stamps else 0)
     times = (np.array(stamps, dtype=np.int64) - base) * 1e-9
     last = samples[-1] if samples else {}
-    world = {
-        eid: e
-        for eid, e in entities.items()
-        if e.frame_id not in col or e.frame_id in ("world", "map", "")
-    }
-    named = {eid: e for eid, e in world.items() if "obstacle" in eid.lower()}
-    chosen = named or {
-        eid: e
-        for eid, e in world.items()
-        if not set(re.split(r"[^a-z0-9]+", eid.lower())) & _NOT_OBSTACLE
-    }
+    chosen = _guess_obstacles(entities, col) if obstacles is None else {
+        f"obstacle/{n}": entities[f"obstacle/{n}"] for n in obstacles if f"obstacle/{n}" in entities
+    }  # fmt: skip
     tris, owners = [], []
     for eid, ent in chosen.items():
         tri = _triangles(ent, last.get(ent.frame_id, np.eye(4)))
@@ -196,3 +194,18 @@ def read_frames(path: Path, t0_ns: int | None = None) -> RunFrames:
         obstacle_triangles=np.concatenate(tris) if tris else np.zeros((0, 3, 3)),
         obstacle_names=tuple(owners),
     )
+
+
+def _guess_obstacles(entities: dict[str, Any], frames: dict[str, int]) -> dict[str, Any]:
+    """The obstacles of a log without run metadata, guessed from entity ids and frames."""
+    world = {
+        eid: e
+        for eid, e in entities.items()
+        if e.frame_id not in frames or e.frame_id in ("world", "map", "")
+    }
+    named = {eid: e for eid, e in world.items() if "obstacle" in eid.lower()}
+    return named or {
+        eid: e
+        for eid, e in world.items()
+        if not set(re.split(r"[^a-z0-9]+", eid.lower())) & _NOT_OBSTACLE
+    }

@@ -13,8 +13,15 @@ Fields in wire order::
     1 step int64            6 error double          11 antenna_length double
     2 t double [s]          7 min_distance double   12 step_size double
     3 q packed double       8 link_distances packed 13 compute_us double
-    4 x_ref packed (3)      9 objective double
-    5 x_ee packed (3)      10 accepted bool
+    4 x_ref packed (3)      9 objective double      14 obstacle_distances packed (O)
+    5 x_ee packed (3)      10 accepted bool         15 self_distance double
+
+``obstacle_distances`` holds one distance per obstacle (the minimum over the links and the
+obstacle's convex parts, in the order of the run metadata's ``obstacle_names``; absent, as
+the official serializer leaves an empty packed field, when the scene has no obstacles).
+``self_distance`` is the minimum over the self-collision pairs, **+inf when self-collision
+is off** (the minimum over no pairs). Logs written before these fields decode with an empty
+``obstacle_distances`` and a NaN ``self_distance``.
 
 Why hand-packed: a reused generated message (fields assigned, ``q[:] = ...``,
 ``SerializeToString``) costs ~6 µs per step here, this encoder ~1.5 µs; see
@@ -25,6 +32,7 @@ recorder modules touch protobuf types.
 from __future__ import annotations
 
 import json
+import math
 import struct
 from collections.abc import Mapping, Sequence
 from typing import Any
@@ -53,6 +61,8 @@ STEP_FIELDS: tuple[tuple[str, int, int, bool], ...] = (
     ("antenna_length", 11, _D.TYPE_DOUBLE, False),
     ("step_size", 12, _D.TYPE_DOUBLE, False),
     ("compute_us", 13, _D.TYPE_DOUBLE, False),
+    ("obstacle_distances", 14, _D.TYPE_DOUBLE, True),
+    ("self_distance", 15, _D.TYPE_DOUBLE, False),
 )
 
 
@@ -120,26 +130,30 @@ _SMALL_VARINTS = [bytes((i,)) for i in range(0x80)]
 
 
 class StepEncoder:
-    """Encode ``baornn.Step`` messages for a fixed number of joints and links.
+    """Encode ``baornn.Step`` messages for a fixed number of joints, links and obstacles.
 
-    Everything after the ``step`` varint has a fixed layout for given ``(m, L)``, so
+    Everything after the ``step`` varint has a fixed layout for given ``(m, L, O)``, so
     it is one precompiled :class:`struct.Struct`; the constant tags are baked into
     the format as ``B`` arguments.
 
     Args:
         n_joints: m, length of ``q``.
         n_links: L, length of ``link_distances``.
+        n_obstacles: O, length of ``obstacle_distances`` (0: the field is left out).
 
     """
 
-    __slots__ = ("_len_l", "_len_q", "_pack", "n_joints", "n_links")
+    __slots__ = ("_len_l", "_len_o", "_len_q", "_pack", "n_joints", "n_links", "n_obstacles")
 
-    def __init__(self, n_joints: int, n_links: int) -> None:
+    def __init__(self, n_joints: int, n_links: int, n_obstacles: int = 0) -> None:
         self.n_joints = n_joints
         self.n_links = n_links
+        self.n_obstacles = n_obstacles
         fmt_q, self._len_q = _packed_len(8 * n_joints)
         fmt_l, self._len_l = _packed_len(8 * n_links)
-        fmt = f"<Bd B{fmt_q}{n_joints}d BB3d BB3d Bd Bd B{fmt_l}{n_links}d Bd BB Bd Bd Bd"
+        fmt_o, self._len_o = _packed_len(8 * n_obstacles)
+        obst = f"B{fmt_o}{n_obstacles}d" if n_obstacles else ""
+        fmt = f"<Bd B{fmt_q}{n_joints}d BB3d BB3d Bd Bd B{fmt_l}{n_links}d Bd BB Bd Bd Bd {obst} Bd"
         self._pack = struct.Struct(fmt.replace(" ", "")).pack
 
     def encode(
@@ -157,6 +171,8 @@ class StepEncoder:
         antenna_length: float,
         step_size: float,
         compute_us: float,
+        obstacle_distances: list[float] = (),  # type: ignore[assignment]
+        self_distance: float = math.inf,
     ) -> bytes:
         """Return the wire bytes of one step (sequences as Python lists, for speed)."""
         if 0 <= step < 0x80:
@@ -180,6 +196,8 @@ class StepEncoder:
             0x59, antenna_length,
             0x61, step_size,
             0x69, compute_us,
+            *((0x72, self._len_o, *obstacle_distances) if self.n_obstacles else ()),
+            0x79, self_distance,
         )  # fmt: skip
 
 
@@ -192,20 +210,25 @@ def _packed_len(nbytes: int) -> tuple[str, int]:
     raise ValueError(f"packed field of {nbytes} bytes is too long for StepEncoder")
 
 
-def _body_dtype(n_joints: int, n_links: int) -> tuple[np.dtype, dict[str, int]]:
+def _body_dtype(n_joints: int, n_links: int, n_obstacles: int) -> tuple[np.dtype, dict[str, int]]:
     """Return the packed dtype of a :class:`StepEncoder` body and its expected tag bytes."""
     lq = "u1" if 8 * n_joints < 0x80 else "<u2"
     ll = "u1" if 8 * n_links < 0x80 else "<u2"
+    lo = "u1" if 8 * n_obstacles < 0x80 else "<u2"
     _, len_q = _packed_len(8 * n_joints)
     _, len_l = _packed_len(8 * n_links)
+    _, len_o = _packed_len(8 * n_obstacles)
     fields: list[Any] = []
     tags: dict[str, int] = {}
+    obst: tuple[tuple[str, int, Any], ...] = (
+        (("obstacle_distances", 0x72, (lo, len_o, n_obstacles)),) if n_obstacles else ()
+    )
     layout: tuple[tuple[str, int, Any], ...] = (
         ("t", 0x11, None), ("q", 0x1A, (lq, len_q, n_joints)), ("x_ref", 0x22, ("u1", 24, 3)),
         ("x_ee", 0x2A, ("u1", 24, 3)), ("error", 0x31, None), ("min_distance", 0x39, None),
         ("link_distances", 0x42, (ll, len_l, n_links)), ("objective", 0x49, None),
         ("accepted", 0x50, "bool"), ("antenna_length", 0x59, None), ("step_size", 0x61, None),
-        ("compute_us", 0x69, None),
+        ("compute_us", 0x69, None), *obst, ("self_distance", 0x79, None),
     )  # fmt: skip
     for name, tag, kind in layout:
         fields.append((f"tag_{name}", "u1"))
@@ -223,10 +246,10 @@ def _body_dtype(n_joints: int, n_links: int) -> tuple[np.dtype, dict[str, int]]:
 
 
 def _decode_fixed(
-    payloads: list[bytes], n_joints: int, n_links: int
+    payloads: list[bytes], n_joints: int, n_links: int, n_obstacles: int
 ) -> dict[str, np.ndarray] | None:
     """Vectorised decode of payloads in exactly the :class:`StepEncoder` layout, else None."""
-    dtype, tags = _body_dtype(n_joints, n_links)
+    dtype, tags = _body_dtype(n_joints, n_links, n_obstacles)
     n = len(payloads)
     lengths = np.fromiter(map(len, payloads), np.int64, n)
     rows = np.empty(n, dtype)
@@ -251,13 +274,18 @@ def _decode_fixed(
             return None
     if (rows["accepted"] > 1).any():
         return None
-    cols = {name: np.ascontiguousarray(rows[name]) for name, *_ in STEP_FIELDS[1:]}
+    names = [f for f, *_ in STEP_FIELDS[1:] if n_obstacles or f != "obstacle_distances"]
+    cols = {name: np.ascontiguousarray(rows[name]) for name in names}
+    if not n_obstacles:
+        cols["obstacle_distances"] = np.zeros((n, 0))
     cols["accepted"] = cols["accepted"].astype(np.bool_)
     cols["step"] = step
     return cols
 
 
-def decode_steps(payloads: list[bytes], n_joints: int, n_links: int) -> dict[str, np.ndarray]:
+def decode_steps(
+    payloads: list[bytes], n_joints: int, n_links: int, n_obstacles: int = 0
+) -> dict[str, np.ndarray]:
     """Decode ``baornn.Step`` payloads into column arrays.
 
     Payloads in exactly our encoder's layout (all of a file we wrote) are decoded
@@ -269,13 +297,16 @@ def decode_steps(payloads: list[bytes], n_joints: int, n_links: int) -> dict[str
         payloads: Serialized messages, in log order.
         n_joints: Expected m; a message with another length raises ``ValueError``.
         n_links: Expected L; likewise.
+        n_obstacles: Expected O; likewise (0 also for logs from before the field).
 
     Returns:
         Columns by field name: scalars shape (N,), ``q`` (N, m), ``x_ref``/``x_ee``
-        (N, 3), ``link_distances`` (N, L).
+        (N, 3), ``link_distances`` (N, L), ``obstacle_distances`` (N, O);
+        ``self_distance`` NaN where a message has none (a log from before the field).
 
     """
-    if payloads and (fast := _decode_fixed(payloads, n_joints, n_links)) is not None:
+    fast = _decode_fixed(payloads, n_joints, n_links, n_obstacles) if payloads else None
+    if fast is not None:
         return fast
     cls = step_message_class()
     n = len(payloads)
@@ -286,12 +317,14 @@ def decode_steps(payloads: list[bytes], n_joints: int, n_links: int) -> dict[str
         "x_ref": np.empty((n, 3)),
         "x_ee": np.empty((n, 3)),
         "link_distances": np.empty((n, n_links)),
+        "obstacle_distances": np.empty((n, n_obstacles)),
     }
     scalars = ("t", "error", "min_distance", "objective", "antenna_length", "step_size",
-               "compute_us")  # fmt: skip
+               "compute_us", "self_distance")  # fmt: skip
     flat = np.empty((n, len(scalars)))
     step, accepted = cols["step"], cols["accepted"]
     q, x_ref, x_ee, link_d = cols["q"], cols["x_ref"], cols["x_ee"], cols["link_distances"]
+    obst_d = cols["obstacle_distances"]
     msg = cls()
     parse = msg.ParseFromString
     for i, payload in enumerate(payloads):
@@ -299,11 +332,13 @@ def decode_steps(payloads: list[bytes], n_joints: int, n_links: int) -> dict[str
         step[i] = msg.step
         accepted[i] = msg.accepted
         flat[i] = (msg.t, msg.error, msg.min_distance, msg.objective, msg.antenna_length,
-                   msg.step_size, msg.compute_us)  # fmt: skip
+                   msg.step_size, msg.compute_us,
+                   msg.self_distance if msg.HasField("self_distance") else math.nan)  # fmt: skip
         q[i] = msg.q
         x_ref[i] = msg.x_ref
         x_ee[i] = msg.x_ee
         link_d[i] = msg.link_distances
+        obst_d[i] = msg.obstacle_distances
     for j, name in enumerate(scalars):
         cols[name] = flat[:, j].copy()
     return cols

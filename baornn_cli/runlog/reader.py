@@ -1,10 +1,15 @@
 """Read a run log back (also a torn one) and repair torn files.
 
-The file is read front to back with the ``mcap`` non-seeking stream reader, so
-neither summary nor footer is needed: a file cut at any byte (a SIGKILLed run)
-yields every record before the tear, and ``status`` says ``"truncated"``. Step
-messages are decoded with the generated ``baornn.Step`` class into preallocated
-numpy columns (see :func:`baornn_cli.runlog.proto.decode_steps`), then one polars frame.
+One reading mechanism for every reader of a run log: :func:`records` reads the file front
+to back with the ``mcap`` non-seeking stream reader, so neither summary nor footer is needed:
+a file cut at any byte (a SIGKILLed run, a full disk) yields every record before the tear,
+then None. :func:`read_run` (the steps and metadata), :func:`repair` and
+:func:`baornn_cli.runlog.frames.read_frames` (``/tf`` and the scene) all read through it.
+
+Step messages are decoded with the generated ``baornn.Step`` class into preallocated numpy
+columns (see :func:`baornn_cli.runlog.proto.decode_steps`), then one polars frame whose
+columns are the fields of the ``baornn.Step`` descriptor (:func:`step_columns`), so a field
+added to the schema appears as a column without a change here.
 """
 
 from __future__ import annotations
@@ -26,6 +31,7 @@ if TYPE_CHECKING:  # polars costs ~0.1 s to import: only reading a run needs it
 from baornn_cli.runlog.proto import (
     RESULT_META,
     RUN_META,
+    STEP_FIELDS,
     STEP_TOPIC,
     decode_steps,
     encode_meta,
@@ -33,9 +39,8 @@ from baornn_cli.runlog.proto import (
 )
 
 MAGIC = b"\x89MCAP0\r\n"
-STEP_COLUMNS = ("step", "t", "q", "x_ref", "x_ee", "error", "min_distance", "link_distances",
-                "objective", "accepted", "antenna_length", "step_size", "compute_us")  # fmt: skip
-_LIST_COLUMNS = ("q", "x_ref", "x_ee", "link_distances")
+STEP_COLUMNS = tuple(name for name, *_ in STEP_FIELDS)
+"""Columns of :attr:`RunLog.steps`: the ``baornn.Step`` fields, in field-number order."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -48,7 +53,8 @@ class RunLog:
         result: Metadata ``baornn.result`` decoded, or None if the run never closed.
         status: ``"complete"``, ``"interrupted"``, ``"failed"`` or ``"truncated"``
             (file torn, or no result record).
-        steps: One row per step; columns :data:`STEP_COLUMNS`, vectors as ``List(Float64)``.
+        steps: One row per step; columns :func:`step_columns` (the ``baornn.Step``
+            fields), vectors as ``List(Float64)``.
 
     """
 
@@ -65,9 +71,21 @@ def decode_meta(values: dict[str, str]) -> dict[str, Any]:
     return {k: json.loads(v) if k in keys else v for k, v in values.items() if k != "json_keys"}
 
 
-def _records(path: Path) -> Iterator[McapRecord | None]:
-    """Yield the records of ``path`` in file order, then None if the file is torn."""
-    with open(path, "rb") as f:
+def records(path: Path | str) -> Iterator[McapRecord | None]:
+    """Yield the records of the MCAP file ``path`` in file order, then None if it is torn.
+
+    Torn means no footer: the stream ended (or failed to parse) before it. Chunks are
+    decompressed and their records yielded one by one.
+
+    Raises:
+        RunLogError: Not an MCAP file, or it cannot be opened (one line naming it).
+
+    """
+    try:
+        f = open(path, "rb")  # noqa: SIM115 (closed below; a generator holds it open)
+    except OSError as exc:
+        raise RunLogError(f"{path}: cannot read ({exc.strerror or exc})") from exc
+    with f:
         if f.read(len(MAGIC)) != MAGIC:
             raise RunLogError(f"{path}: not an MCAP file (allowed: a baornn run log .mcap)")
         f.seek(0)
@@ -86,9 +104,9 @@ def read_run(path: Path | str) -> RunLog:
     """Read the run log ``path``: metadata, result and every complete step.
 
     Raises:
-        RunLogError: Not an MCAP file, or neither a ``/baornn/step`` channel nor
-            ``baornn.run`` metadata in it (a run closed before its first step has
-            only the latter: its table is empty).
+        RunLogError: Not an MCAP file (or not readable), or neither a ``/baornn/step``
+            channel nor ``baornn.run`` metadata in it (a run closed before its first step
+            has only the latter: its table is empty).
 
     """
     path = Path(path)
@@ -97,7 +115,7 @@ def read_run(path: Path | str) -> RunLog:
     meta: dict[str, Any] | None = None
     result: dict[str, Any] | None = None
     torn = False
-    for record in _records(path):
+    for record in records(path):
         if record is None:
             torn = True
         elif isinstance(record, Message):
@@ -116,23 +134,55 @@ def read_run(path: Path | str) -> RunLog:
     return RunLog(path, meta or {}, result, status, steps_frame(payloads))
 
 
+def step_columns() -> dict[str, pl.DataType]:
+    """The step table's schema, from the ``baornn.Step`` descriptor: name -> polars type.
+
+    Repeated fields are ``List(Float64)``; ``int64`` is ``Int64``, ``bool`` ``Boolean``,
+    ``double`` ``Float64``.
+    """
+    import polars as pl
+    from google.protobuf.descriptor import FieldDescriptor as F
+
+    scalar = {F.TYPE_INT64: pl.Int64, F.TYPE_BOOL: pl.Boolean, F.TYPE_DOUBLE: pl.Float64}
+    out: dict[str, pl.DataType] = {}
+    for fd in step_message_class().DESCRIPTOR.fields:
+        dtype = scalar.get(fd.type, pl.Float64)
+        out[fd.name] = pl.List(dtype) if fd.is_repeated else dtype  # type: ignore[assignment]
+    return out
+
+
 def steps_frame(payloads: list[bytes]) -> pl.DataFrame:
-    """Return the step table of serialized ``baornn.Step`` messages (log order)."""
+    """Return the step table of serialized ``baornn.Step`` messages (log order).
+
+    The columns are :func:`step_columns`. Those :func:`~baornn_cli.runlog.proto.decode_steps`
+    returns come from its vectorised decoder; any other field of the descriptor is read
+    from the parsed messages (None where a message leaves an optional field unset).
+    """
     import polars as pl
 
+    cls = step_message_class()
     if payloads:
-        first = step_message_class().FromString(payloads[0])
-        cols = decode_steps(payloads, len(first.q), len(first.link_distances))
+        first = cls.FromString(payloads[0])
+        n = (len(first.q), len(first.link_distances), len(first.obstacle_distances))
+        cols = decode_steps(payloads, *n)
     else:
         cols = decode_steps([], 0, 0)
     series = []
-    for name in STEP_COLUMNS:
-        col = cols[name]
-        if name in _LIST_COLUMNS:
+    messages: list[Any] | None = None
+    for name, dtype in step_columns().items():
+        col = cols.get(name)
+        if col is None:  # a field decode_steps does not know: the generic path
+            messages = messages or [cls.FromString(p) for p in payloads]
+            if isinstance(dtype, pl.List):
+                values: list[Any] = [list(getattr(m, name)) for m in messages]
+            else:
+                values = [getattr(m, name) if m.HasField(name) else None for m in messages]
+            series.append(pl.Series(name, values, dtype=dtype))
+        elif col.ndim == 2:
             s = pl.Series(name, col, dtype=pl.Array(pl.Float64, col.shape[1]))
-            series.append(s.cast(pl.List(pl.Float64)))
+            series.append(s.cast(dtype))
         else:
-            series.append(pl.Series(name, col))
+            series.append(pl.Series(name, col).cast(dtype))
     return pl.DataFrame(series)
 
 
@@ -166,7 +216,7 @@ def repair(src: Path | str, dst: Path | str, overwrite: bool = False) -> int:
     with open(tmp, "wb") as f:
         writer = Writer(f, compression=CompressionType.ZSTD)
         writer.start()
-        for record in _records(src):
+        for record in records(src):
             if isinstance(record, Message):
                 if record.channel_id not in channel_ids:
                     continue

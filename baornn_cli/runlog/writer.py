@@ -1,12 +1,14 @@
-"""Write a run log: one Foxglove-ready MCAP file per run (README, "The run log").
+"""Write a run log: one Foxglove-ready MCAP file per run (docs/method.md, "The run log").
 
 Topics:
 
 - ``/baornn/step`` (``baornn.Step``, every control step, see :mod:`baornn_cli.runlog.proto`);
-- ``/tf`` (``foxglove.FrameTransforms``, every frame by its URDF name, parent "world");
+- ``/tf`` (``foxglove.FrameTransforms``, every frame by its URDF name, parent "world", and
+  each moving obstacle as frame ``obstacle/<name>``);
 - ``/baornn/scene`` (``foxglove.SceneUpdate``, static): link meshes frame-locked to
   their links (``TriangleListPrimitive``, see :mod:`baornn_cli.runlog.foxwire` for why not
-  glTF), obstacles, the reference path. Sent once at start: entities have lifetime 0
+  glTF), obstacles (a moving one frame-locked to its ``obstacle/<name>`` frame, so it
+  moves with ``/tf``), the reference path. Sent once at start: entities have lifetime 0
   and persist until replaced, and on a seek Foxglove backfills the last message of
   each topic, which is this one. ``static_period_s > 0`` re-sends it (costs a full
   mesh copy per re-send: several MB and a few ms for detailed meshes);
@@ -54,6 +56,7 @@ from foxglove.messages import FrameTransforms, SceneUpdate
 from baornn_cli import __version__
 from baornn_cli.errors import OutputExistsError
 from baornn_cli.runlog import foxwire
+from baornn_cli.runlog.outfile import GuardedFile, write_failure
 from baornn_cli.runlog.proto import (
     LIVE_TOPIC,
     RESULT_META,
@@ -67,7 +70,7 @@ from baornn_cli.runlog.proto import (
     step_schema_data,
 )
 
-__all__ = ["T0_NS", "Recorder", "StaticScene"]
+__all__ = ["T0_NS", "Recorder", "StaticScene", "obstacle_frame"]
 
 T0_NS = 1_704_067_200_000_000_000  # 2024-01-01T00:00:00Z: fixed, so equal runs give equal logs
 STATUSES = ("complete", "interrupted", "failed")
@@ -75,6 +78,11 @@ _FLUSH_CHECK = 64  # steps between wall-clock reads
 _LINK_RGBA, _OBSTACLE_RGBA = (0.95, 0.55, 0.1, 1.0), (0.45, 0.5, 0.6, 0.8)
 _REF_RGBA, _PATH_RGBA = (0.2, 0.6, 1.0, 1.0), (0.1, 0.85, 0.3, 1.0)
 _CLOSE_RGBA, _HIT_RGBA = (1.0, 0.85, 0.0, 1.0), (1.0, 0.1, 0.1, 1.0)
+
+
+def obstacle_frame(name: str) -> str:
+    """The ``/tf`` frame of moving obstacle ``name``."""
+    return f"obstacle/{name}"
 
 
 @dataclass(frozen=True, slots=True)
@@ -85,9 +93,13 @@ class StaticScene:
         frame_names: Child frame of each row of ``poses`` passed to
             :meth:`Recorder.write_step` (URDF link names); parent is ``parent_frame``.
         link_meshes: ``(frame_name, vertices (V,3) in that frame [m], faces (F,3))``.
-        obstacles: ``(name, vertices (V,3) in the world frame [m], faces (F,3))``.
+        obstacles: ``(name, vertices (V,3) [m], faces (F,3))``: vertices in the world
+            frame, or for a name in ``moving_obstacles`` in that obstacle's own frame.
         reference_path: Sampled reference path, shape (N,3), world [m]; may be empty.
         parent_frame: Fixed frame of every transform.
+        moving_obstacles: Obstacles that move: each has a frame ``obstacle/<name>`` whose
+            poses (rows of ``obstacle_poses`` of :meth:`Recorder.write_step`, this order)
+            go to ``/tf`` with the links'.
 
     """
 
@@ -96,6 +108,7 @@ class StaticScene:
     obstacles: Sequence[tuple[str, np.ndarray, np.ndarray]] = ()
     reference_path: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     parent_frame: str = "world"
+    moving_obstacles: tuple[str, ...] = ()
 
 
 class Recorder:
@@ -116,6 +129,10 @@ class Recorder:
         static_period_s: Sim time between re-sends of the static scene [s]; 0: never.
         overwrite: Replace an existing file (the default: the caller, e.g. ``runner``,
             enforces ``--force``); False raises ``OutputExistsError`` instead.
+
+    A failed write (a full disk) stops the run at the step that sees it: the log is closed
+    with what was written and :meth:`write_step` raises ``LogWriteError``
+    (:mod:`baornn_cli.runlog.outfile`).
 
     """
 
@@ -150,6 +167,9 @@ class Recorder:
         self._static = static
         self._trail: deque[bytes] = deque(maxlen=max(2, round(trail_s * frame_rate_hz)))
         self._tf = foxwire.TfEncoder(static.frame_names, static.parent_frame)
+        self._tf_obstacles = foxwire.TfEncoder(
+            [obstacle_frame(n) for n in static.moving_obstacles], static.parent_frame
+        )
         self._encoder: StepEncoder | None = None
         self.steps = 0
         self._closed = False
@@ -162,9 +182,9 @@ class Recorder:
         opts = MCAPWriteOptions(
             compression=MCAPCompression.Zstd, compression_level=1, compression_threads=0
         )
-        self._writer = foxglove.open_mcap(
-            self.path, allow_overwrite=overwrite, context=self._ctx, writer_options=opts
-        )
+        # A file object, not the path: the first failed write stops the run (runlog.outfile).
+        self._out = GuardedFile(self.path, overwrite)
+        self._writer = foxglove.open_mcap(self._out, context=self._ctx, writer_options=opts)
         self._log_step = self._channel(STEP_TOPIC, SCHEMA_NAME, step_schema_data())
         fs, ss = FrameTransforms.get_schema(), SceneUpdate.get_schema()
         self._log_tf = self._channel(TF_TOPIC, fs.name, fs.data)
@@ -185,6 +205,8 @@ class Recorder:
             )  # fmt: skip
         self._write_static(self.t0_ns)
         self._writer.flush()
+        if self._out.error is not None:
+            self._stop()
 
     def _channel(self, topic: str, schema: str, data: bytes) -> Callable[[bytes, int], None]:
         """A protobuf channel's ``log(message, log_time)``.
@@ -206,9 +228,13 @@ class Recorder:
         for name, vertices, faces in static.link_meshes:
             tri = foxwire.ld(12, foxwire.triangle_list(vertices, faces, _LINK_RGBA))
             out.append((name, f"link/{name}", True, tri))
+        moving = set(static.moving_obstacles)
         for name, vertices, faces in static.obstacles:
             tri = foxwire.ld(12, foxwire.triangle_list(vertices, faces, _OBSTACLE_RGBA))
-            out.append((static.parent_frame, f"obstacle/{name}", False, tri))
+            if name in moving:
+                out.append((obstacle_frame(name), f"obstacle/{name}", True, tri))
+            else:
+                out.append((static.parent_frame, f"obstacle/{name}", False, tri))
         if len(static.reference_path):
             ref = foxwire.ld(11, foxwire.line(static.reference_path, _REF_RGBA, 2.0))
             out.append((static.parent_frame, "reference_path", False, ref))
@@ -244,6 +270,9 @@ class Recorder:
         compute_us: float,
         poses: np.ndarray | None = None,
         closest: tuple[np.ndarray, np.ndarray] | None = None,
+        obstacle_distances: np.ndarray | None = None,
+        self_distance: float = math.inf,
+        obstacle_poses: np.ndarray | None = None,
     ) -> None:
         """Record control step ``step`` (state after the step) at sim time ``t`` [s].
 
@@ -264,21 +293,27 @@ class Recorder:
             poses: World poses of ``static.frame_names``, shape (F,4,4); needed only
                 when :meth:`frame_due` (otherwise ignored). None skips the frame.
             closest: ``(p_robot, p_obstacle)`` world [m] of the closest pair, or None.
+            obstacle_distances: Per obstacle, shape (O,) [m] (metadata ``obstacle_names``
+                order); None: none logged.
+            self_distance: Minimum over the self pairs [m]; +inf with self-collision off.
+            obstacle_poses: World poses of ``static.moving_obstacles``, shape (M,4,4),
+                with ``poses``; None writes no obstacle frame.
 
         """
+        d_obst = [] if obstacle_distances is None else obstacle_distances.tolist()
         enc = self._encoder
         if enc is None:
-            enc = self._encoder = StepEncoder(len(q), len(link_distances))
+            enc = self._encoder = StepEncoder(len(q), len(link_distances), len(d_obst))
         ns = self.t0_ns + round(step * self._ts_ns)
         self._log_step(
             enc.encode(step, t, q.tolist(), x_ref.tolist(), x_ee, error,
                        min_distance, link_distances.tolist(), objective, accepted,
-                       antenna_length, step_size, compute_us),
+                       antenna_length, step_size, compute_us, d_obst, self_distance),
             ns,
         )  # fmt: skip
         self.steps += 1
         if poses is not None and t >= self._next_frame - 1e-9:
-            self._write_frame(ns, t, poses, x_ee, closest, min_distance)
+            self._write_frame(ns, t, poses, x_ee, closest, min_distance, obstacle_poses)
         self._countdown -= 1
         if self._countdown <= 0:
             self._countdown = _FLUSH_CHECK
@@ -286,11 +321,22 @@ class Recorder:
             if now >= self._next_flush:
                 self._writer.flush()
                 self._next_flush = now + self._flush_interval
+        if self._out.error is not None:
+            self._stop()
+
+    def _stop(self) -> None:
+        """Close the log after a failed write and raise the one-line ``LogWriteError``."""
+        self.close("failed", {"error": f"write failed: {self._out.error}"})
+        raise write_failure(self._out, self.steps)
 
     def _write_frame(self, ns: int, t: float, poses: np.ndarray, x_ee: Sequence[float],
-                     closest: tuple[np.ndarray, np.ndarray] | None, d: float) -> None:  # fmt: skip
+                     closest: tuple[np.ndarray, np.ndarray] | None, d: float,
+                     obstacle_poses: np.ndarray | None = None) -> None:  # fmt: skip
         self._next_frame = (int(t * self.frame_rate_hz + 1e-6) + 1) * self._frame_dt
-        self._log_tf(self._tf.encode(ns, poses), ns)
+        tf = self._tf.encode(ns, poses)
+        if obstacle_poses is not None:  # one more repeated `transforms` entry per obstacle
+            tf += self._tf_obstacles.encode(ns, obstacle_poses)
+        self._log_tf(tf, ns)
         self._trail.append(foxwire.point3(5, x_ee))
         parent = self._static.parent_frame
         path = foxwire.line(b"".join(self._trail), _PATH_RGBA, 3.0)
@@ -316,6 +362,10 @@ class Recorder:
             result: Extra result fields (JSON-able), merged after ``status``,
                 ``steps`` and ``wall_time_s``.
 
+        Raises:
+            LogWriteError: A write failed (unless ``status`` is ``"failed"``: the caller is
+                already raising); the file keeps what was written before it.
+
         """
         if self._closed:
             return
@@ -329,6 +379,9 @@ class Recorder:
         values.update(result or {})
         self._writer.write_metadata(RESULT_META, encode_meta(values))
         self._writer.close()
+        self._out.close()
+        if self._out.error is not None and status != "failed":  # the last chunk or the summary
+            raise write_failure(self._out, self.steps)
 
     def __enter__(self) -> Recorder:
         return self

@@ -1,4 +1,4 @@
-"""What ``baornn inspect`` shows: a robot model and scene at one configuration, as plain data."""
+"""What ``baornn inspect`` shows: a robot model and scene at one configuration and time, as data."""
 
 from __future__ import annotations
 
@@ -9,10 +9,10 @@ from typing import Any
 import numpy as np
 
 from baornn_cli.errors import ConfigError
-from baornn_cli.geometry.engine import make_engine
+from baornn_cli.geometry.engine import Engine, make_engine
 from baornn_cli.inputs.resources import describe_scene, describe_urdf, foreign_robot_scene
 from baornn_cli.inputs.scene import load_scene
-from baornn_cli.robot.model import load_robot
+from baornn_cli.robot.loader import load_robot
 from baornn_cli.robot.workspace import workspace
 
 
@@ -29,21 +29,26 @@ def inspect_model(
     q: Sequence[float] | None = None,
     geometry: bool = False,
     engine: str = "coal",
+    t: float = 0.0,
+    self_collision: bool = False,
 ) -> dict[str, Any]:
     """Describe a robot and scene at configuration ``q`` (JSON-able dict; keys in the README).
 
     Args:
         urdf: Robot URDF (None: the shipped iiwa14).
         scene: Scene YAML (None: the shipped default scene).
-        ee_link: End-effector link (None: the default, see :mod:`baornn_cli.robot.model`).
+        ee_link: End-effector link (None: the default, see :mod:`baornn_cli.robot.end_effector`).
         package_paths: Directories searched for ``package://`` meshes.
         q: Joint positions [rad or m] (None: the default start pose, ``robot.home``).
         geometry: Also return world-frame hull vertices of links and obstacles.
         engine: Geometry engine that computes the distances (``coal`` or ``fcl``).
+        t: Time [s] of the obstacle poses (moving obstacles; static ones do not care).
+        self_collision: Also list the self-collision pairs and their distances.
     """
     robot = load_robot(urdf, ee_link, package_paths)
     world_scene = load_scene(scene)
-    eng = make_engine(engine, robot, world_scene)
+    eng = make_engine(engine, robot, world_scene, self_collision=self_collision)
+    eng.set_time(t)
     m = len(robot.joints)
     qv = robot.home.copy() if q is None else np.asarray(q, dtype=float)
     if qv.shape != (m,):
@@ -54,9 +59,15 @@ def inspect_model(
     poses = eng.poses(qv)
     x_ee = eng.ee_position(qv)
     T_links = poses[robot.collision_frames]
-    d = eng.link_distances(qv)
+    table = eng.distance_table(qv)  # (L, O): per link and per obstacle from one query
+    d = table.min(axis=1) if table.shape[1] else np.full(len(robot.collision_links), np.inf)
+    d_obst = table.min(axis=0) if table.shape[0] else np.full(table.shape[1], np.inf)
     names = [link.name for link in robot.collision_links]
-    obstacle_hulls = eng.obstacle_hulls()
+    obstacle_hulls = eng.obstacle_hulls()  # one per convex part
+    hull_names = eng.obstacle_hull_names()
+    pairs = [(names[a], names[b]) for a, b in eng.self_pairs]
+    d_self = eng.self_distances(qv) if pairs else np.zeros(0)
+    poses_t = eng.obstacle_poses()
     ws = workspace(robot)
     warnings = [f"{robot.urdf_path}: {w}" for w in robot.warnings]
     foreign = foreign_robot_scene(urdf, scene)
@@ -98,9 +109,17 @@ def inspect_model(
         "link_poses": {n: poses[i].tolist() for i, n in enumerate(robot.frame_names)},
         "link_distances": {n: _finite(v) for n, v in zip(names, d, strict=True)},
         "min_distance": _finite(float(d.min())) if d.size else None,
+        "time": float(t),
         "obstacles": [
-            {"name": o.name, "kind": o.kind, "pose": o.pose.tolist()} for o in world_scene.obstacles
+            {"name": o.name, "kind": o.kind, "pose": T.tolist(), "moving": o.moving}
+            for o, T in zip(world_scene.obstacles, poses_t, strict=True)
         ],
+        "obstacle_distances": {
+            o.name: _finite(v) for o, v in zip(world_scene.obstacles, d_obst, strict=True)
+        },
+        "self_collision": self_collision,
+        "self_pairs": [list(pair) for pair in pairs],
+        "self_distances": {f"{a}|{b}": float(v) for (a, b), v in zip(pairs, d_self, strict=True)},
         "scene": {
             "path": None if world_scene.path is None else str(world_scene.path),
             "default": scene is None,
@@ -112,7 +131,7 @@ def inspect_model(
                 "max": h.max(axis=0).tolist(),
                 "size": np.ptp(h, axis=0).tolist(),
             }
-            for o, h in zip(world_scene.obstacles, obstacle_hulls, strict=True)
+            for o, h in zip(world_scene.obstacles, _per_obstacle(eng, obstacle_hulls), strict=True)
         },
         "warnings": warnings,
     }
@@ -122,6 +141,14 @@ def inspect_model(
             for n, hull, T in zip(names, eng.link_hulls, T_links, strict=True)
         }
         info["obstacle_hulls"] = {
-            o.name: h.tolist() for o, h in zip(world_scene.obstacles, obstacle_hulls, strict=True)
+            n: h.tolist() for n, h in zip(hull_names, obstacle_hulls, strict=True)
         }
     return info
+
+
+def _per_obstacle(eng: Engine, hulls: list[np.ndarray]) -> list[np.ndarray]:
+    """The part hulls' vertices stacked per obstacle, shape (V, 3) each."""
+    out: list[list[np.ndarray]] = [[] for _ in range(eng.n_obstacles)]
+    for i, h in zip(eng.part_obstacle.tolist(), hulls, strict=True):
+        out[i].append(h)
+    return [np.concatenate(parts) for parts in out]

@@ -18,6 +18,7 @@ from baornn_cli import __version__
 from baornn_cli.errors import OutputExistsError
 from baornn_cli.inputs.resources import is_default_scene, is_default_urdf
 from baornn_cli.runlog.writer import Recorder, StaticScene
+from baornn_cli.sim.checks import pair_names
 from baornn_cli.sim.loop import Experiment, RunResult, simulate
 
 REFERENCE_POINTS = 1000  # samples of the reference path drawn in the 3-D scene
@@ -66,6 +67,10 @@ def run_metadata(exp: Experiment, command_line: Sequence[str]) -> dict[str, obje
         "robot": r.name,
         "trajectory": exp.trajectory.name,
         "obstacles": [o.name for o in exp.scene.obstacles],
+        "obstacle_names": [o.name for o in exp.scene.obstacles],  # obstacle_distances order
+        "moving_obstacles": [o.name for o in exp.scene.obstacles if o.moving],
+        "self_collision": exp.config.self_collision,
+        "self_pairs": [list(pair) for pair in pair_names(exp)],
         "q0": exp.q0.tolist(),
         "steps_planned": len(exp.times),
         "version": __version__,
@@ -74,14 +79,22 @@ def run_metadata(exp: Experiment, command_line: Sequence[str]) -> dict[str, obje
 
 
 def static_scene(exp: Experiment) -> StaticScene:
-    """What the 3-D view shows besides the moving links: meshes, obstacles, reference path."""
+    """What the 3-D view shows besides the moving links: meshes, obstacles, reference path.
+
+    A moving obstacle's mesh is given in its own frame (its ``/tf`` frame carries it).
+    """
     r = exp.robot
     t = np.linspace(0.0, exp.trajectory.duration, REFERENCE_POINTS)
+    obstacles = []
+    for o in exp.scene.obstacles:
+        R, p = o.pose[:3, :3], o.pose[:3, 3]
+        obstacles.append((o.name, (o.vertices - p) @ R if o.moving else o.vertices, o.faces))
     return StaticScene(
         frame_names=tuple(r.frame_names),
         link_meshes=[(link.name, link.vertices, link.faces) for link in r.collision_links],
-        obstacles=[(o.name, o.vertices, o.faces) for o in exp.scene.obstacles],
+        obstacles=obstacles,
         reference_path=exp.trajectory.sample(t),
+        moving_obstacles=tuple(o.name for o in exp.scene.obstacles if o.moving),
     )
 
 
@@ -154,6 +167,7 @@ def record_run(
             "steady_rms": s.steady_rms,
             "steady_max": s.steady_max,
             "min_distance": s.min_distance,
+            "self_min_distance": s.self_min_distance,
             "collision_steps": s.collision_steps,
             "acceptance": s.acceptance,
         },

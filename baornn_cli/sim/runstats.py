@@ -35,6 +35,7 @@ class RunStats:
     min_distance: float = math.inf
     min_distance_time: float = math.nan
     min_distance_link: int = -1
+    self_min_distance: float = math.inf
     collision_steps: int = 0
     collision_episodes: int = 0
     _in_collision: bool = False
@@ -51,6 +52,7 @@ class RunStats:
         closest_link: int,
         accepted: bool,
         compute_us: float,
+        self_distance: float = math.inf,
     ) -> None:
         """Account for one control step.
 
@@ -61,6 +63,7 @@ class RunStats:
             closest_link: Index of the closest link.
             accepted: Whether the controller moved.
             compute_us: Wall time of the control step [µs].
+            self_distance: Minimum over the self pairs after the step [m] (+inf: off).
         """
         self.steps += 1
         self.accepted += accepted
@@ -81,6 +84,8 @@ class RunStats:
             self.min_distance = min_distance
             self.min_distance_time = t
             self.min_distance_link = closest_link
+        if self_distance < self.self_min_distance:
+            self.self_min_distance = self_distance
         collided = min_distance <= 0.0
         self.collision_steps += collided
         self.collision_episodes += collided and not self._in_collision

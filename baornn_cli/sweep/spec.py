@@ -12,7 +12,8 @@ A sweep YAML has these keys::
     seeds: 5                # a count (seeds 0..4) or a list of seeds; default [base seed or 0]
 
 Every run gets an MCAP path in ``out`` named from its parameters, e.g.
-``circle-baornn-lambda0.005-dmin0.02-seed3.mcap``: the trajectory, the controller,
+``circle-baornn-lambda0.005-dmin0.02-seed3.mcap``: the trajectory, the controller (a
+plugin ``FILE.py:CLASS`` by its class),
 Lambda and d_min always, then every other grid key in grid order, then the seed.
 The name is stable (it depends only on the values) and filesystem-safe.
 """
@@ -27,6 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from baornn_cli.control.registry import check_controller, short_name
 from baornn_cli.errors import ConfigError
 from baornn_cli.inputs.config import RUN_KEYS, RunConfig
 from baornn_cli.inputs.userfiles import as_mapping, read_yaml
@@ -192,7 +194,7 @@ def run_name(values: Mapping[str, Any], grid_keys: Sequence[str]) -> str:
     """
     parts = [
         name_part(values["traj"]),
-        name_part(values["controller"]),
+        name_part(short_name(str(values["controller"]))),
         f"lambda{name_part(values['lambda'])}",
         f"dmin{name_part(values['dmin'])}",
     ]
@@ -234,9 +236,11 @@ def expand(spec: SweepSpec) -> list[SweepPoint]:
             out = spec.out / f"{name}.mcap"
             label = ", ".join(f"{k}={v}" for k, v in values.items())
             try:
-                cfg: RunConfig | None = RunConfig.from_dict(
+                built = RunConfig.from_dict(
                     {**data, "out": out}, source=f"{src} [{label}]", base_dir=spec.path.parent
                 )
+                check_controller(built)  # a plugin that does not load fails its points alike
+                cfg: RunConfig | None = built
                 error = None
             except ConfigError as exc:
                 cfg, error = None, str(exc)

@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from baornn_cli.errors import BaornnError, RunLogError
+from baornn_cli.inputs.config import run_command
 from baornn_cli.sweep.spec import SweepPoint
 from baornn_cli.sweep.table import metric_row, param_row
 
@@ -101,9 +102,8 @@ def execute_point(
 
         exp = prepare(point.config)
         point.out.unlink(missing_ok=True)  # a stale or incomplete log of this point: redo it
-        record_run(
-            exp, point.out, force=True, command_line=["baornn", "sweep", "--run", point.name]
-        )
+        # The equivalent single run (a sweep has no option to redo one of its points).
+        record_run(exp, point.out, force=True, command_line=run_command(point.config))
         log = read_run(point.out)
     except BaornnError as exc:
         return failed_row(point, str(exc), extra), "failed"

@@ -1,0 +1,185 @@
+"""The whole figure (``figure_runs``) and the body of ``baornn plot`` (``plot_runs``)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from baornn_cli.analysis.metrics import RunLogLike
+from baornn_cli.analysis.plots.legends import (
+    _place_legend,
+    _strip,
+    _suptitle,
+)
+from baornn_cli.analysis.plots.obstacles import ObstacleShape, read_obstacles
+from baornn_cli.analysis.plots.series import (
+    overlay_labels,
+    run_label,
+)
+from baornn_cli.analysis.plots.space import (
+    _panel_a,
+)
+from baornn_cli.analysis.plots.style import (
+    _RUN_COLORS,
+    DPI,
+    DPI_WITH_SIZE,
+    FIGSIZE_IN,
+    FigStyle,
+    Legend,
+    _rc,
+    check_dpi,
+    check_output,
+    figure_style,
+    parse_size,
+)
+from baornn_cli.analysis.plots.timeplots import (
+    _panel_b,
+    _panel_c,
+    _panel_d,
+    _panel_e,
+)
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+    from baornn_cli.runlog.frames import RunFrames
+
+
+def figure_runs(
+    logs: Sequence[RunLogLike],
+    labels: Sequence[str],
+    frames: RunFrames | None = None,
+    size: tuple[float, float] = FIGSIZE_IN,
+    dpi: float = DPI,
+    obstacles: Sequence[ObstacleShape] | None = None,
+) -> Figure:
+    """Return the Fig. 4/5 figure for ``logs[0]``, overlaying every run in (d) and (e).
+
+    Args:
+        logs: Decoded run logs (at least one).
+        labels: Legend label of each run.
+        frames: Link frames and obstacle of ``logs[0]`` (None: panel (a) shows the
+            end-effector path only).
+        size: Figure width and height [in]; fonts and lines are sized for it.
+        dpi: Resolution [dots per inch].
+        obstacles: Obstacles of ``logs[0]`` by name (:func:`.obstacles.read_obstacles`);
+            None: those of ``frames``.
+
+    """
+    st = figure_style(size, dpi)
+    with _rc(st):
+        return _figure(logs, labels, frames, st, obstacles)
+
+
+def _figure(
+    logs: Sequence[RunLogLike],
+    labels: Sequence[str],
+    frames: RunFrames | None,
+    st: FigStyle,
+    obstacles: Sequence[ObstacleShape] | None = None,
+) -> Figure:
+    # A bare Figure (no pyplot) renders with Agg and never touches the global backend.
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.layout_engine import ConstrainedLayoutEngine
+    from matplotlib.lines import Line2D
+
+    pad = 1.0 / 72 * (2 if st.compact else 3)
+    layout = ConstrainedLayoutEngine(w_pad=pad, h_pad=pad, wspace=0.03, hspace=0.02)
+    fig = Figure(figsize=st.size, dpi=st.dpi, layout=layout)
+    canvas = FigureCanvasAgg(fig)
+    ax3 = fig.add_subplot(2, 3, 1, projection="3d")
+    axes = [ax3] + [fig.add_subplot(2, 3, i) for i in range(2, 7)]
+    handles, names = _panel_a(ax3, axes[1], logs[0], frames, st, obstacles)
+    xyz = _panel_b(axes[2], logs[0], st)
+    c_axes, joint_title, joints, joint_order = _panel_c(axes[3], logs[0], st)
+    _panel_d(axes[4], logs, st)
+    _panel_e(axes[5], logs, st)
+    if st.compact:  # no room in the panels: one legend for the figure
+        for entries in (
+            xyz,
+            joints,
+            *(a.get_legend_handles_labels() for a in c_axes),
+            axes[5].get_legend_handles_labels(),
+        ):
+            handles += entries[0]
+            names += entries[1]
+    for a in fig.axes:  # ticks are made at draw time, maybe outside these settings
+        a.tick_params(labelsize=st.small)
+    runs: Legend = ([], [])
+    if len(logs) > 1:
+        for k, label in enumerate(labels):
+            runs[0].append(Line2D([], [], color=_RUN_COLORS[k % len(_RUN_COLORS)], lw=1.5 * st.lw))
+            runs[1].append(label)
+    if not st.compact:  # narrow figures leave the parameters to the caption
+        title = run_label(logs[0])
+        if len(logs) > 1:
+            shared = overlay_labels(logs, labels)[1]
+            title = f"{shared} — (d), (e): {len(logs)} runs overlaid; (a)–(c): {labels[0]}"
+        fig.suptitle(_suptitle(title, st))
+    renderer = canvas.get_renderer()
+    if st.compact:  # which colour is which run: on top, where a title would be
+        _strip(fig, runs, "outside upper center", renderer)
+        _strip(fig, (handles, names), "outside lower center", renderer)
+    else:
+        _strip(fig, (handles + runs[0], names + runs[1]), "outside lower center", renderer)
+    if not st.compact:
+        fig.draw_without_rendering()  # lay out, then place the panel legends
+        _place_legend(axes[2], [axes[2]], renderer)
+        rank = {text: k for k, text in enumerate(joint_order)}
+        _place_legend(axes[3], c_axes, renderer, joint_title, lambda x: rank.get(x, len(rank)))
+        _place_legend(axes[4], [axes[4]], renderer)
+        _place_legend(axes[5], [axes[5]], renderer)
+    return fig
+
+
+def plot_runs(
+    paths: Sequence[Path],
+    out: Path | None = None,
+    size: tuple[float, float] | None = None,
+    dpi: float | None = None,
+    force: bool = False,
+) -> Path:
+    """Read run logs and write their figure (the body of ``baornn plot``).
+
+    Args:
+        paths: One or more MCAP run logs; the first one fills panels (a)–(c).
+        out: Output file, ``.png``, ``.pdf`` or ``.svg`` (:data:`FORMATS`; the suffix
+            picks the format); None writes ``<first run>.png`` next to the first log.
+        size: Figure width and height [in]; None: :data:`FIGSIZE_IN`.
+        dpi: Resolution; None: :data:`DPI` at the default size, :data:`DPI_WITH_SIZE`
+            with a ``size``.
+        force: Overwrite an existing ``out``.
+
+    Returns:
+        The path written.
+
+    Raises:
+        ConfigError: Bad size, dpi or suffix (checked before anything is read).
+        OutputExistsError: ``out`` exists and not ``force``.
+        RunLogError: A file is not an MCAP run log.
+
+    """
+    from baornn_cli.runlog.frames import read_frames
+    from baornn_cli.runlog.reader import read_run
+
+    paths = [Path(p) for p in paths]
+    out = Path(out) if out is not None else paths[0].with_suffix(".png")
+    if size is None:
+        size, default_dpi = FIGSIZE_IN, DPI
+    else:
+        size, default_dpi = parse_size(f"{size[0]},{size[1]}"), DPI_WITH_SIZE
+    dpi = check_dpi(default_dpi if dpi is None else float(dpi), size)
+    check_output(out, force)
+    logs = [read_run(p) for p in paths]
+    t0 = logs[0].meta.get("t0_ns")
+    frames = read_frames(paths[0], int(t0) if t0 is not None else None)
+    obstacles = read_obstacles(paths[0], logs[0].meta)
+    labels, _ = overlay_labels(logs, [p.stem for p in paths])
+    st = figure_style(size, dpi)
+    with _rc(st):
+        fig = _figure(logs, labels, frames, st, obstacles)
+        out.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(out, dpi=dpi)
+    return out

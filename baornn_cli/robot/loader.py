@@ -1,0 +1,207 @@
+"""Load a robot: a URDF compiled into a fast kinematic chain plus per-link collision geometry.
+
+``load_robot()`` reads a URDF once (:mod:`baornn_cli.robot.urdf`), loads its
+collision geometry (:mod:`baornn_cli.robot.link_geometry`), picks the end effector
+(:mod:`baornn_cli.robot.end_effector`) and compiles the chain from the root to it
+(:mod:`baornn_cli.robot.kinematics`) into a :class:`~baornn_cli.robot.model.Robot`.
+Actuated joints off that chain are held at 0 (clipped into their limits) and folded
+into constants.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from baornn_cli.cache import cached
+from baornn_cli.errors import ModelError
+from baornn_cli.inputs.resources import default_urdf
+from baornn_cli.robot.end_effector import default_ee, prismatic_tail
+from baornn_cli.robot.kinematics import KinematicChain
+from baornn_cli.robot.link_geometry import link_geometry, resolve_mesh
+from baornn_cli.robot.model import Joint, Robot
+from baornn_cli.robot.urdf import JointSpec, UrdfSpec, read_urdf
+
+__all__ = ["compile_robot", "default_start", "load_robot"]
+
+
+def _held(j: JointSpec) -> float:
+    return float(np.clip(0.0, j.lower, j.upper))
+
+
+def default_start(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """Return the default start pose: 0 where 0 lies strictly inside the limits, else mid-range.
+
+    Continuous joints (infinite limits) start at 0; a joint with only one finite limit
+    that excludes 0 starts on that limit.
+
+    Args:
+        lower: Lower joint limits [rad] or [m], shape (m,).
+        upper: Upper joint limits [rad] or [m], shape (m,).
+
+    Returns:
+        Joint values [rad] or [m], shape (m,).
+    """
+    lower, upper = np.asarray(lower, float), np.asarray(upper, float)
+    inside = (lower < 0.0) & (upper > 0.0)
+    bounded = np.isfinite(lower) & np.isfinite(upper)
+    with np.errstate(invalid="ignore"):
+        middle = np.where(bounded, 0.5 * (lower + upper), np.clip(0.0, lower, upper))
+    return np.where(inside, 0.0, middle)
+
+
+def _local_constant(j: JointSpec, value: float) -> np.ndarray:
+    """Return the local transform of joint ``j`` held at ``value``, shape (4, 4)."""
+    M = np.eye(4)
+    if j.type == "prismatic":
+        M[:3, 3] = value * j.axis
+    elif j.type != "fixed":
+        k = j.axis
+        K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+        M[:3, :3] = np.eye(3) + math.sin(value) * K + (1 - math.cos(value)) * K @ K
+    return j.origin @ M
+
+
+def _reach(spec: UrdfSpec, frames: Sequence[int], home_0: float) -> float:
+    """Return an upper bound on ||x_ee - shoulder|| [m].
+
+    Args:
+        spec: The parsed URDF.
+        frames: Frames from the ee link back to the shoulder frame (inclusive).
+        home_0: Home value of the first actuated joint.
+    """
+    # x_ee - shoulder is a sum of rotated link offsets after the shoulder frame; a
+    # prismatic joint adds at most its travel (the first one: relative to home).
+    total = 0.0
+    for f in frames:
+        joint = spec.parent_joint[f]
+        assert joint is not None
+        first = f == frames[-1]
+        if not first:
+            total += float(np.linalg.norm(joint.origin[:3, 3]))
+        if joint.type == "prismatic":
+            h = home_0 if first else 0.0
+            total += max(abs(joint.lower - h), abs(joint.upper - h))
+    return total
+
+
+def compile_robot(
+    spec: UrdfSpec, ee_link: str | None = None, package_paths: Sequence[Path] = ()
+) -> Robot:
+    """Build a :class:`Robot` from a parsed URDF (see :func:`load_robot`)."""
+    path, names = spec.path, spec.links
+    index = {n: i for i, n in enumerate(names)}
+    if ee_link is None:
+        ee, ee_reason = default_ee(spec)
+    elif ee_link in index:
+        ee, ee_reason = index[ee_link], "given (--ee-link, run-file key ee_link)"
+    else:
+        raise ModelError(
+            f"{path}: ee link '{ee_link}' is not a link of the URDF (links: {', '.join(names)})"
+        )
+    parents = np.array([-1] + [index[j.parent] for j in spec.parent_joint[1:] if j], np.int64)
+    path_frames: list[int] = []
+    f = ee
+    while f > 0:
+        path_frames.append(f)
+        f = int(parents[f])
+    chain_frames = [f for f in reversed(path_frames) if spec.parent_joint[f].type != "fixed"]  # type: ignore[union-attr]
+    if not chain_frames:
+        raise ModelError(
+            f"{path}: no actuated joints between root '{names[0]}' and ee link '{names[ee]}'"
+        )
+    chain_joints = [spec.parent_joint[f] for f in chain_frames]
+    js: list[JointSpec] = [j for j in chain_joints if j is not None]
+    for j in js:
+        if j.mimic:
+            raise ModelError(
+                f"{path}: joint '{j.name}': mimic joints on the ee chain are unsupported"
+            )
+    constant = np.tile(np.eye(4), (len(names), 1, 1))
+    held: list[tuple[str, float]] = []
+    for i, pj in enumerate(spec.parent_joint):
+        if pj is not None and i not in chain_frames:
+            constant[i] = _local_constant(pj, _held(pj))
+            if pj.type != "fixed":
+                held.append((pj.name, _held(pj)))
+    chain = KinematicChain(
+        parents=parents,
+        constant=constant,
+        joint_frames=np.array(chain_frames),
+        origins=np.array([j.origin for j in js]),
+        axes=np.array([j.axis for j in js]),
+        prismatic=np.array([j.type == "prismatic" for j in js]),
+    )
+    joints = tuple(Joint(j.name, j.type, j.lower, j.upper, j.velocity) for j in js)
+    lower = np.array([j.lower for j in joints])
+    upper = np.array([j.upper for j in joints])
+    home = default_start(lower, upper)
+    P_home = chain.fk(home)
+    shoulder = P_home[chain_frames[0], :3, 3].copy()
+    reach = _reach(spec, path_frames[: path_frames.index(chain_frames[0]) + 1], home[0])
+    collision = tuple(
+        link_geometry(names[i], spec.collisions[i], path, package_paths)
+        for i in range(len(names))
+        if spec.collisions[i]
+    )
+    return Robot(
+        name=spec.name,
+        urdf_path=path,
+        joints=joints,
+        frame_names=names,
+        collision_links=collision,
+        collision_frames=np.array([index[g.name] for g in collision], dtype=np.int64),
+        ee_link=names[ee],
+        ee_frame=ee,
+        ee_reason=ee_reason,
+        held=tuple(held),
+        warnings=tuple(w for w in [prismatic_tail(spec, path_frames, ee)] if w),
+        lower=lower,
+        upper=upper,
+        velocity=np.array([j.velocity for j in joints]),
+        home=home,
+        shoulder=shoulder,
+        reach=reach,
+        chain=chain,
+    )
+
+
+def load_robot(
+    urdf: Path | None = None, ee_link: str | None = None, package_paths: Sequence[Path] = ()
+) -> Robot:
+    """Load a robot from a URDF file.
+
+    Args:
+        urdf: The URDF file; None loads the shipped KUKA LBR iiwa 14 R820.
+        ee_link: End-effector link name; None picks the link after the last revolute
+            (or continuous) joint of the longest chain (most actuated joints from the
+            root; ties: the deepest link), followed down unbranched fixed joints (a hand,
+            its tool frame); a robot without revolute joints gets the tip of its longest
+            actuated chain. The controlled joints are those between the root and it.
+        package_paths: Extra directories searched for ``package://NAME/...`` meshes.
+
+    The compiled robot is kept in the load cache (:mod:`baornn_cli.cache`), keyed by the
+    arguments and validated by the URDF's and meshes' sizes and modification times.
+
+    Raises:
+        ModelError: The URDF or one of its meshes cannot be used; one line naming
+            the file and the reason.
+    """
+    path = Path(urdf) if urdf is not None else default_urdf()
+
+    def build() -> tuple[Robot, list[Path]]:
+        spec = read_urdf(path)
+        meshes = [
+            resolve_mesh(g.filename, path, package_paths)
+            for specs in spec.collisions
+            for g in specs
+            if g.kind == "mesh"
+        ]
+        return compile_robot(spec, ee_link, package_paths), [path, *meshes]
+
+    args = (str(path.resolve()), ee_link, tuple(str(Path(p).resolve()) for p in package_paths))
+    return dataclasses.replace(cached("robot", args, build), urdf_path=path)
