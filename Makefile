@@ -9,6 +9,7 @@ STAMP  := $(VENV)/.installed-stamp
 
 include paper.mk
 include compare.mk
+include beyond.mk
 
 help:  ## Show this help
 	@awk 'BEGIN {FS = ":.*## "} /^[a-zA-Z_-]+:.*## / {printf "  \033[36m%-14s\033[0m %s\n", $$1, $$2}' $(MAKEFILE_LIST)
@@ -27,13 +28,13 @@ demo: $(STAMP)  ## Run a short default experiment (circle, first 10 s), print it
 	@echo "Replay runs/demo-circle.mcap in Foxglove with the layout from 'baornn layout -o baornn-layout.json'."
 
 test: $(STAMP)  ## Run the test suite (lint included)
-	$(BIN)/ruff check baornn_cli tests scripts
+	$(BIN)/ruff check baornn_cli tests scripts examples
 	$(BIN)/mypy
 	$(BIN)/python -m pytest -n 2 -q
 
 lint: $(STAMP)  ## ruff + mypy
-	$(BIN)/ruff check baornn_cli tests scripts
-	$(BIN)/ruff format --check baornn_cli tests scripts
+	$(BIN)/ruff check baornn_cli tests scripts examples
+	$(BIN)/ruff format --check baornn_cli tests scripts examples
 	$(BIN)/mypy
 
 bench: $(STAMP)  ## Control-loop benchmark: coal, coal+rec, fcl+rec, a plain loop on three worlds (~3 min)

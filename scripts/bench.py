@@ -1,14 +1,17 @@
-"""Control-loop benchmark: BAORNN step time on three worlds along the paper's circle.
+"""Control-loop benchmark: BAORNN step time on five worlds along the paper's circle.
 
     .venv/bin/python scripts/bench.py [--steps N] [--fcl-steps N] [--repeats R] [--json]
 
 Every run is the first N control steps of ``baornn run --traj circle --lambda 0.005``
 (default 50,001: the whole 50 s path; about 3 s of convergence, where nearly every step is
-accepted, then steady tracking), defaults otherwise, on three worlds:
+accepted, then steady tracking), defaults otherwise, on five worlds:
 
 - ``default``: the shipped iiwa14 and default scene;
 - ``two-obstacles``: the iiwa14 and ``tests/data/two_obstacles.yaml`` (a box and a sphere);
-- ``11-link arm``: ``tests/data/mypkg/urdf/snake11.urdf`` and ``tests/data/snake_scene.yaml``.
+- ``11-link arm``: ``tests/data/mypkg/urdf/snake11.urdf`` and ``tests/data/snake_scene.yaml``;
+- ``moving ball``: the iiwa14 and ``meshes/scenes/moving_ball.yaml`` (a ball crossing the
+  circle's plane: obstacle poses set every step);
+- ``self-collision``: the default world with ``self_collision: true`` (21 self pairs).
 
 Variants, run interleaved in one process (one run of each per repeat and world):
 
@@ -54,13 +57,15 @@ from baornn_cli.sim.runner import open_recorder
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "tests" / "data"
-WORLDS: dict[str, dict[str, str]] = {
+WORLDS: dict[str, dict[str, object]] = {
     "default": {},
     "two-obstacles": {"scene": str(DATA / "two_obstacles.yaml")},
     "11-link arm": {
         "urdf": str(DATA / "mypkg" / "urdf" / "snake11.urdf"),
         "scene": str(DATA / "snake_scene.yaml"),
     },
+    "moving ball": {"scene": str(ROOT / "meshes" / "scenes" / "moving_ball.yaml")},
+    "self-collision": {"self_collision": True},
 }
 VARIANTS = ("coal", "coal+rec", "fcl+rec", "straightforward")
 
@@ -114,6 +119,7 @@ def run_straightforward(exp: Experiment) -> tuple[np.ndarray, np.ndarray]:
     lo, hi = exp.robot.lower, exp.robot.upper
     rng = np.random.default_rng(exp.config.seed)
     x_refs = exp.trajectory.sample(exp.times)
+    engine = objective.engine
 
     def g(q: np.ndarray, x_ref: np.ndarray, g_k: float) -> tuple[float, np.ndarray]:
         """``g`` at ``q`` clipped to the limits (and that q); ``g_k`` if infeasible."""
@@ -125,6 +131,8 @@ def run_straightforward(exp: Experiment) -> tuple[np.ndarray, np.ndarray]:
     stamps = np.zeros(len(x_refs) + 1, dtype=np.int64)
     stamps[0] = time.perf_counter_ns()
     for k, x_ref in enumerate(x_refs):
+        if engine.moving:
+            engine.set_time(float(exp.times[k]))
         g_k = objective.value(objective.state(q), x_ref)
         lam = c1 * math.sqrt(g_k) if math.isfinite(g_k) else 0.0
         b = rng.standard_normal(len(q))
@@ -171,7 +179,7 @@ def breakdown(tmp: Path) -> dict[str, float]:
     def step() -> None:
         follow[0] = controller.step(follow[0], x_ref, xdot).q
 
-    x_ee, d_min, link = engine.evaluate(q)
+    x_ee, d_min, link, _ = engine.evaluate(q)
     d_links = engine.link_distances(q)
     rec = open_recorder(exp, tmp / "breakdown.mcap", ["bench"], overwrite=True)
     frames = itertools.count()

@@ -14,7 +14,7 @@ from conftest import write_file
 
 import baornn_cli
 from baornn_cli.errors import ConfigError, OutputExistsError
-from baornn_cli.runlog import proto, reader
+from baornn_cli.runlog import proto, reader, step_decode
 from baornn_cli.runlog.proto import step_message_class
 
 
@@ -100,7 +100,7 @@ def test_fields_the_decoder_does_not_know_are_read_from_the_messages(monkeypatch
     column, with the values the vectorised decoder gives."""
     payloads = _payloads(5)
     full = reader.steps_frame(payloads)
-    real = proto.decode_steps
+    real = step_decode.decode_steps
 
     def partial(*args: object) -> dict:
         cols = real(*args)  # type: ignore[arg-type]
@@ -155,6 +155,25 @@ def test_bad_overrides_are_config_errors_naming_the_key(overrides: dict, needle:
     with pytest.raises(ConfigError, match=needle) as info:
         baornn_cli.run(**overrides)
     assert "\n" not in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("overrides", "start"),
+    [
+        ({"controller": "nope"}, "baornn_cli.run(): controller: unknown 'nope' (allowed: baornn"),
+        ({"gains": {"K": 1.0}}, "baornn_cli.run(): gains: K: unknown gain for controller 'baornn'"),
+        (
+            {"controller": "qp", "gains": {"nope": 1.0}},
+            "baornn_cli.run(): gains: nope: unknown gain for controller 'qp' (allowed: K,",
+        ),
+    ],
+)
+def test_bad_controller_or_gain_names_the_keyword(overrides: dict, start: str) -> None:
+    """Through the Python API too, a bad controller or gain names the keyword that set it,
+    not a bare ``controller:`` / ``gains:``; nothing is written."""
+    with pytest.raises(ConfigError) as info:
+        baornn_cli.run(traj="circle", duration=0.0, **overrides)
+    assert str(info.value).startswith(start) and "\n" not in str(info.value)
 
 
 def test_an_existing_log_needs_force(short: baornn_cli.RunOutcome) -> None:

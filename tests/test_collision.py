@@ -121,11 +121,11 @@ def test_axis_aligned_ties_match_analytic_box_and_sphere_distances(monkeypatch):
     """Unit-cube link vs box and sphere on a grid of aligned offsets (fcl's GJK stops early there,
     e.g. 1.658 for a point 2 m from a face centre) equals the analytic AABB formulas; the
     certificate catches those cases and the numpy GJK fallback is exercised."""
-    import baornn_cli.geometry.collision as collision
+    import baornn_cli.geometry.collision_certify as certify
 
     calls = []
-    real = collision.gjk_distance
-    monkeypatch.setattr(collision, "gjk_distance", lambda *a, **k: calls.append(1) or real(*a, **k))
+    real = certify.gjk_distance
+    monkeypatch.setattr(certify, "gjk_distance", lambda *a, **k: calls.append(1) or real(*a, **k))
     box = CollisionWorld([CUBE], Scene((obstacle("box", CUBE * [1, 2, 0.5]),)))
     ball = CollisionWorld([CUBE], Scene((obstacle("sphere", [0, 0, 0], 0.25),)))
     Q = Rotation.from_euler("xyz", [0.3, -0.7, 1.1]).as_matrix()

@@ -15,8 +15,9 @@ import numpy as np
 import pytest
 from test_cli import BAORNN, baornn
 
+from baornn_cli.errors import LogWriteError
 from baornn_cli.runlog import outfile
-from baornn_cli.runlog.outfile import GuardedFile, LogWriteError
+from baornn_cli.runlog.outfile import GuardedFile
 from baornn_cli.runlog.reader import read_run
 from baornn_cli.runlog.writer import Recorder, StaticScene
 

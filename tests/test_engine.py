@@ -25,7 +25,8 @@ from test_collision import brute_distance, intersects
 
 from baornn_cli.errors import ConfigError
 from baornn_cli.geometry.coal_engine import CoalEngine
-from baornn_cli.geometry.engine import ENGINES, Engine, make_engine
+from baornn_cli.geometry.engine import ENGINES, Engine
+from baornn_cli.geometry.engines import make_engine
 from baornn_cli.inputs.resources import default_scene, default_urdf
 from baornn_cli.inputs.scene import Scene, load_scene
 from baornn_cli.robot.loader import load_robot

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import polars as pl
 
 from baornn_cli.analysis.paper import (
@@ -135,3 +136,33 @@ def test_paper_report_writes_claims_and_tables(tmp_path: Path) -> None:
     assert "fig5-circle-a" in text and "fig5-circle-f" in text
     assert claims[0].verdict == NOT_TESTED  # no Lambda = 0 run given
     assert claims[2].verdict == NOT_REPRODUCED  # 50 ms from home cannot converge
+
+
+def test_theorem1_verdict_recomputes_g_from_the_log(tmp_path: Path) -> None:
+    """A fixed-reference log whose `objective` field never rises but whose g recomputed from
+    `error` and the distances (Lambda, beta from the metadata) does, fails Theorem 1; the
+    same log with distances that keep g monotone passes."""
+    from baornn_cli.analysis.paper import paper_table
+    from baornn_cli.runlog.writer import Recorder, StaticScene
+
+    def write(name: str, d: np.ndarray) -> Path:
+        path = tmp_path / f"{name}.mcap"
+        config = {"traj": "point", "lambda": 0.005, "beta": 1.0, "dmin": 0.001, "ts": 1e-3}
+        meta = {"config": config, "trajectory": "point", "ts": 1e-3, "link_names": ["l1"]}
+        with Recorder(path, meta, StaticScene(frame_names=())) as rec:
+            for k in range(d.size):
+                error = 0.05 - 1e-4 * k
+                rec.write_step(
+                    step=k, t=k * 1e-3, q=np.zeros(2), x_ref=np.zeros(3), x_ee=(error, 0, 0),
+                    error=error, min_distance=float(d[k]), link_distances=d[k : k + 1],
+                    objective=error, accepted=True, antenna_length=0.0, step_size=0.0,
+                    compute_us=1.0,
+                )  # fmt: skip
+        return path
+
+    k = np.arange(50)
+    closing, opening = write("closing", 0.1 - 1.5e-3 * k), write("opening", 0.05 + 1e-3 * k)
+    table, _ = paper_table([closing, opening])
+    assert table["objective_increases"].to_list() == [49, 0]
+    assert check_claims(table.filter(pl.col("run") == "closing"))[4].verdict == NOT_REPRODUCED
+    assert check_claims(table.filter(pl.col("run") == "opening"))[4].verdict == REPRODUCED

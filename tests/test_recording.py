@@ -21,8 +21,10 @@ from mcap_protobuf.decoder import DecoderFactory
 from scipy.spatial.transform import Rotation
 
 from baornn_cli.errors import OutputExistsError, RunLogError
-from baornn_cli.runlog.proto import StepEncoder, decode_steps, step_message_class
+from baornn_cli.runlog.proto import step_message_class
 from baornn_cli.runlog.reader import read_run, repair
+from baornn_cli.runlog.step_decode import decode_steps
+from baornn_cli.runlog.step_encode import StepEncoder
 from baornn_cli.runlog.writer import T0_NS, Recorder, StaticScene
 
 TS = 0.001

@@ -13,7 +13,8 @@ import pytest
 from synthetic_run import write_run
 
 from baornn_cli.analysis import metrics as report
-from baornn_cli.analysis.report import JSON_KEYS, json_keys_markdown, render_report, render_tables
+from baornn_cli.analysis.report import render_report, render_tables
+from baornn_cli.analysis.report_keys import JSON_KEYS, json_keys_markdown
 from baornn_cli.errors import ConfigError, RunLogError
 
 TS = 1e-3
@@ -219,6 +220,60 @@ def test_run_metrics_and_params() -> None:
     assert row["accepted_fraction"] == pytest.approx(a["accepted"].mean())
     assert row["compute_us_median"] == pytest.approx(np.median(a["compute"]))
     assert row["compute_us_p99"] == pytest.approx(np.percentile(a["compute"], 99))
+    with np.errstate(divide="ignore"):  # g recomputed: +inf in contact (d <= 0)
+        d = a["ld"].min(axis=1)
+        g = np.where(d > 0, a["error"] + 0.005 / np.where(d > 0, d, 1.0), np.inf)
+    assert row["objective_increases"] == int((g[1:] > g[:-1] + 1e-9).sum())
+
+
+def _objective_log(
+    error: np.ndarray, d: np.ndarray, config: dict[str, Any], objective: np.ndarray | None = None
+) -> FakeLog:
+    """A log of ``error`` and ``min_distance`` = ``d``; ``objective`` defaults to ``error``."""
+    steps = pl.DataFrame({
+        "t": np.arange(error.size) * TS,
+        "error": error,
+        "min_distance": d,
+        "objective": error if objective is None else objective,
+    })  # fmt: skip
+    return FakeLog({"config": config}, None, "complete", steps)
+
+
+def test_objective_increases_recomputes_g_not_the_logged_field() -> None:
+    """Theorem 1 is judged on g = error + Lambda / d^beta recomputed from the log: a controller
+    whose logged `objective` falls at every step while the arm closes in on the obstacle
+    (the penalty rises faster than the error falls) has an increase at every step."""
+    k = np.arange(100)
+    error, d = 0.05 - 1e-4 * k, 0.1 - 9e-4 * k
+    log = _objective_log(error, d, {"lambda": 0.005, "beta": 1.0})
+    assert (np.diff(log.steps["objective"].to_numpy()) < 0).all()  # the field is monotone
+    g = error + 0.005 / d
+    assert (np.diff(g) > 0).all()
+    assert report.objective_values(log) == pytest.approx(g, rel=1e-15)
+    assert report.objective_increases(log) == 99
+    # Lambda = 0: g is the error alone, which falls.
+    assert report.objective_increases(_objective_log(error, d, {"lambda": 0.0})) == 0
+
+
+def test_objective_increases_uses_beta_tolerance_and_contact() -> None:
+    """beta comes from the run's config; rises within 1e-9·max(1, |g|) do not count; entering
+    contact (d <= 0, g = +inf) counts once, staying in it does not; no Lambda: null."""
+    rng = np.random.default_rng(3)
+    error, d = rng.uniform(0.01, 0.02, 200), rng.uniform(0.05, 0.2, 200)
+    log = _objective_log(error, d, {"lambda": 0.001, "beta": 2.0})
+    g = error + 0.001 / d**2
+    expected = int((np.diff(g) > 1e-9 * np.maximum(1.0, np.abs(g[:-1]))).sum())
+    assert 0 < expected < 199 and report.objective_increases(log) == expected
+    flat = np.full(6, 0.01)
+    wobble = flat + np.array([0, 1e-12, 0, 5e-10, 0, 2e-9])  # only the last rise is > 1e-9
+    assert report.objective_increases(_objective_log(wobble, 1 + 0 * flat, {"lambda": 0.0})) == 1
+    d_contact = np.array([0.05, 0.04, 0.0, -0.001, 0.03, 0.02])
+    contact = _objective_log(flat, d_contact, {"lambda": 0.005})  # beta: default 1
+    g_contact = report.objective_values(contact)
+    assert g_contact is not None and np.isinf(g_contact[2:4]).all()
+    # 0.05 -> 0.04 and 0.03 -> 0.02 raise the penalty; 0.04 -> 0 enters contact.
+    assert report.objective_increases(contact) == 3
+    assert report.objective_increases(_objective_log(flat, d_contact, {})) is None
 
 
 def test_group_by_seed_mean_std() -> None:

@@ -114,6 +114,23 @@ def test_default_output_names_robot_and_scene_unless_shipped() -> None:
     )
 
 
+@pytest.mark.parametrize(
+    "spec",
+    [
+        "examples/greedy_baornn.py:GreedyBaornn",
+        str(Path("examples/greedy_baornn.py").resolve()) + ":GreedyBaornn",
+        "my_plugins.greedy:GreedyBaornn",
+    ],
+)
+def test_default_output_names_a_plugin_class_by_its_class(spec: str) -> None:
+    """A ``FILE.py:CLASS`` or ``MODULE:CLASS`` controller is named by its class in the
+    default log name, not by the mangled spec (``examples_greedy_baornn.py_GreedyBaornn``)."""
+    exp = short_experiment()
+    config = dataclasses.replace(exp.config, controller=spec)
+    out = default_output(dataclasses.replace(exp, config=config))
+    assert out == Path("runs/circle-GreedyBaornn-lambda0.005-seed0.mcap")
+
+
 def _help_entries(text: str) -> dict[str, str]:
     """Option -> its help text (one line), from click's help layout."""
     entries: dict[str, str] = {}

@@ -27,7 +27,7 @@ from scipy.spatial.transform import Rotation
 from baornn_cli.errors import InputError, SceneError
 from baornn_cli.geometry.convex import gjk_distance
 from baornn_cli.geometry.decompose import DecomposeParams, decompose_mesh
-from baornn_cli.geometry.engine import make_engine
+from baornn_cli.geometry.engines import make_engine
 from baornn_cli.geometry.self_pairs import adjacent_links
 from baornn_cli.inputs.resources import default_scene
 from baornn_cli.inputs.scene import Scene, load_scene

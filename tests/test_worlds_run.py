@@ -308,8 +308,9 @@ def test_logged_self_distance_is_the_pairwise_hull_minimum(tmp_path: Path) -> No
 def test_a_log_from_before_the_new_fields_decodes() -> None:
     """Steps without obstacle_distances / self_distance (older logs) decode with an empty
     list and NaN, through the reader's table too; the metrics then report nothing."""
-    from baornn_cli.runlog.proto import decode_steps, step_message_class
+    from baornn_cli.runlog.proto import step_message_class
     from baornn_cli.runlog.reader import steps_frame
+    from baornn_cli.runlog.step_decode import decode_steps
 
     cls = step_message_class()
     old = [

@@ -16,7 +16,8 @@ Two engines implement it:
 
 Both build link hulls from the same points (:attr:`Robot.collision_links`), so their link
 distances agree to rounding (tested). **Penetration**: a distance ``<= 0`` means contact
-(minus the depth the engine's EPA estimates; never positive).
+(minus the depth the engine's EPA estimates; never positive). An engine is built by name
+with :func:`baornn_cli.geometry.engines.make_engine`.
 """
 
 from __future__ import annotations
@@ -26,14 +27,13 @@ from typing import ClassVar
 
 import numpy as np
 
-from baornn_cli.errors import ConfigError
 from baornn_cli.geometry.convex import convex_hull
 from baornn_cli.geometry.self_pairs import adjacent_links
 from baornn_cli.inputs.config import ENGINES
 from baornn_cli.inputs.scene import Obstacle, Scene
 from baornn_cli.robot.model import Robot
 
-__all__ = ["ENGINES", "Engine", "adjacent_links", "make_engine", "obstacle_hull", "part_names"]
+__all__ = ["ENGINES", "Engine", "adjacent_links", "obstacle_hull", "part_names"]
 
 
 def obstacle_hull(o: Obstacle, part: int = 0, pose: np.ndarray | None = None) -> np.ndarray:
@@ -234,26 +234,3 @@ class Engine(ABC):
     def obstacle_hull_names(self) -> list[str]:
         """Name of each :meth:`obstacle_hulls` entry: ``name``, or ``name#k`` for part k."""
         return part_names(self.scene)
-
-
-def make_engine(name: str, robot: Robot, scene: Scene, self_collision: bool = False) -> Engine:
-    """Build engine ``name`` (one of :data:`ENGINES`) for a robot and scene.
-
-    Args:
-        name: ``"coal"`` or ``"fcl"``.
-        robot: The robot.
-        scene: The obstacles (at t = 0 until :meth:`Engine.set_time`).
-        self_collision: Also evaluate the self pairs (:attr:`Engine.self_pairs`).
-
-    Raises:
-        ConfigError: Unknown engine name.
-    """
-    if name == "coal":
-        from baornn_cli.geometry.coal_engine import CoalEngine
-
-        return CoalEngine(robot, scene, self_collision)
-    if name == "fcl":
-        from baornn_cli.geometry.fcl_engine import FclEngine
-
-        return FclEngine(robot, scene, self_collision)
-    raise ConfigError(f"engine: unknown {name!r} (allowed: {', '.join(ENGINES)})")

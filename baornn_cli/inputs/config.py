@@ -8,20 +8,24 @@ Defaults are the paper's, and our choices where it is silent (docs/method.md, "D
 and why").
 
 The keys, their flags and help are one table, :data:`~baornn_cli.inputs.run_options.RUN_OPTIONS`;
-to add an option, add a field with a default here (a range check in ``_RANGES`` if it needs
-one) and a row there. Controllers are listed in :mod:`baornn_cli.control.registry`.
+to add an option, add a field with a default here (a range check in
+:data:`~baornn_cli.inputs.config_fields.RANGES` if it needs one) and a row there. The
+fields' type and range checks are in :mod:`baornn_cli.inputs.config_fields`, the options'
+value parsers in :mod:`baornn_cli.inputs.option_values`. Controllers are listed in
+:mod:`baornn_cli.control.registry`.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from baornn_cli.errors import ConfigError
+from baornn_cli.inputs.config_fields import FieldError, validate_fields
 from baornn_cli.inputs.run_options import OPTION_OF_KEY, RUN_OPTIONS, flag_name
 from baornn_cli.inputs.userfiles import as_mapping, read_yaml
 
@@ -47,52 +51,6 @@ BAORNN's gains are tuned for Ts = 1 ms (c1 ∝ Ts); 1 s is usually 1 ms typed as
 
 DMIN_PLAUSIBLE = 1.0
 """Largest d_min [m] that is not taken for a unit slip (also capped by the arm's reach)."""
-
-
-class _RangeError(ConfigError):
-    """A value outside its range; carries the field so loaders can name the file key."""
-
-    def __init__(self, owner: str, name: str, problem: str) -> None:
-        super().__init__(f"{owner}: {name}: {problem}")
-        self.name = name
-        self.problem = problem
-
-
-# field -> (predicate, allowed-range text). Ints and bools are checked by type.
-_RANGES: dict[str, tuple[Callable[[Any], bool], str]] = {
-    "Lambda": (lambda v: v >= 0, "Lambda ≥ 0, penalty weight"),
-    "beta": (lambda v: v > 0, "beta > 0"),
-    "dmin": (lambda v: v >= 0, "dmin ≥ 0 [m]"),
-    "c1": (lambda v: v > 0, "c1 > 0, antenna gain; ∝ Ts"),
-    "c2": (lambda v: 0 < v <= 10, "0 < c2 ≤ 10; the paper suggests 1 to 3"),
-    "iterations": (lambda v: v >= 1, "integer ≥ 1"),
-    "ts": (lambda v: v > 0, "ts > 0 [s]"),
-    "seed": (lambda v: v >= 0, "integer ≥ 0"),
-    "duration": (lambda v: v is None or v >= 0, "duration ≥ 0 [s], or null for the whole path"),
-    "dself_min": (lambda v: v >= 0, "dself_min ≥ 0 [m]"),
-}
-
-
-def _validate(obj: Any) -> None:
-    """Type-check and range-check every field of a config dataclass; ints become floats."""
-    owner = type(obj).__name__
-    for f in dataclasses.fields(obj):
-        value = getattr(obj, f.name)
-        kind = f.type if isinstance(f.type, str) else getattr(f.type, "__name__", "")
-        if kind == "float" or (kind == "float | None" and value is not None):
-            if isinstance(value, bool) or not isinstance(value, int | float):
-                raise _RangeError(owner, f.name, f"expected a number, got {value!r}")
-            if not math.isfinite(value):
-                raise _RangeError(owner, f.name, f"non-finite value {value} (allowed: finite)")
-            object.__setattr__(obj, f.name, float(value))
-        elif kind == "int" and (isinstance(value, bool) or not isinstance(value, int)):
-            raise _RangeError(owner, f.name, f"expected an integer, got {value!r}")
-        elif kind == "bool" and not isinstance(value, bool):
-            raise _RangeError(owner, f.name, f"expected true or false, got {value!r}")
-        if f.name in _RANGES:
-            ok, allowed = _RANGES[f.name]
-            if not ok(getattr(obj, f.name)):
-                raise _RangeError(owner, f.name, f"{value!r} out of range (allowed: {allowed})")
 
 
 @dataclass(frozen=True, slots=True)
@@ -122,7 +80,7 @@ class ControllerParams:
     antenna_from_tracking: bool = False
 
     def __post_init__(self) -> None:
-        _validate(self)
+        validate_fields(self)
 
 
 @dataclass(frozen=True, slots=True)
@@ -177,11 +135,11 @@ class RunConfig:
 
     def __post_init__(self) -> None:
         if not isinstance(self.traj, str) or not self.traj.strip():
-            raise _RangeError("RunConfig", "traj", "expected a trajectory name or file path")
+            raise FieldError("RunConfig", "traj", "expected a trajectory name or file path")
         if not isinstance(self.controller, str) or not self.controller.strip():
-            raise _RangeError("RunConfig", "controller", "expected a controller name")
+            raise FieldError("RunConfig", "controller", "expected a controller name")
         if self.engine not in ENGINES:
-            raise _RangeError(
+            raise FieldError(
                 "RunConfig", "engine", f"unknown {self.engine!r} (allowed: {', '.join(ENGINES)})"
             )
         if self.q0 is not None:
@@ -190,14 +148,14 @@ class RunConfig:
                 not isinstance(v, bool) and isinstance(v, int | float) and math.isfinite(v)
                 for v in q0
             ):
-                raise _RangeError(
+                raise FieldError(
                     "RunConfig", "q0", f"{self.q0!r} (allowed: a non-empty list of finite numbers)"
                 )
             object.__setattr__(self, "q0", tuple(float(v) for v in q0))
         object.__setattr__(self, "package_paths", tuple(Path(p) for p in self.package_paths))
         if not isinstance(self.params, ControllerParams):
-            raise _RangeError("RunConfig", "params", "expected ControllerParams")
-        _validate(self)
+            raise FieldError("RunConfig", "params", "expected ControllerParams")
+        validate_fields(self)
 
     def origin(self, key: str) -> str:
         """Return where run-file key ``key`` was set, as a message prefix (``--dmin``, ...).
@@ -277,7 +235,7 @@ def _build(entries: Mapping[str, tuple[Any, str, str, Path | None]], source: str
         run["package_paths"] = ()
     try:
         return RunConfig(**run, params=ControllerParams(**params), origins=origins)
-    except _RangeError as exc:
+    except FieldError as exc:
         src, label = labels.get(exc.name, (source, exc.name))
         raise ConfigError(f"{src}: {label}: {exc.problem}") from None
 

@@ -2,92 +2,35 @@
 
 Every key a run YAML file (``--config``), a sweep's ``base`` / ``grid`` or
 ``load_run_config`` overrides accept is one row of :data:`RUN_OPTIONS`: the key, the
-dataclass field it sets, how its value is parsed, its flag and its help. The CLI builds
+dataclass field it sets, how its value is parsed (a parser of
+:mod:`baornn_cli.inputs.option_values`), its flag and its help. The CLI builds
 ``baornn run``'s options from these rows, and the defaults come from the dataclasses in
 :mod:`baornn_cli.inputs.config` (typer shows them), so nothing here restates a default.
 
 To add a run option: add a field with a default to ``RunConfig`` (or ``ControllerParams``),
-a range check there if it needs one, and a row here.
+a range check in :mod:`baornn_cli.inputs.config_fields` if it needs one, and a row here.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
-from baornn_cli.errors import ConfigError
-from baornn_cli.inputs.userfiles import as_bool, as_int, as_mapping, as_number, as_str
+from baornn_cli.inputs.option_values import (
+    BOOL,
+    INT,
+    NUMBER,
+    STR,
+    Parse,
+    as_controller,
+    as_gains,
+    as_path,
+    as_paths,
+    as_q0,
+    as_traj,
+)
 
-_E = ConfigError
-Parse = Callable[[Any, str, Path | None], Any]
-"""``parse(value, where, base_dir)``: the checked value, or ConfigError naming ``where``."""
-
-
-def _scalar(check: Callable[[Any, str, type[ConfigError]], Any]) -> Parse:
-    return lambda v, where, base: check(v, where, _E)
-
-
-def as_path(value: Any, where: str, base: Path | None) -> Path:
-    """A path; relative ones are relative to ``base`` (a run file's directory) if given."""
-    p = Path(value).expanduser() if isinstance(value, Path) else Path(as_str(value, where, _E))
-    return p if base is None or p.is_absolute() else base / p.expanduser()
-
-
-def _as_traj(value: Any, where: str, base: Path | None) -> str:
-    from baornn_cli.inputs.trajectory import is_builtin_name  # deferred: keeps config light
-
-    text = str(value) if isinstance(value, Path) else as_str(value, where, _E)
-    if isinstance(value, str) and is_builtin_name(text):
-        return text
-    return str(as_path(text, where, base))
-
-
-def _as_controller(value: Any, where: str, base: Path | None) -> str:
-    """A controller name or ``MODULE:CLASS``; a ``FILE.py:CLASS`` is relative to ``base``."""
-    text = as_str(value, where, _E).strip()
-    module, sep, cls = text.rpartition(":")
-    if sep and module.endswith(".py") and base is not None:
-        return f"{as_path(module, where, base)}:{cls}"
-    return text
-
-
-def _as_q0(value: Any, where: str, base: Path | None) -> tuple[float, ...]:
-    if isinstance(value, str):
-        try:
-            return tuple(float(v) for v in value.replace(",", " ").split())
-        except ValueError:
-            raise _E(
-                f"{where}: expected comma-separated numbers (e.g. 0,0.5,0,-1,0,1,0), got {value!r}"
-            ) from None
-    if not isinstance(value, list | tuple) or not value:
-        raise _E(f"{where}: expected a list of joint values, got {value!r}")
-    return tuple(as_number(v, f"{where}[{i}]", _E) for i, v in enumerate(value))
-
-
-def _as_gains(value: Any, where: str, base: Path | None) -> dict[str, float]:
-    if isinstance(value, list | tuple):  # command line: ["K=20", ...]
-        pairs: dict[str, Any] = {}
-        for item in value:
-            name, sep, number = str(item).partition("=")
-            if not sep or not name.strip():
-                raise _E(f"{where}: expected NAME=VALUE, got {item!r}")
-            try:
-                pairs[name.strip()] = float(number)
-            except ValueError:
-                raise _E(f"{where}: {name.strip()}: expected a number, got {number!r}") from None
-        value = pairs
-    data = as_mapping(value, where, _E)
-    return {str(k): as_number(v, f"{where}: {k}", _E) for k, v in data.items()}
-
-
-def _as_paths(value: Any, where: str, base: Path | None) -> tuple[Path, ...]:
-    items = value if isinstance(value, list | tuple) else [value]
-    return tuple(as_path(v, f"{where}[{i}]", base) for i, v in enumerate(items))
-
-
-_NUMBER, _INT, _BOOL, _STR = _scalar(as_number), _scalar(as_int), _scalar(as_bool), _scalar(as_str)
+__all__ = ["OPTION_OF_KEY", "RUN_OPTIONS", "RunOption", "flag_name"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -97,7 +40,7 @@ class RunOption:
     Attributes:
         key: Run-file key (``ee_link``).
         field: The ``RunConfig`` or ``ControllerParams`` field it sets (``ee_link``).
-        parse: Checks and converts a value (see :data:`Parse`).
+        parse: Checks and converts a value (see :data:`~baornn_cli.inputs.option_values.Parse`).
         help: The flag's help, without the default (typer shows it).
         kind: The flag's value type for the command line: ``float``, ``int``, ``str``,
             ``path``, ``bool`` (an on/off flag pair), ``paths`` or ``strs`` (repeatable).
@@ -139,7 +82,7 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
     _opt(
         "traj",
         "traj",
-        _as_traj,
+        as_traj,
         "str",
         "Trajectory: a built-in name or a YAML/CSV trajectory file.",
         metavar="NAME|FILE",
@@ -147,7 +90,7 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
     _opt(
         "duration",
         "duration",
-        _NUMBER,
+        NUMBER,
         "float",
         "Run the first S seconds (0: step 0 only); past the path's end the reference holds "
         "its end point.",
@@ -157,7 +100,7 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
     _opt(
         "controller",
         "controller",
-        _as_controller,
+        as_controller,
         "str",
         "Controller: a built-in name, an installed plugin, MODULE:CLASS or FILE.py:CLASS.",
         metavar="NAME",
@@ -165,7 +108,7 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
     _opt(
         "gains",
         "gains",
-        _as_gains,
+        as_gains,
         "strs",
         "Controller gain NAME=VALUE (repeatable).",
         flag="--gain",
@@ -175,7 +118,7 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
     _opt(
         "lambda",
         "Lambda",
-        _NUMBER,
+        NUMBER,
         "float",
         "Obstacle-penalty weight Lambda, ≥ 0 (0: no avoidance).",
         metavar="L",
@@ -183,7 +126,7 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
     _opt(
         "dmin",
         "dmin",
-        _NUMBER,
+        NUMBER,
         "float",
         "Minimum link-obstacle distance d_min [m], ≥ 0.",
         metavar="M",
@@ -191,15 +134,15 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
     _opt(
         "dmin_constraint",
         "dmin_constraint",
-        _BOOL,
+        BOOL,
         "bool",
         "Enforce d > d_min (off: collisions are allowed and recorded, as in the paper's Fig. 3).",
     ),
-    _opt("beta", "beta", _NUMBER, "float", "Penalty exponent beta, > 0.", metavar="B"),
+    _opt("beta", "beta", NUMBER, "float", "Penalty exponent beta, > 0.", metavar="B"),
     _opt(
         "c1",
         "c1",
-        _NUMBER,
+        NUMBER,
         "float",
         "Antenna gain c1 > 0: lambda_k = c1 sqrt(g_k); ∝ Ts.",
         metavar="C1",
@@ -207,7 +150,7 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
     _opt(
         "c2",
         "c2",
-        _NUMBER,
+        NUMBER,
         "float",
         "Step ratio c2 in (0, 10]: delta_k = c2 lambda_k.",
         metavar="C2",
@@ -215,7 +158,7 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
     _opt(
         "iterations",
         "iterations",
-        _INT,
+        INT,
         "int",
         "Search iterations per control step, ≥ 1.",
         metavar="N",
@@ -223,17 +166,17 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
     _opt(
         "antenna_from_tracking",
         "antenna_from_tracking",
-        _BOOL,
+        BOOL,
         "bool",
         "Size the antennae from the tracking term only (no ripple from the penalty).",
         flag="--antenna-from-tracking/--antenna-from-objective",
     ),
-    _opt("ts", "ts", _NUMBER, "float", "Control period Ts [s] (1 ms = 0.001).", metavar="S"),
-    _opt("seed", "seed", _INT, "int", "Seed of the controller's random numbers, ≥ 0.", metavar="N"),
+    _opt("ts", "ts", NUMBER, "float", "Control period Ts [s] (1 ms = 0.001).", metavar="S"),
+    _opt("seed", "seed", INT, "int", "Seed of the controller's random numbers, ≥ 0.", metavar="N"),
     _opt(
         "q0",
         "q0",
-        _as_q0,
+        as_q0,
         "str",
         "Start joint positions, comma-separated [rad; m for prismatic joints].",
         metavar="Q1,Q2,...",
@@ -242,14 +185,14 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
     _opt(
         "self_collision",
         "self_collision",
-        _BOOL,
+        BOOL,
         "bool",
         "Also keep the arm's non-adjacent links apart (link-link distances).",
     ),
     _opt(
         "dself_min",
         "dself_min",
-        _NUMBER,
+        NUMBER,
         "float",
         "Minimum link-link distance [m] with --self-collision, ≥ 0.",
         metavar="M",
@@ -266,7 +209,7 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
     _opt(
         "ee_link",
         "ee_link",
-        _STR,
+        STR,
         "str",
         "End-effector link.",
         metavar="LINK",
@@ -284,7 +227,7 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
     _opt(
         "package_paths",
         "package_paths",
-        _as_paths,
+        as_paths,
         "paths",
         "Directory searched for package:// meshes (repeatable).",
         flag="--package-path",
@@ -294,7 +237,7 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
     _opt(
         "engine",
         "engine",
-        _STR,
+        STR,
         "str",
         "Geometry engine: coal (pinocchio + coal) or fcl (certified python-fcl).",
         metavar="coal|fcl",

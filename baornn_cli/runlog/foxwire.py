@@ -23,7 +23,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from baornn_cli.runlog.proto import varint
+from baornn_cli.runlog.step_encode import varint
 
 _F64 = struct.Struct("<d").pack
 _VEC3 = struct.Struct("<BdBdBd").pack

@@ -7,9 +7,9 @@ on close. Given a :class:`GuardedFile` instead (``foxglove.open_mcap`` takes any
 with ``write``, ``seek`` and ``flush``), the writer sees every write succeed: the first
 ``OSError`` is kept in :attr:`GuardedFile.error`, later writes are dropped, and the
 recorder (:class:`baornn_cli.runlog.writer.Recorder`) checks ``error`` after each step and
-ends the run with :class:`LogWriteError`. The bytes written before the failure stay on
-disk: a torn log that :func:`baornn_cli.runlog.reader.read_run` (and ``baornn report``)
-reads up to the tear.
+ends the run with :class:`~baornn_cli.errors.LogWriteError`. The bytes written before the
+failure stay on disk: a torn log that :func:`baornn_cli.runlog.reader.read_run` (and
+``baornn report``) reads up to the tear.
 
 Measured: the writer hands over whole chunks (about 250 ``write`` calls per 2 MB); a run
 through this file object took 9.7 µs per step against 9.5 µs through the path (A/B of
@@ -22,13 +22,9 @@ import errno
 import os
 from pathlib import Path
 
-from baornn_cli.errors import BaornnError, RunLogError
+from baornn_cli.errors import LogWriteError, RunLogError
 
-__all__ = ["GuardedFile", "LogWriteError", "write_failure"]
-
-
-class LogWriteError(BaornnError):
-    """The run log could not be written (disk full, file too large): the run stopped (exit 1)."""
+__all__ = ["GuardedFile", "write_failure"]
 
 
 class GuardedFile:

@@ -7,7 +7,7 @@ then None. :func:`read_run` (the steps and metadata), :func:`repair` and
 :func:`baornn_cli.runlog.frames.read_frames` (``/tf`` and the scene) all read through it.
 
 Step messages are decoded with the generated ``baornn.Step`` class into preallocated numpy
-columns (see :func:`baornn_cli.runlog.proto.decode_steps`), then one polars frame whose
+columns (see :func:`baornn_cli.runlog.step_decode.decode_steps`), then one polars frame whose
 columns are the fields of the ``baornn.Step`` descriptor (:func:`step_columns`), so a field
 added to the schema appears as a column without a change here.
 """
@@ -33,10 +33,10 @@ from baornn_cli.runlog.proto import (
     RUN_META,
     STEP_FIELDS,
     STEP_TOPIC,
-    decode_steps,
     encode_meta,
     step_message_class,
 )
+from baornn_cli.runlog.step_decode import decode_steps
 
 MAGIC = b"\x89MCAP0\r\n"
 STEP_COLUMNS = tuple(name for name, *_ in STEP_FIELDS)
@@ -154,7 +154,7 @@ def step_columns() -> dict[str, pl.DataType]:
 def steps_frame(payloads: list[bytes]) -> pl.DataFrame:
     """Return the step table of serialized ``baornn.Step`` messages (log order).
 
-    The columns are :func:`step_columns`. Those :func:`~baornn_cli.runlog.proto.decode_steps`
+    The columns are :func:`step_columns`. Those :func:`~baornn_cli.runlog.step_decode.decode_steps`
     returns come from its vectorised decoder; any other field of the descriptor is read
     from the parsed messages (None where a message leaves an optional field unset).
     """

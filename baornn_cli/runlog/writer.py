@@ -1,20 +1,10 @@
 """Write a run log: one Foxglove-ready MCAP file per run (docs/method.md, "The run log").
 
-Topics:
-
-- ``/baornn/step`` (``baornn.Step``, every control step, see :mod:`baornn_cli.runlog.proto`);
-- ``/tf`` (``foxglove.FrameTransforms``, every frame by its URDF name, parent "world", and
-  each moving obstacle as frame ``obstacle/<name>``);
-- ``/baornn/scene`` (``foxglove.SceneUpdate``, static): link meshes frame-locked to
-  their links (``TriangleListPrimitive``, see :mod:`baornn_cli.runlog.foxwire` for why not
-  glTF), obstacles (a moving one frame-locked to its ``obstacle/<name>`` frame, so it
-  moves with ``/tf``), the reference path. Sent once at start: entities have lifetime 0
-  and persist until replaced, and on a seek Foxglove backfills the last message of
-  each topic, which is this one. ``static_period_s > 0`` re-sends it (costs a full
-  mesh copy per re-send: several MB and a few ms for detailed meshes);
-- ``/baornn/scene/live`` (``foxglove.SceneUpdate``): the executed end-effector path
-  as a trailing window of ``trail_s`` and the robot-obstacle closest-point segment.
-
+Topics: ``/baornn/step`` (``baornn.Step``, every control step, see
+:mod:`baornn_cli.runlog.proto`) and the scene topics ``/tf``, ``/baornn/scene`` (static,
+sent once at start; ``static_period_s > 0`` re-sends it, at a full mesh copy per re-send:
+several MB and a few ms for detailed meshes) and ``/baornn/scene/live`` (the end-effector
+trail of ``trail_s`` and the closest-point segment), built by :mod:`baornn_cli.runlog.scene`.
 ``/tf`` and the live scene are written at ``frame_rate_hz`` of sim time; every
 embedded ``timestamp`` equals the message ``log_time = t0_ns + step * ts``.
 
@@ -23,11 +13,11 @@ foxglove-sdk raw-bytes channel ``log`` ~1.1 µs per message, the pure-Python
 ``mcap.writer.Writer.add_message`` ~4.3 µs. foxglove-sdk logs custom protobuf
 (a ``Channel`` with a ``Schema``), so every topic goes through it, in one private
 ``Context`` per recorder (no global state; several recorders per process work).
-Message bytes are hand-packed (:mod:`baornn_cli.runlog.proto`, :mod:`baornn_cli.runlog.foxwire`):
-~1.4 µs per step message versus ~2.7 µs for a reused generated message.
-Chunks are zstd level 1 (single-threaded: sweeps run one process per core); level 1
-was ~10% faster than the default at ~5% larger files. The end-effector trail is the
-bulk of the raw bytes (29 B per point per frame), hence a 2 s default window.
+Message bytes are hand-packed (:mod:`~baornn_cli.runlog.step_encode`,
+:mod:`~baornn_cli.runlog.foxwire`): ~1.4 µs per step message versus ~2.7 µs for a reused
+generated message. Chunks are zstd level 1 (single-threaded: sweeps run one process per
+core); level 1 was ~10% faster than the default at ~5% larger files. The end-effector trail
+is the bulk of the raw bytes (29 B per point per frame), hence a 2 s default window.
 
 Never lose a run: every ``_FLUSH_CHECK`` steps the wall clock is read; after
 ``flush_interval_s`` the open chunk is closed and handed to the OS, so a SIGKILL
@@ -42,9 +32,7 @@ import mimetypes
 import shlex
 import sys
 import time
-from collections import deque
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
 from pathlib import Path
 from types import TracebackType
 
@@ -55,7 +43,6 @@ from foxglove.messages import FrameTransforms, SceneUpdate
 
 from baornn_cli import __version__
 from baornn_cli.errors import OutputExistsError
-from baornn_cli.runlog import foxwire
 from baornn_cli.runlog.outfile import GuardedFile, write_failure
 from baornn_cli.runlog.proto import (
     LIVE_TOPIC,
@@ -65,50 +52,17 @@ from baornn_cli.runlog.proto import (
     SCHEMA_NAME,
     STEP_TOPIC,
     TF_TOPIC,
-    StepEncoder,
     encode_meta,
     step_schema_data,
 )
+from baornn_cli.runlog.scene import SceneEncoder, StaticScene
+from baornn_cli.runlog.step_encode import StepEncoder
 
-__all__ = ["T0_NS", "Recorder", "StaticScene", "obstacle_frame"]
+__all__ = ["T0_NS", "Recorder", "StaticScene"]  # StaticScene: from runlog.scene, its input
 
 T0_NS = 1_704_067_200_000_000_000  # 2024-01-01T00:00:00Z: fixed, so equal runs give equal logs
 STATUSES = ("complete", "interrupted", "failed")
 _FLUSH_CHECK = 64  # steps between wall-clock reads
-_LINK_RGBA, _OBSTACLE_RGBA = (0.95, 0.55, 0.1, 1.0), (0.45, 0.5, 0.6, 0.8)
-_REF_RGBA, _PATH_RGBA = (0.2, 0.6, 1.0, 1.0), (0.1, 0.85, 0.3, 1.0)
-_CLOSE_RGBA, _HIT_RGBA = (1.0, 0.85, 0.0, 1.0), (1.0, 0.1, 0.1, 1.0)
-
-
-def obstacle_frame(name: str) -> str:
-    """The ``/tf`` frame of moving obstacle ``name``."""
-    return f"obstacle/{name}"
-
-
-@dataclass(frozen=True, slots=True)
-class StaticScene:
-    """What the scene topics show besides the moving state.
-
-    Attributes:
-        frame_names: Child frame of each row of ``poses`` passed to
-            :meth:`Recorder.write_step` (URDF link names); parent is ``parent_frame``.
-        link_meshes: ``(frame_name, vertices (V,3) in that frame [m], faces (F,3))``.
-        obstacles: ``(name, vertices (V,3) [m], faces (F,3))``: vertices in the world
-            frame, or for a name in ``moving_obstacles`` in that obstacle's own frame.
-        reference_path: Sampled reference path, shape (N,3), world [m]; may be empty.
-        parent_frame: Fixed frame of every transform.
-        moving_obstacles: Obstacles that move: each has a frame ``obstacle/<name>`` whose
-            poses (rows of ``obstacle_poses`` of :meth:`Recorder.write_step`, this order)
-            go to ``/tf`` with the links'.
-
-    """
-
-    frame_names: tuple[str, ...]
-    link_meshes: Sequence[tuple[str, np.ndarray, np.ndarray]] = ()
-    obstacles: Sequence[tuple[str, np.ndarray, np.ndarray]] = ()
-    reference_path: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
-    parent_frame: str = "world"
-    moving_obstacles: tuple[str, ...] = ()
 
 
 class Recorder:
@@ -164,19 +118,13 @@ class Recorder:
         self._static_period = static_period_s
         self._next_static = static_period_s if static_period_s > 0 else math.inf
         self._flush_interval = flush_interval_s
-        self._static = static
-        self._trail: deque[bytes] = deque(maxlen=max(2, round(trail_s * frame_rate_hz)))
-        self._tf = foxwire.TfEncoder(static.frame_names, static.parent_frame)
-        self._tf_obstacles = foxwire.TfEncoder(
-            [obstacle_frame(n) for n in static.moving_obstacles], static.parent_frame
-        )
+        self._scene = SceneEncoder(static, round(trail_s * frame_rate_hz))
         self._encoder: StepEncoder | None = None
         self.steps = 0
         self._closed = False
         self._wall0 = time.perf_counter()
         self._countdown = _FLUSH_CHECK
         self._next_flush = time.monotonic() + flush_interval_s
-        self._static_meshes = self._static_entity_bodies(static)
 
         self._ctx = foxglove.Context()
         opts = MCAPWriteOptions(
@@ -221,33 +169,10 @@ class Recorder:
         base_log = ch.base.log
         return lambda msg, log_time: base_log(msg, log_time, None)
 
-    @staticmethod
-    def _static_entity_bodies(static: StaticScene) -> list[tuple[str, str, bool, bytes]]:
-        """Return (frame, id, frame_locked, entity fields after the header) once."""
-        out = []
-        for name, vertices, faces in static.link_meshes:
-            tri = foxwire.ld(12, foxwire.triangle_list(vertices, faces, _LINK_RGBA))
-            out.append((name, f"link/{name}", True, tri))
-        moving = set(static.moving_obstacles)
-        for name, vertices, faces in static.obstacles:
-            tri = foxwire.ld(12, foxwire.triangle_list(vertices, faces, _OBSTACLE_RGBA))
-            if name in moving:
-                out.append((obstacle_frame(name), f"obstacle/{name}", True, tri))
-            else:
-                out.append((static.parent_frame, f"obstacle/{name}", False, tri))
-        if len(static.reference_path):
-            ref = foxwire.ld(11, foxwire.line(static.reference_path, _REF_RGBA, 2.0))
-            out.append((static.parent_frame, "reference_path", False, ref))
-        return out
-
     def _write_static(self, ns: int) -> None:
-        if not self._static_meshes:
-            return
-        entities = [
-            foxwire.entity(ns, frame, eid, frame_locked=locked) + body
-            for frame, eid, locked, body in self._static_meshes
-        ]
-        self._log_scene(foxwire.scene_update(entities), ns)
+        msg = self._scene.static_update(ns)
+        if msg is not None:
+            self._log_scene(msg, ns)
 
     def frame_due(self, t: float) -> bool:
         """Return whether a step at sim time ``t`` [s] writes ``/tf`` and the live scene."""
@@ -333,23 +258,8 @@ class Recorder:
                      closest: tuple[np.ndarray, np.ndarray] | None, d: float,
                      obstacle_poses: np.ndarray | None = None) -> None:  # fmt: skip
         self._next_frame = (int(t * self.frame_rate_hz + 1e-6) + 1) * self._frame_dt
-        tf = self._tf.encode(ns, poses)
-        if obstacle_poses is not None:  # one more repeated `transforms` entry per obstacle
-            tf += self._tf_obstacles.encode(ns, obstacle_poses)
-        self._log_tf(tf, ns)
-        self._trail.append(foxwire.point3(5, x_ee))
-        parent = self._static.parent_frame
-        path = foxwire.line(b"".join(self._trail), _PATH_RGBA, 3.0)
-        live = [foxwire.entity(ns, parent, "ee_path", lines=[path])]
-        if closest is not None:
-            a, b = closest[0].tolist(), closest[1].tolist()
-            rgba = _HIT_RGBA if d <= 0.0 else _CLOSE_RGBA
-            live.append(foxwire.entity(
-                ns, parent, "closest",
-                lines=[foxwire.line(foxwire.point3(5, a) + foxwire.point3(5, b), rgba, 2.0)],
-                spheres=[foxwire.sphere(a, 0.01, rgba), foxwire.sphere(b, 0.01, rgba)],
-            ))  # fmt: skip
-        self._log_live(foxwire.scene_update(live), ns)
+        self._log_tf(self._scene.transforms(ns, poses, obstacle_poses), ns)
+        self._log_live(self._scene.live(ns, x_ee, closest, d), ns)
         if t >= self._next_static - 1e-9:
             self._next_static += self._static_period
             self._write_static(ns)

@@ -9,7 +9,8 @@ from typing import Any
 import numpy as np
 
 from baornn_cli.errors import ConfigError
-from baornn_cli.geometry.engine import Engine, make_engine
+from baornn_cli.geometry.engine import Engine
+from baornn_cli.geometry.engines import make_engine
 from baornn_cli.inputs.resources import describe_scene, describe_urdf, foreign_robot_scene
 from baornn_cli.inputs.scene import load_scene
 from baornn_cli.robot.loader import load_robot

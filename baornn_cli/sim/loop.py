@@ -19,8 +19,9 @@ import numpy as np
 
 from baornn_cli.control.base import Controller
 from baornn_cli.control.objective import Objective, ObjectiveParams
-from baornn_cli.control.registry import check_gains, make_controller
-from baornn_cli.geometry.engine import Engine, make_engine
+from baornn_cli.control.registry import check_controller, make_controller
+from baornn_cli.geometry.engine import Engine
+from baornn_cli.geometry.engines import make_engine
 from baornn_cli.inputs.config import RunConfig
 from baornn_cli.inputs.reach import check_reach, check_workspace
 from baornn_cli.inputs.resources import foreign_robot_scene
@@ -125,11 +126,13 @@ def prepare(config: RunConfig) -> Experiment:
         config: The run configuration.
 
     Raises:
+        ConfigError: An unknown controller or a gain it does not accept, naming the file
+            key, flag or ``baornn_cli.run()`` keyword that set it.
         InputError: Bad files or values (one line naming file and field).
         InfeasibleError: The start pose collides or is closer than ``dmin`` (obstacles at
             t = 0), or with self-collision a self pair is closer than ``dself_min``.
     """
-    check_gains(config.controller, config.gains)
+    check_controller(config)  # names the key or flag that set a bad controller or gain
     warnings: list[str] = []  # checks that do not stop the run append one line each
     robot = load_robot(config.urdf, config.ee_link, config.package_paths)
     scene = load_scene(config.scene)

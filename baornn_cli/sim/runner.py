@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from baornn_cli import __version__
+from baornn_cli.control.registry import short_name
 from baornn_cli.errors import OutputExistsError
 from baornn_cli.inputs.resources import is_default_scene, is_default_urdf
 from baornn_cli.runlog.writer import Recorder, StaticScene
@@ -28,7 +29,8 @@ def default_output(exp: Experiment, root: Path = Path("runs")) -> Path:
     """Default log path ``runs/<traj>[-<robot>][-<scene>][-<controller>]-lambda<L>-seed<S>.mcap``.
 
     ``<robot>`` and ``<scene>`` are the stems of ``--urdf`` and ``--scene`` files other than
-    the shipped ones, the controller is named if it is not BAORNN; so runs on the defaults
+    the shipped ones, the controller is named if it is not BAORNN (a plugin class by its class,
+    ``GreedyBaornn`` for ``examples/greedy_baornn.py:GreedyBaornn``); so runs on the defaults
     keep their names (``runs/circle-lambda0.005-seed0.mcap``) and a second robot or scene
     does not collide with them.
 
@@ -42,7 +44,7 @@ def default_output(exp: Experiment, root: Path = Path("runs")) -> Path:
         if given is not None and not shipped(given):
             parts.append(given.stem)
     if cfg.controller != "baornn":
-        parts.append(cfg.controller)
+        parts.append(short_name(cfg.controller))
     parts += [f"lambda{cfg.params.Lambda:g}", f"seed{cfg.seed}"]
     return root / (_UNSAFE.sub("_", "-".join(parts)) + ".mcap")
 

@@ -1,7 +1,7 @@
 """Sweep results: one row per run, and a summary over seeds with 95 % intervals.
 
 A results row is the run's name and parameters, then every metric of ``baornn report``
-(``analysis.report.JSON_KEYS``, computed from the run's MCAP), then ``wall_s``, ``error``
+(``analysis.report_keys.JSON_KEYS``, computed from the run's MCAP), then ``wall_s``, ``error``
 and ``mcap``. Parameters come from the run config (so a failed run, with no MCAP,
 still has them): the report's ``trajectory`` (file stem or built-in name),
 ``controller``, ``Lambda``, ``d_min``, ``c1``, ``c2``, ``Ts``, ``seed``, plus one column
@@ -26,7 +26,7 @@ from typing import Any
 
 import polars as pl
 
-from baornn_cli.analysis.report import JSON_KEYS
+from baornn_cli.analysis.report_keys import JSON_KEYS
 from baornn_cli.runlog.runparams import PARAM_COLUMNS, RUN_KEY_OF_PARAM, run_params
 from baornn_cli.sweep.spec import SweepPoint, SweepSpec, name_part
 

@@ -6,7 +6,6 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from baornn_cli.analysis.metrics import RunLogLike
 from baornn_cli.analysis.plots.legends import (
     _place_legend,
     _strip,
@@ -39,6 +38,7 @@ from baornn_cli.analysis.plots.timeplots import (
     _panel_d,
     _panel_e,
 )
+from baornn_cli.analysis.steps import RunLogLike
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure

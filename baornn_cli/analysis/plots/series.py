@@ -8,11 +8,11 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from baornn_cli.analysis.metrics import RunLogLike, list_width
 from baornn_cli.analysis.plots.style import (
     FigStyle,
     _ticks,
 )
+from baornn_cli.analysis.steps import RunLogLike, list_width
 from baornn_cli.runlog.runparams import run_params
 
 if TYPE_CHECKING:

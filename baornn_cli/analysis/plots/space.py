@@ -7,7 +7,6 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from baornn_cli.analysis.metrics import RunLogLike
 from baornn_cli.analysis.plots.obstacles import ObstacleShape
 from baornn_cli.analysis.plots.series import _arr
 from baornn_cli.analysis.plots.style import (
@@ -20,6 +19,7 @@ from baornn_cli.analysis.plots.style import (
     _ticks,
     _title,
 )
+from baornn_cli.analysis.steps import RunLogLike
 
 if TYPE_CHECKING:
     from baornn_cli.runlog.frames import RunFrames

@@ -9,7 +9,6 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from baornn_cli.analysis.metrics import RunLogLike, list_width
 from baornn_cli.analysis.plots.obstacles import obstacle_names
 from baornn_cli.analysis.plots.series import (
     _arr,
@@ -32,6 +31,7 @@ from baornn_cli.analysis.plots.style import (
     _ticks,
     _title,
 )
+from baornn_cli.analysis.steps import RunLogLike, list_width
 from baornn_cli.runlog.runparams import joint_limits, run_params
 
 if TYPE_CHECKING:

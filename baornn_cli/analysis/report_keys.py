@@ -1,0 +1,143 @@
+"""The run report's key table: every key of the JSON report (and column of the CSV).
+
+``JSON_KEYS`` describes the metrics of :mod:`baornn_cli.analysis.metrics` (dtype, unit,
+section, meaning) and is the stable contract scripts rely on; the metrics build their
+table from it and the renderer (:mod:`baornn_cli.analysis.report`) labels cells with it.
+``json_keys_markdown`` is the README's generated key table.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import polars as pl
+
+__all__ = ["JSON_KEYS", "JSON_SCHEMA", "json_keys_markdown"]
+
+JSON_SCHEMA = "baornn.report/1"
+"""Value of the JSON report's ``schema`` key; bumped on any incompatible change."""
+
+# key: (polars dtype, unit, section, description). Order = CSV column order.
+JSON_KEYS: dict[str, tuple[Any, str, str, str]] = {
+    "run": (pl.String, "", "run", "run name: the MCAP file name without extension"),
+    "trajectory": (pl.String, "", "run", "trajectory of the run (config `traj`)"),
+    "controller": (pl.String, "", "run", "controller name (config `controller`)"),
+    "Lambda": (pl.Float64, "", "run", "obstacle-penalty weight Lambda (config `lambda`)"),
+    "d_min": (pl.Float64, "m", "run", "distance constraint d_min (config `dmin`)"),
+    "c1": (pl.Float64, "", "run", "antenna gain c1"),
+    "c2": (pl.Float64, "", "run", "step-size ratio c2"),
+    "Ts": (pl.Float64, "s", "run", "control period"),
+    "seed": (pl.Int64, "", "run", "random seed"),
+    "status": (
+        pl.String,
+        "",
+        "run",
+        "file status: complete, interrupted, failed or truncated (torn file or no result record)",
+    ),
+    "steps": (pl.Int64, "", "run", "number of /baornn/step messages read"),
+    "duration_s": (pl.Float64, "s", "run", "sim time of the last step"),
+    "accepted_fraction": (pl.Float64, "", "run", "fraction of steps whose candidate was accepted"),
+    "objective_increases": (
+        pl.Int64,
+        "",
+        "run",
+        "steps whose g = error + Lambda / min_distance^beta, recomputed from the log "
+        "(not the controller's `objective` field), exceeds the previous step's by more "
+        "than 1e-9 × max(1, abs(g)) (0 for a fixed reference: Theorem 1; a moving reference "
+        "raises g); null without Lambda in the metadata",
+    ),
+    "compute_us_median": (pl.Float64, "µs", "run", "median wall time of a control step"),
+    "compute_us_p99": (pl.Float64, "µs", "run", "99th percentile of the control-step wall time"),
+    "error_rms_m": (pl.Float64, "m", "tracking", "RMS of error = ‖x_ref − x_ee‖ over all steps"),
+    "error_mean_m": (pl.Float64, "m", "tracking", "mean error over all steps"),
+    "error_median_m": (pl.Float64, "m", "tracking", "median error over all steps"),
+    "error_max_m": (pl.Float64, "m", "tracking", "maximum error over all steps"),
+    "error_rms_x_m": (pl.Float64, "m", "tracking", "RMS of the x component of x_ref - x_ee"),
+    "error_rms_y_m": (pl.Float64, "m", "tracking", "RMS of the y component of x_ref - x_ee"),
+    "error_rms_z_m": (pl.Float64, "m", "tracking", "RMS of the z component of x_ref - x_ee"),
+    "error_final_m": (pl.Float64, "m", "tracking", "error at the last step"),
+    "settle_tol_m": (pl.Float64, "m", "tracking", "convergence band used (--settle-tol)"),
+    "t_converge_s": (
+        pl.Float64,
+        "s",
+        "tracking",
+        "sim time from which error <= settle_tol at every later step; "
+        "null if the last step is outside the band",
+    ),
+    "settled_steps": (pl.Int64, "", "tracking", "number of steps from t_converge_s on"),
+    "settled_error_rms_m": (pl.Float64, "m", "tracking", "RMS error over the settled steps"),
+    "settled_error_mean_m": (pl.Float64, "m", "tracking", "mean error over the settled steps"),
+    "settled_error_median_m": (pl.Float64, "m", "tracking", "median error, settled steps"),
+    "settled_error_max_m": (pl.Float64, "m", "tracking", "max error over the settled steps"),
+    "settled_error_rms_x_m": (pl.Float64, "m", "tracking", "per-axis RMS (x), settled steps"),
+    "settled_error_rms_y_m": (pl.Float64, "m", "tracking", "per-axis RMS (y), settled steps"),
+    "settled_error_rms_z_m": (pl.Float64, "m", "tracking", "per-axis RMS (z), settled steps"),
+    "late_error_rms_m": (
+        pl.Float64,
+        "m",
+        "tracking",
+        "RMS error over the second half of the run (t >= t_end / 2)",
+    ),
+    "late_error_max_m": (pl.Float64, "m", "tracking", "max error over the second half of the run"),
+    "min_distance_m": (
+        pl.Float64,
+        "m",
+        "distance",
+        "smallest min_distance over the run (<= 0: penetration)",
+    ),
+    "t_min_distance_s": (pl.Float64, "s", "distance", "sim time of that minimum"),
+    "min_distance_link": (pl.String, "", "distance", "collision link closest at that time"),
+    "steps_below_dmin": (pl.Int64, "", "distance", "steps with min_distance < d_min"),
+    "time_below_dmin_s": (pl.Float64, "s", "distance", "steps_below_dmin × Ts"),
+    "fraction_below_dmin": (pl.Float64, "", "distance", "steps_below_dmin / steps"),
+    "collision_steps": (pl.Int64, "", "distance", "steps with min_distance <= 0"),
+    "time_in_collision_s": (pl.Float64, "s", "distance", "collision_steps × Ts"),
+    "fraction_in_collision": (pl.Float64, "", "distance", "collision_steps / steps"),
+    "collision_episodes": (
+        pl.Int64,
+        "",
+        "distance",
+        "maximal runs of consecutive steps with min_distance <= 0",
+    ),
+    "self_min_distance_m": (
+        pl.Float64,
+        "m",
+        "distance",
+        "smallest self_distance over the run (minimum over the self-collision link pairs); "
+        "null with self-collision off",
+    ),
+    "joint_limit_margin": (
+        pl.Float64,
+        "rad or m",
+        "distance",
+        "min over steps and joints of min(q - lower, upper - q); "
+        "< 0: limit exceeded; null if the log has no joint limits",
+    ),
+    "joint_limit_joint": (pl.String, "", "distance", "joint of that closest approach"),
+    "t_joint_limit_s": (pl.Float64, "s", "distance", "sim time of that closest approach"),
+}
+"""Every key of a JSON report run object: (dtype, unit, section, description).
+
+The JSON report is ``{"schema": JSON_SCHEMA, "settle_tol_m": float,
+"runs": [run, ...]}`` where each ``run`` has exactly the keys above plus
+``"link_min_distance"``: a list of ``{"link": str, "min_distance_m": float,
+"t_s": float}`` (per collision link, in ``link_distances`` order: the
+link's smallest distance over the run and when) and ``"obstacle_min_distance"``: a list
+of ``{"obstacle": str, "min_distance_m": float, "t_s": float, "link": str | null}`` (per
+obstacle, in metadata ``obstacle_names`` order: its smallest distance to any link over
+the run, when, and the link closest to it then; null if that is not in the log). With
+``group_by`` it is
+``{"schema", "settle_tol_m", "group_by": [keys], "groups": [group, ...]}`` where
+each group has the ``group_by`` keys, ``n_runs`` and ``<key>_mean`` /
+``<key>_std`` for every numeric key above. Missing values are ``null``; floats
+are never NaN or infinite in JSON (they become ``null``).
+"""
+
+
+def json_keys_markdown() -> str:
+    """Return the JSON report keys as a markdown table (key, type, unit, meaning) for docs."""
+    lines = ["| key | type | unit | meaning |", "|---|---|---|---|"]
+    for key, (dtype, unit, _section, text) in JSON_KEYS.items():
+        kind = {pl.String: "string", pl.Int64: "integer", pl.Float64: "number"}.get(dtype, "?")
+        lines.append(f"| `{key}` | {kind} | {unit} | {text} |")
+    return "\n".join(lines) + "\n"

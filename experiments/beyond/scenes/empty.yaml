@@ -1,0 +1,2 @@
+# No obstacles: the fold runs test the arm against itself only.
+obstacles: []

@@ -1,0 +1,280 @@
+"""The beyond-the-paper report (issue 12): verdicts on synthetic tables, the pack's configs,
+self distances recomputed from a log, and REPORT.md from short real runs."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import polars as pl
+import pytest
+
+from baornn_cli.analysis.beyond import (
+    BLOCKED_ERROR_MIN_M,
+    DEFAULT_RUN,
+    RUNS,
+    beyond_report,
+    check_claims,
+    check_cost,
+    self_distance_series,
+)
+from baornn_cli.analysis.paper import NOT_REPRODUCED, NOT_TESTED, REPRODUCED
+
+PACK = Path(__file__).resolve().parent.parent / "experiments" / "beyond"
+
+
+def _row(run: str, **kw: Any) -> dict[str, Any]:
+    row: dict[str, Any] = {
+        "run": run,
+        "status": "complete",
+        "steps": 30001,
+        "Lambda": 0.005,
+        "d_min": 0.02,
+        "dmin_constraint": True,
+        "t_converge_s": 4.0,
+        "settled_error_rms_m": 4e-4,
+        "settled_error_max_m": 2.9e-3,
+        "min_distance_m": 0.05,
+        "steps_below_dmin": 0,
+        "error_max_late_m": 2.5e-3,
+        "time_blocked_s": 0.0,
+        "self_collision": False,
+        "dself_min": 0.005,
+        "self_min_distance_m": 0.016,
+        "self_min_logged_m": None,
+        "self_pair": "link_5|link_7",
+        "t_self_min_s": 0.0,
+        "error_at_self_min_m": 1e-3,
+        "self_at_fold_m": None,
+        "error_at_fold_m": None,
+        "compute_us_mean": 150.0,
+        "compute_us_mean_unpreempted": 30.0,
+        "compute_us_median": 28.0,
+    }
+    row.update(kw)
+    return row
+
+
+def _table(**overrides: dict[str, Any]) -> pl.DataFrame:
+    off = {"Lambda": 0.0, "dmin_constraint": False, "steps_below_dmin": 9000}
+    rows = {
+        "default-circle": _row("default-circle", compute_us_mean_unpreempted=27.0),
+        "ball-baornn": _row("ball-baornn", t_converge_s=21.0, compute_us_mean_unpreempted=36.0),
+        "ball-lambda0": _row("ball-lambda0", **off, min_distance_m=-0.1),
+        "arch-hull": _row(
+            "arch-hull",
+            t_converge_s=None,
+            settled_error_rms_m=None,
+            settled_error_max_m=None,
+            error_max_late_m=0.276,
+            time_blocked_s=18.0,
+            min_distance_m=0.044,
+        ),
+        "arch-decomposed": _row("arch-decomposed", compute_us_mean_unpreempted=40.0),
+        "two-obstacles": _row("two-obstacles", min_distance_m=0.037),
+        "two-obstacles-lambda0": _row("two-obstacles-lambda0", **off, min_distance_m=-0.027),
+        "fold-free": _row(
+            "fold-free",
+            self_min_distance_m=-0.035,
+            self_pair="link_0|link_7",
+            t_self_min_s=19.5,
+            self_at_fold_m=-0.035,
+            error_at_fold_m=1e-5,
+        ),
+        "fold-self-collision": _row(
+            "fold-self-collision",
+            self_collision=True,
+            self_min_distance_m=0.005,
+            self_min_logged_m=0.005,
+            self_at_fold_m=0.005,
+            error_at_fold_m=0.033,
+            compute_us_mean_unpreempted=45.0,
+        ),
+    }
+    for run, kw in overrides.items():
+        rows[run] = {**rows[run], **kw}
+    return pl.DataFrame(list(rows.values()))
+
+
+def _obstacles(**overrides: float) -> pl.DataFrame:
+    d = {
+        ("default-circle", "rock"): 0.051,
+        ("ball-baornn", "ball"): 0.062,
+        ("ball-lambda0", "ball"): -0.105,
+        ("arch-hull", "arch"): 0.044,
+        ("arch-decomposed", "arch"): 0.064,
+        ("two-obstacles", "sphere"): 0.037,
+        ("two-obstacles", "box"): 0.0372,
+        ("two-obstacles-lambda0", "sphere"): -0.0036,
+        ("two-obstacles-lambda0", "box"): -0.027,
+    }
+    for key, v in overrides.items():
+        run, _, obstacle = key.partition(":")
+        d[(run, obstacle)] = v
+    rows = [
+        {"run": r, "obstacle": o, "min_distance_m": v, "t_s": 12.0, "link": "link_4"}
+        for (r, o), v in d.items()
+    ]
+    return pl.DataFrame(rows)
+
+
+def test_all_claims_reproduced_on_a_beyond_like_table() -> None:
+    """The ball kept at d_min and hit with Lambda = 0, the hull blocking and the parts
+    tracking, both obstacles kept and both hit with Lambda = 0, the fold intersecting without
+    and staying apart with self-collision: four 'reproduced', with the numbers as evidence;
+    the hull run says how it is blocked (the penalty, or the d_min constraint when its
+    closest approach is near d_min; not the start check)."""
+    claims = check_claims(_table(), _obstacles())
+    assert [c.verdict for c in claims] == [REPRODUCED] * 4
+    assert any("62.00 mm" in e and "≥ d_min" in e for e in claims[0].evidence)
+    assert any("-105.00 mm" in e and "hit" in e for e in claims[0].evidence)
+    assert any("obstacle penalty Lambda/d^beta holds the arm" in e for e in claims[1].evidence)
+    at_dmin = check_claims(_table(**{"arch-hull": {"min_distance_m": 0.021}}), _obstacles())[1]
+    assert at_dmin.verdict == REPRODUCED
+    assert "the d_min constraint holds the arm out" in at_dmin.evidence[0]
+    assert any("sphere 37.00 mm" in e and "box 37.20 mm" in e for e in claims[2].evidence)
+    assert any("-35.00 mm (link_0|link_7" in e for e in claims[3].evidence)
+    assert any("links 5.00 mm apart, tracking error 33.00 mm" in e for e in claims[3].evidence)
+
+
+@pytest.mark.parametrize(
+    ("table", "obstacles", "index"),
+    [
+        ({}, {"ball-baornn:ball": 0.019}, 0),  # BAORNN closer than d_min to the ball
+        ({}, {"ball-lambda0:ball": 0.03}, 0),  # Lambda = 0 never near the ball
+        ({"ball-baornn": {"status": "failed"}}, {}, 0),
+        ({"arch-hull": {"error_max_late_m": BLOCKED_ERROR_MIN_M / 2}}, {}, 1),  # not blocked
+        ({"arch-hull": {"steps_below_dmin": 3}}, {}, 1),  # "blocked" by going through
+        ({"arch-decomposed": {"t_converge_s": None}}, {}, 1),
+        ({"arch-decomposed": {"settled_error_rms_m": 0.002}}, {}, 1),
+        ({"arch-decomposed": {"steps_below_dmin": 1}}, {}, 1),
+        ({}, {"two-obstacles:box": 0.015}, 2),  # one of the two too close
+        ({"two-obstacles": {"t_converge_s": 12.0}}, {}, 2),  # not tracked
+        ({}, {"two-obstacles-lambda0:box": 0.05}, 2),  # the box is not in the way
+        ({"fold-free": {"self_min_distance_m": 0.001}}, {}, 3),  # no intersection
+        ({"fold-self-collision": {"self_min_distance_m": 0.004}}, {}, 3),  # below dself_min
+        ({"fold-self-collision": {"self_collision": False}}, {}, 3),  # the flag is not on
+        ({"fold-free": {"self_min_distance_m": None}}, {}, 3),  # not measured
+    ],
+)
+def test_each_claim_fails_on_its_counterexample(
+    table: dict[str, dict[str, Any]], obstacles: dict[str, float], index: int
+) -> None:
+    """Each claim turns 'NOT reproduced' on the one number that contradicts it."""
+    verdicts = [c.verdict for c in check_claims(_table(**table), _obstacles(**obstacles))]
+    expected = [REPRODUCED] * 4
+    expected[index] = NOT_REPRODUCED
+    assert verdicts == expected
+
+
+def test_hull_refused_at_the_start_counts_as_blocked() -> None:
+    """A hull run that never got past its start check (failed, no steps) is 'blocked' and
+    says so."""
+    t = _table(**{"arch-hull": {"status": "failed", "steps": 0, "error_max_late_m": None}})
+    claim = check_claims(t, _obstacles())[1]
+    assert claim.verdict == REPRODUCED
+    assert "start check" in claim.evidence[0]
+
+
+def test_claims_without_their_runs_are_not_tested() -> None:
+    """A claim lacking either of its runs says 'not tested' (the two-obstacles contrast run
+    is optional); an empty table tests nothing."""
+    for drop, index in (
+        ("ball-lambda0", 0),
+        ("arch-decomposed", 1),
+        ("two-obstacles", 2),
+        ("fold-self-collision", 3),
+    ):
+        t = _table().filter(pl.col("run") != drop)
+        assert check_claims(t, _obstacles())[index].verdict == NOT_TESTED, drop
+    t = _table().filter(pl.col("run") != "two-obstacles-lambda0")
+    assert check_claims(t, _obstacles())[2].verdict == REPRODUCED
+    assert {c.verdict for c in check_claims(_table().clear(), _obstacles().clear())} == {NOT_TESTED}
+
+
+def test_cost_ratios_against_the_default_run() -> None:
+    """Ratios of the unpreempted means to the default run; 1.5× for obstacle worlds, 2× with
+    self-collision; no default run: not tested."""
+    claim, cost = check_cost(_table())
+    assert claim.verdict == REPRODUCED
+    row = cost.filter(pl.col("run") == "fold-self-collision").row(0, named=True)
+    assert row["ratio"] == pytest.approx(45.0 / 27.0) and row["limit"] == 2.0
+    assert DEFAULT_RUN not in cost["run"].to_list()
+    slow = _table(**{"arch-decomposed": {"compute_us_mean_unpreempted": 41.0}})
+    claim, cost = check_cost(slow)  # 41 / 27 = 1.52 > 1.5
+    assert claim.verdict == NOT_REPRODUCED
+    assert any("arch-decomposed" in e and "1.52×" in e for e in claim.evidence)
+    self_ok = _table(**{"fold-self-collision": {"compute_us_mean_unpreempted": 53.0}})
+    assert check_cost(self_ok)[0].verdict == REPRODUCED  # 1.96× ≤ 2×
+    no_ref = _table().filter(pl.col("run") != DEFAULT_RUN)
+    assert check_cost(no_ref)[0].verdict == NOT_TESTED
+
+
+def test_every_pack_config_loads_and_prepares() -> None:
+    """experiments/beyond/ holds exactly the runs the report knows; each config loads, and its
+    robot, scene (with its motion or convex parts), path and start pose pass ``prepare``."""
+    from baornn_cli.inputs.config import load_run_config
+    from baornn_cli.sim.loop import prepare
+
+    configs = sorted(PACK.glob("*.yaml"))
+    assert sorted(p.stem for p in configs) == sorted(RUNS)
+    for path in configs:
+        cfg = load_run_config(path, {})
+        exp = prepare(cfg)
+        assert exp is not None, path
+        if path.stem.startswith("fold-"):
+            assert cfg.self_collision == (path.stem == "fold-self-collision")
+        if path.stem.endswith("lambda0"):
+            assert cfg.params.Lambda == 0.0 and not cfg.params.dmin_constraint
+
+
+def _short_run(tmp_path: Path, name: str, **config: Any) -> Path:
+    from baornn_cli.inputs.config import RunConfig
+    from baornn_cli.sim.loop import prepare
+    from baornn_cli.sim.runner import record_run
+
+    out = tmp_path / f"{name}.mcap"
+    record_run(prepare(RunConfig.from_dict(config)), out, command_line=["test"])
+    return out
+
+
+def test_self_distances_recomputed_from_the_log_equal_the_engines(tmp_path: Path) -> None:
+    """The self distances recomputed from a logged q (coal, the run's engine) equal the fcl
+    engine's self pairs on the same q, and the logged self_distance of a self-collision run."""
+    from baornn_cli.geometry.engines import make_engine
+    from baornn_cli.inputs.scene import Scene
+    from baornn_cli.robot.loader import load_robot
+    from baornn_cli.runlog.reader import read_run
+
+    mcap = _short_run(
+        tmp_path, "fold", traj="circle", duration=0.05, self_collision=True, dself_min=0.005
+    )
+    log = read_run(mcap)
+    s = self_distance_series(log, stride=7)
+    assert len(s.pairs) > 0 and s.t[-1] == log.steps["t"][-1]
+    fcl = make_engine("fcl", load_robot(), Scene(()), self_collision=True)
+    q = np.asarray(log.steps["q"].to_list())
+    steps = np.searchsorted(log.steps["t"].to_numpy(), s.t)
+    expect = np.array([fcl.self_distances(q[i]).min() for i in steps])
+    np.testing.assert_allclose(s.d, expect, atol=1e-6)
+    logged = log.steps["self_distance"].to_numpy()[steps]
+    np.testing.assert_allclose(s.d, logged, atol=1e-6)
+
+
+def test_beyond_report_writes_claims_cost_and_tables(tmp_path: Path) -> None:
+    """beyond_report on two short real runs writes REPORT.md with the claims, the cost
+    table against the default run, the obstacle and self tables, the report tables, and the
+    fold figure; claims without their runs are not tested."""
+    mcaps = [
+        _short_run(tmp_path, "default-circle", traj="circle", duration=0.05),
+        _short_run(tmp_path, "fold-free", traj="circle", duration=0.05),
+    ]
+    claims = beyond_report(mcaps, tmp_path / "beyond" / "REPORT.md")
+    text = (tmp_path / "beyond" / "REPORT.md").read_text()
+    for heading in ("## Claims", "## Cost of a control step", "## Distance to each obstacle",
+                    "## Self distance", "### Tracking error"):  # fmt: skip
+        assert heading in text, heading
+    assert "| default-circle |" in text and "reference" in text
+    assert [c.verdict for c in claims[:4]] == [NOT_TESTED] * 4
+    assert (tmp_path / "beyond" / "beyond-fold.png").stat().st_size > 0
