@@ -181,6 +181,7 @@ def breakdown(tmp: Path) -> dict[str, float]:
 
     x_ee, d_min, link, _ = engine.evaluate(q)
     d_links = engine.link_distances(q)
+    qs = itertools.cycle([q + 1e-9, q - 1e-9])  # a query at another q each call (no reuse)
     rec = open_recorder(exp, tmp / "breakdown.mcap", ["bench"], overwrite=True)
     frames = itertools.count()
     steps_per_frame = round(1.0 / (rec.frame_rate_hz * exp.config.ts))
@@ -198,7 +199,12 @@ def breakdown(tmp: Path) -> dict[str, float]:
     try:
         out = {
             "engine.evaluate(q)": best_us(lambda: engine.evaluate(q), 5000),
-            "engine.link_distances(q)": best_us(lambda: engine.link_distances(q), 5000),
+            "engine.link_distances(q), new q": best_us(
+                lambda: engine.link_distances(next(qs)), 5000
+            ),
+            "engine.link_distances(q), q just evaluated": best_us(
+                lambda: engine.link_distances(q), 5000
+            ),
             "objective.state(q)": best_us(lambda: objective.state(q), 5000),
             "controller.step (g_k cached: 3 states)": best_us(step, 2000),
             "recorder.write_step, no frame": best_us(lambda: write(False), 5000),
@@ -212,12 +218,12 @@ def breakdown(tmp: Path) -> dict[str, float]:
 
 
 def measure(
-    steps: int, fcl_steps: int, repeats: int, tmp: Path
+    steps: int, fcl_steps: int, repeats: int, tmp: Path, worlds: list[str]
 ) -> tuple[dict[str, dict[str, dict[str, float]]], dict[str, float]]:
     """Interleaved runs of every variant and world: statistics and final-q differences [rad]."""
-    times: dict[str, dict[str, list[np.ndarray]]] = {w: {v: [] for v in VARIANTS} for w in WORLDS}
+    times: dict[str, dict[str, list[np.ndarray]]] = {w: {v: [] for v in VARIANTS} for w in worlds}
     dq: dict[str, float] = {}
-    exps = {w: (experiment(w, "coal", steps), experiment(w, "fcl", fcl_steps)) for w in WORLDS}
+    exps = {w: (experiment(w, "coal", steps), experiment(w, "fcl", fcl_steps)) for w in worlds}
     for _ in range(repeats):
         for world, (coal, fcl) in exps.items():
             runs = {
@@ -243,12 +249,15 @@ def main() -> None:
         "--fcl-steps", type=int, default=10_001, help="control steps per fcl+rec run (<= steps)"
     )
     ap.add_argument("--repeats", type=int, default=3, help="interleaved repeats")
+    ap.add_argument(
+        "--world", action="append", choices=list(WORLDS), help="only this world (repeatable)"
+    )
     ap.add_argument("--json", action="store_true", help="print JSON instead of a table")
     args = ap.parse_args()
     fcl_steps = min(args.fcl_steps, args.steps)
     with tempfile.TemporaryDirectory() as tmpdir:
         tmp = Path(tmpdir)
-        worlds, dq = measure(args.steps, fcl_steps, args.repeats, tmp)
+        worlds, dq = measure(args.steps, fcl_steps, args.repeats, tmp, args.world or list(WORLDS))
         parts = breakdown(tmp)
     if args.json:
         result = {

@@ -577,6 +577,22 @@ def test_engine_answers_depend_on_query_history_only_to_rounding(worlds, engine_
     assert not changed, f"link_distances(q) changed with the query history (max |diff|): {changed}"
 
 
+def test_coal_reads_the_last_query_again_only_at_an_equal_q(worlds) -> None:
+    """After ``evaluate(q)`` (a query of all pairs), ``link_distances``, ``distance_table`` and
+    ``closest_points`` at ``q`` read its results; the same array changed in place is another
+    configuration and is queried anew (values as a query from scratch, to history_tol)."""
+    w = worlds("iiwa", "mesh")
+    engine: CoalEngine = w.coal
+    q = w.Q[0].copy()
+    _, d_min, link, _ = engine.evaluate(q)
+    assert np.allclose(engine.link_distances(q), w.Dc[0], atol=1e-12, rtol=0)
+    assert engine.distance_table(q)[link, 0] == d_min == engine.closest_points(q, link)[2]
+    q[:] = w.Q[1]  # in place: the same object, another configuration
+    assert np.allclose(engine.link_distances(q), w.Dc[1], atol=1e-12, rtol=0)
+    engine.evaluate(w.Q[2])
+    assert np.allclose(engine.distance_table(q)[:, 0], w.Dc[1], atol=1e-12, rtol=0)
+
+
 # ------------------------------------------------------------------ 4. frame poses
 FK_ROBOTS = {"iiwa": default_urdf(), "mixed": MIXED, "arm": ARM, "snake": SNAKE}
 

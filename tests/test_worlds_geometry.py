@@ -200,6 +200,18 @@ def test_set_time_back_to_zero_restores_the_start(tmp_path, robot, engine_name):
     assert np.allclose(fresh.distance_table(q), moved.distance_table(q), atol=1e-12)
 
 
+def test_coal_queries_anew_after_the_obstacles_move(tmp_path, robot):
+    """A query at t = 0 is not read again at the same q once ``set_time`` moved the obstacles."""
+    scene = moving_scene(tmp_path)
+    engine, start, later = (make_engine("coal", robot, scene) for _ in range(3))
+    q = robot.home
+    engine.evaluate(q)
+    engine.set_time(3.3)
+    later.set_time(3.3)
+    assert np.allclose(engine.distance_table(q), later.distance_table(q), atol=1e-12)
+    assert not np.allclose(engine.distance_table(q), start.distance_table(q))  # it did move
+
+
 def test_static_scene_set_time_changes_nothing(robot):
     """``set_time`` is a no-op without moving obstacles."""
     engine = make_engine("coal", robot, load_scene(None))

@@ -123,7 +123,7 @@ class Baornn:
         """
         if self._margin[0] is not state:
             q, lower, upper = state.q, self.objective.lower, self.objective.upper
-            self._margin = state, float(min((q - lower).min(), (upper - q).min()))
+            self._margin = state, min(np.minimum(q - lower, upper - q).tolist())
         return step + 1e-9 >= self._margin[1]
 
     def _direction(self) -> np.ndarray:

@@ -76,9 +76,11 @@ class CullingMixin:
     _self_results: list[Any]
     _pair_link: list[int]
     _n_parts: int
+    _queried: bytes | None
 
     def _query(self, q: np.ndarray) -> int:
         """FK, placements and every link-obstacle pair's distance at ``q``; the closest pair."""
+        self._queried = q.tobytes()
         return pin.computeDistances(self.model, self._data, self.geometry, self._gdata, q)
 
     # ------------------------------------------------------------ self pairs

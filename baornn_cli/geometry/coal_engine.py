@@ -26,7 +26,10 @@ GJK runs to an absolute tolerance of 1e-12 m
 (:data:`~baornn_cli.geometry.coal_model.GJK_TOLERANCE`; no slower than 1e-9 here; its
 distances then match a brute-force reference to ~1e-14 m). ``computeDistances`` returns the
 index of the closest pair, so the minimum costs one result read; all link distances (for the
-log) cost one read per pair (~0.1 µs each).
+log) cost one read per pair (~0.1 µs each). A query of all pairs leaves every pair's result in
+place: ``distance_table``, ``link_distances`` and ``closest_points`` at the configuration of
+the last such query (equal values; an accepted candidate's, in the run loop) read those
+results instead of querying again.
 """
 
 from __future__ import annotations
@@ -102,6 +105,7 @@ class CoalEngine(CullingMixin, Engine):
         self._results = list(self._gdata.distanceResults)[:n_obstacle_pairs]
         self._self_results = list(self._sdata.distanceResults)[n_obstacle_pairs:]
         self._pair_link = pair_link
+        self._n_pairs = n_obstacle_pairs
         self._n_parts = len(parts)
         self._starts = np.arange(self.n_links) * self._n_parts  # first pair of each link
         # Self pairs: the candidates apart at home (touching ones are left out for good).
@@ -110,6 +114,7 @@ class CoalEngine(CullingMixin, Engine):
         # distance is computed once, here, and the pair is left out of every query (its
         # result keeps that value). ``_static`` is the smallest such (distance, link).
         self._static = (math.inf, -1)
+        self._queried = None  # the q (bytes) of the last query of all link-obstacle pairs
         moving_parts = {
             j for j, i in enumerate(self.part_obstacle.tolist()) if scene.obstacles[i].moving
         }
@@ -125,6 +130,7 @@ class CoalEngine(CullingMixin, Engine):
         self._init_near_set(robot, n_obstacle_pairs, moving_parts)
 
     def _place(self, poses: list[tuple[int, np.ndarray]]) -> None:
+        self._queried = None  # the obstacles moved: no pair's result is current
         objects = self.geometry.geometryObjects
         starts = self._part_starts.tolist()
         for i, T in poses:
@@ -143,22 +149,30 @@ class CoalEngine(CullingMixin, Engine):
 
     def evaluate(self, q: np.ndarray) -> tuple[np.ndarray, float, int, float]:  # noqa: D102
         # The hot path (three calls a control step): one C++ call and two reads.
+        n = self._n_pairs
         if self._cull and not self._rest:
             k, d = self._near_query(q)
         else:
-            self._rest = max(self._rest - 1, 0)
+            if self._rest:
+                self._rest -= 1
+            self._queried = q.tobytes()  # as in _query, without the call
             k = pin.computeDistances(self.model, self._data, self.geometry, self._gdata, q)
-            d = self._results[k].min_distance if k < len(self._pair_link) else math.inf
+            d = self._results[k].min_distance if k < n else math.inf
         x_ee = pin.updateFramePlacement(self.model, self._data, self._ee).translation
         d_self = self._self_min(q) if self._self_on else math.inf
-        if k < len(self._pair_link) and d <= self._static[0]:  # else every pair is static
+        if k < n and d <= self._static[0]:  # else every pair is static
             return x_ee, d, self._pair_link[k], d_self
         return x_ee, *self._static, d_self
+
+    def _results_at(self, q: np.ndarray) -> None:
+        """Make every link-obstacle pair's result ``q``'s: kept if the last query was at ``q``."""
+        if q.tobytes() != self._queried:
+            self._query(q)
 
     def distance_table(self, q: np.ndarray) -> np.ndarray:  # noqa: D102
         if not self._pair_link:
             return np.full((self.n_links, self.n_obstacles), math.inf)
-        self._query(q)
+        self._results_at(q)
         d = np.array([r.min_distance for r in self._results]).reshape(self.n_links, -1)
         if self._n_parts == self.n_obstacles:
             return d
@@ -167,7 +181,7 @@ class CoalEngine(CullingMixin, Engine):
     def link_distances(self, q: np.ndarray) -> np.ndarray:  # noqa: D102
         if not self._pair_link:
             return np.full(self.n_links, math.inf)
-        self._query(q)
+        self._results_at(q)
         d = np.array([r.min_distance for r in self._results])
         return d if self._n_parts == 1 else np.minimum.reduceat(d, self._starts)
 
@@ -185,7 +199,7 @@ class CoalEngine(CullingMixin, Engine):
             raise IndexError(f"link index {link} out of range (0..{self.n_links - 1})")
         if not self._pair_link:
             return np.full(3, np.nan), np.full(3, np.nan), math.inf
-        self._query(q)
+        self._results_at(q)
         first = link * self._n_parts
         pairs = self._results[first : first + self._n_parts]
         best = min(pairs, key=lambda r: r.min_distance)

@@ -37,7 +37,10 @@ LINE_STRIP, LINE_LOOP, LINE_LIST = 0, 1, 2
 
 def ld(field: int, payload: bytes) -> bytes:
     """Return a length-delimited field: tag, varint length, payload."""
-    return varint((field << 3) | 2) + varint(len(payload)) + payload
+    n = len(payload)
+    if field < 16 and n < 0x80:  # one-byte tag and length: most fields of a frame
+        return bytes(((field << 3) | 2, n)) + payload
+    return varint((field << 3) | 2) + varint(n) + payload
 
 
 def f64(field: int, value: float) -> bytes:
@@ -49,6 +52,18 @@ def timestamp(ns: int) -> bytes:
     """Return a ``google.protobuf.Timestamp`` body for ``ns`` nanoseconds since the epoch."""
     sec, nsec = divmod(ns, 1_000_000_000)
     return b"\x08" + varint(sec) + b"\x10" + varint(nsec)
+
+
+@lru_cache(maxsize=2)  # a frame's /tf and live-scene entities share one stamp
+def stamp(ns: int) -> bytes:
+    """Return field 1 = ``timestamp(ns)``: the first field of a transform and of an entity."""
+    return ld(1, timestamp(ns))
+
+
+@lru_cache(maxsize=64)  # a handful of entities, written at every frame
+def _entity_ids(frame_id: str, entity_id: str) -> bytes:
+    """Return a ``SceneEntity``'s fields 2 and 3: its frame and its id."""
+    return ld(2, frame_id.encode()) + ld(3, entity_id.encode())
 
 
 def points3(field: int, points: np.ndarray) -> bytes:
@@ -74,6 +89,8 @@ def color(field: int, rgba: tuple[float, ...]) -> bytes:
 _POSE_IDENTITY = ld(
     1, point3(1, (0.0, 0.0, 0.0)) + ld(2, f64(1, 0.0) + f64(2, 0.0) + f64(3, 0.0) + f64(4, 1.0))
 )  # Pose field 1 of the primitives we use (explicit: a zero quaternion is not a rotation)
+_LINE_POSE = b"\x12" + _POSE_IDENTITY[1:]  # the same Pose, as field 2 (a LinePrimitive's)
+_ROTATION_IDENTITY = ld(2, f64(4, 1.0))  # Pose.orientation (x, y, z left at 0)
 
 
 def triangle_list(vertices: np.ndarray, faces: np.ndarray, rgba: tuple[float, ...]) -> bytes:
@@ -89,13 +106,13 @@ def line(points: np.ndarray | bytes, rgba: tuple[float, ...], thickness: float,
     ``thickness`` is in screen pixels (``scale_invariant`` true).
     """
     pts = points if isinstance(points, bytes) else points3(5, points)
-    pose = b"\x12" + _POSE_IDENTITY[1:]  # same Pose, as field 2
-    return b"\x08" + varint(kind) + pose + f64(3, thickness) + b"\x20\x01" + pts + color(6, rgba)
+    head = bytes((0x08, kind)) + _LINE_POSE + f64(3, thickness) + b"\x20\x01"
+    return head + pts + color(6, rgba)
 
 
 def sphere(center: Sequence[float], diameter: float, rgba: tuple[float, ...]) -> bytes:
     """Return a ``SpherePrimitive`` body at ``center`` (world) of ``diameter`` [m]."""
-    pose = ld(1, point3(1, center) + ld(2, f64(4, 1.0)))
+    pose = ld(1, point3(1, center) + _ROTATION_IDENTITY)
     return pose + point3(2, (diameter, diameter, diameter)) + color(3, rgba)
 
 
@@ -103,7 +120,7 @@ def entity(ns: int, frame_id: str, entity_id: str, *, frame_locked: bool = False
            lines: Iterable[bytes] = (), triangles: Iterable[bytes] = (),
            spheres: Iterable[bytes] = ()) -> bytes:  # fmt: skip
     """Return a ``SceneEntity`` body stamped ``ns``, lifetime 0 (stays until replaced)."""
-    parts = [ld(1, timestamp(ns)), ld(2, frame_id.encode()), ld(3, entity_id.encode())]
+    parts = [stamp(ns), _entity_ids(frame_id, entity_id)]
     if frame_locked:
         parts.append(b"\x28\x01")
     parts += [ld(9, s) for s in spheres]
@@ -117,9 +134,12 @@ def scene_update(entities: Iterable[bytes]) -> bytes:
     return b"".join(ld(2, e) for e in entities)
 
 
-def quaternion(r: Sequence[Sequence[float]]) -> tuple[float, float, float, float]:
-    """Return the unit quaternion (x, y, z, w) of rotation matrix ``r`` (3x3, Shepperd)."""
-    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = r[0][:3], r[1][:3], r[2][:3]
+def quaternion(m: Sequence[Sequence[float]]) -> tuple[float, float, float, float]:
+    """Return the unit quaternion (x, y, z, w) of a transform's rotation (Shepperd).
+
+    ``m``: the top three rows of a homogeneous transform (3x4, nested lists).
+    """
+    (m00, m01, m02, _), (m10, m11, m12, _), (m20, m21, m22, _) = m
     tr = m00 + m11 + m22
     if tr > 0.0:
         s = 2.0 * math.sqrt(tr + 1.0)
@@ -151,13 +171,13 @@ class TfEncoder:
 
     def encode(self, ns: int, poses: np.ndarray) -> bytes:
         """Return one message stamped ``ns`` from world poses ``poses`` (F,4,4)."""
-        ts = ld(1, timestamp(ns))
+        ts = stamp(ns)
         out = []
-        for names, m in zip(self._names, poses.tolist(), strict=True):
+        for names, m in zip(self._names, poses[:, :3].tolist(), strict=True):  # rows 0-2
             qx, qy, qz, qw = quaternion(m)
             body = ts + names + _TF_BODY(
                 0x22, 27, 9, m[0][3], 17, m[1][3], 25, m[2][3],
                 0x2A, 36, 9, qx, 17, qy, 25, qz, 33, qw,
             )  # fmt: skip
-            out.append(b"\x0a" + varint(len(body)) + body)
+            out.append(ld(1, body))
         return b"".join(out)

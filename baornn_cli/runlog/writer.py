@@ -15,9 +15,13 @@ foxglove-sdk raw-bytes channel ``log`` ~1.1 µs per message, the pure-Python
 ``Context`` per recorder (no global state; several recorders per process work).
 Message bytes are hand-packed (:mod:`~baornn_cli.runlog.step_encode`,
 :mod:`~baornn_cli.runlog.foxwire`): ~1.4 µs per step message versus ~2.7 µs for a reused
-generated message. Chunks are zstd level 1 (single-threaded: sweeps run one process per
-core); level 1 was ~10% faster than the default at ~5% larger files. The end-effector trail
-is the bulk of the raw bytes (29 B per point per frame), hence a 2 s default window.
+generated message. Chunks are zstd level 1 (~10% faster than the default at ~5% larger
+files), compressed by one zstd worker thread: in the loop's own thread compression cost
+~4 µs per recorded step (the 50 Hz frames' trail most of it); the worker took ~2 µs off the
+mean and ~30 µs off the p99 step time on this 2-core machine (a sweep, one process per core,
+does the same work in more threads). The decoded messages are the same either way. The
+end-effector trail is the bulk of the raw bytes (29 B per point per frame), hence a 2 s
+default window.
 
 Never lose a run: every ``_FLUSH_CHECK`` steps the wall clock is read; after
 ``flush_interval_s`` the open chunk is closed and handed to the OS, so a SIGKILL
@@ -128,7 +132,7 @@ class Recorder:
 
         self._ctx = foxglove.Context()
         opts = MCAPWriteOptions(
-            compression=MCAPCompression.Zstd, compression_level=1, compression_threads=0
+            compression=MCAPCompression.Zstd, compression_level=1, compression_threads=1
         )
         # A file object, not the path: the first failed write stops the run (runlog.outfile).
         self._out = GuardedFile(self.path, overwrite)

@@ -240,9 +240,7 @@ def simulate(
             state = out.state if out.state is not None else objective.state(q)
         if moved or moving:  # the accepted state's distances, once: one engine query
             moved = False
-            d_links, d_obst = _distances(engine, q, n_links, n_obst)
-            link = int(d_links.argmin()) if d_links.size else -1
-            d_min = float(d_links[link]) if link >= 0 else math.inf
+            d_links, d_obst, link, d_min = _distances(engine, q, n_links, n_obst)
             d_self = state.self_distance if self_on else math.inf
         err = objective.tracking(state, x_list[i])
         poses = closest = obstacle_poses = None
@@ -282,16 +280,19 @@ def simulate(
 
 def _distances(
     engine: Engine, q: np.ndarray, n_links: int, n_obst: int
-) -> tuple[np.ndarray, np.ndarray]:
-    """Per-link (L,) and per-obstacle (O,) distances of ``q``: one ``distance_table`` query.
+) -> tuple[np.ndarray, np.ndarray, int, float]:
+    """``(d_links, d_obst, link, d_min)`` of ``q``: one ``distance_table`` query.
 
-    Each is a minimum over the other axis and the obstacles' convex parts; +inf per link in
-    an empty scene.
+    Per-link (L,) and per-obstacle (O,) distances, each a minimum over the other axis and the
+    obstacles' convex parts (+inf per link in an empty scene), the closest link (-1 without
+    links) and its distance.
     """
     if not n_obst or not n_links:
-        return np.full(n_links, math.inf), np.full(n_obst, math.inf)
+        link = 0 if n_links else -1  # the first of equal (infinite) distances, as argmin
+        return np.full(n_links, math.inf), np.full(n_obst, math.inf), link, math.inf
     table = engine.distance_table(q)
-    if n_obst == 1:
-        col = table[:, 0]
-        return col, col.min(keepdims=True)
-    return table.min(axis=1), table.min(axis=0)
+    d_links = table[:, 0] if n_obst == 1 else table.min(axis=1)
+    link = int(d_links.argmin())
+    # One obstacle: its distance is the closest link's (a view: no second pass over the links).
+    d_obst = d_links[link : link + 1] if n_obst == 1 else table.min(axis=0)
+    return d_links, d_obst, link, float(d_links[link])

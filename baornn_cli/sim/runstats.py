@@ -15,6 +15,7 @@ import numpy as np
 # Log-spaced histogram of step times: 0.1 µs .. 10 s, 200 bins per decade (~1.2 % resolution).
 _BINS_PER_DECADE = 200
 _LOG_MIN, _LOG_MAX = -1.0, 7.0
+_LAST_BIN = int((_LOG_MAX - _LOG_MIN) * _BINS_PER_DECADE)
 
 
 @dataclass(slots=True)
@@ -40,7 +41,7 @@ class RunStats:
     collision_episodes: int = 0
     _in_collision: bool = False
     _hist: list[int] = field(  # a list: one increment per step costs less than on an array
-        default_factory=lambda: [0] * (int((_LOG_MAX - _LOG_MIN) * _BINS_PER_DECADE) + 1)
+        default_factory=lambda: [0] * (_LAST_BIN + 1)
     )
     last_error: float = math.nan
 
@@ -79,7 +80,8 @@ class RunStats:
                 self.settle_time = t
             self._sum_sq += error * error
             self._settled_steps += 1
-            self._settled_max = max(self._settled_max, error)
+            if error > self._settled_max:
+                self._settled_max = error
         if min_distance < self.min_distance:
             self.min_distance = min_distance
             self.min_distance_time = t
@@ -87,11 +89,12 @@ class RunStats:
         if self_distance < self.self_min_distance:
             self.self_min_distance = self_distance
         collided = min_distance <= 0.0
-        self.collision_steps += collided
-        self.collision_episodes += collided and not self._in_collision
-        self._in_collision = collided
+        if collided or self._in_collision:
+            self.collision_steps += collided
+            self.collision_episodes += collided and not self._in_collision
+            self._in_collision = collided
         b = (math.log10(max(compute_us, 1e-1)) - _LOG_MIN) * _BINS_PER_DECADE
-        self._hist[min(int(b), len(self._hist) - 1)] += 1
+        self._hist[min(int(b), _LAST_BIN)] += 1
 
     @property
     def converged(self) -> bool:
