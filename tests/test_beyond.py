@@ -10,15 +10,9 @@ import numpy as np
 import polars as pl
 import pytest
 
-from baornn_cli.analysis.beyond import (
-    BLOCKED_ERROR_MIN_M,
-    DEFAULT_RUN,
-    RUNS,
-    beyond_report,
-    check_claims,
-    check_cost,
-    self_distance_series,
-)
+from baornn_cli.analysis.beyond import beyond_report
+from baornn_cli.analysis.beyond_claims import BLOCKED_ERROR_MIN_M, DEFAULT_RUN, RUNS, check_claims
+from baornn_cli.analysis.beyond_data import check_cost, self_distance_series
 from baornn_cli.analysis.paper import NOT_REPRODUCED, NOT_TESTED, REPRODUCED
 
 PACK = Path(__file__).resolve().parent.parent / "experiments" / "beyond"

@@ -378,3 +378,17 @@ def test_readme_documents_every_json_key():
     start = readme.index("<!-- json-keys:start")
     block = readme[readme.index("\n", start) + 1 : readme.index("<!-- json-keys:end -->")]
     assert block.strip() == json_keys_markdown().strip()
+
+
+def test_a_run_without_obstacles_has_no_closest_approach(tmp_path: Path) -> None:
+    """Every distance is +inf without obstacles: no minimum, time or link (null, not inf)."""
+    import baornn_cli
+    from baornn_cli.runlog.reader import read_run
+
+    scene = tmp_path / "empty.yaml"
+    scene.write_text("obstacles: []\n")
+    out = baornn_cli.run(traj="circle", duration=0.05, scene=str(scene), out=tmp_path / "e.mcap")
+    row = report.report_table([read_run(out.path)], ["e"]).row(0, named=True)
+    assert row["min_distance_m"] is None
+    assert row["t_min_distance_s"] is None
+    assert row["min_distance_link"] is None

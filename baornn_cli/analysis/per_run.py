@@ -117,7 +117,7 @@ def distance_metrics(log: RunLogLike) -> dict[str, Any]:
     n, ts = d.size, step_period(log)
     dmin = run_params(meta)["d_min"]
     out: dict[str, Any] = {}
-    if n:
+    if n and np.isfinite(d).any():  # no obstacles: every distance +inf, no closest approach
         i = int(np.argmin(d))
         ld = list_array(steps, "link_distances")
         names = list(meta.get("link_names") or [])
