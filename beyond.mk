@@ -1,4 +1,4 @@
-# `make beyond`: worlds beyond the paper (issue 12): a moving ball, an arch as one hull and
+# `make beyond`: worlds beyond the paper: a moving ball, an arch as one hull and
 # as convex parts, two obstacles at once, a path that folds the arm onto itself (with and
 # without self-collision), and the default circle as the cost reference. Included by the
 # Makefile (BIN, STAMP). Each run's config is a file in experiments/beyond/ (scenes and

@@ -1,4 +1,4 @@
-"""The beyond-the-paper report (issue 12): verdicts on synthetic tables, the pack's configs,
+"""The beyond-the-paper report: verdicts on synthetic tables, the pack's configs,
 self distances recomputed from a log, and REPORT.md from short real runs."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Messages for the first hour with your own robot: units, help, output names (issue 14)."""
+"""Messages for the first hour with your own robot: units, help, output names."""
 
 from __future__ import annotations
 

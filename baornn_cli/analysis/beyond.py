@@ -1,4 +1,4 @@
-"""The report of the worlds beyond the paper (``results/beyond/REPORT.md``, issue 12).
+"""The report of the worlds beyond the paper (``results/beyond/REPORT.md``).
 
 :func:`beyond_report` reads the run logs of ``make beyond`` (configs in
 ``experiments/beyond/``; measured by :mod:`~baornn_cli.analysis.beyond_data`) and writes
@@ -201,7 +201,7 @@ def beyond_report(mcaps: Sequence[Path], out_md: Path) -> list[Claim]:
     fig_lines = [f"![claim {k}]({p.name})" for k, p in figures.items()]
     text = "\n".join(
         [
-            "# Worlds beyond the paper (issue 12)",
+            "# Worlds beyond the paper",
             "",
             f"Runs ({len(mcaps)}): {statuses}. Configs: `experiments/beyond/<run>.yaml`; "
             "figures: `<run>.png` (`baornn plot`) and one per claim below.",

@@ -1,4 +1,4 @@
-"""Verdicts of the worlds beyond the paper (issue 12) over a run table: pure logic.
+"""Verdicts of the worlds beyond the paper over a run table: pure logic.
 
 :func:`check_claims` judges the runs of ``make beyond`` (recognised by name, the config
 file's stem, :data:`RUNS`) from a run table (:func:`~baornn_cli.analysis.beyond_data.beyond_table`)
@@ -303,7 +303,7 @@ def _fold(table: pl.DataFrame) -> Claim:
 
 
 def check_claims(table: pl.DataFrame, obstacles: pl.DataFrame) -> list[Claim]:
-    """Return the verdict on each claim of issue 12 from the run and obstacle tables.
+    """Return the verdict on each claim beyond the paper from the run and obstacle tables.
 
     A claim whose runs are missing is :data:`NOT_TESTED`.
 

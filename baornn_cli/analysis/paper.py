@@ -3,7 +3,7 @@
 :func:`paper_report` reads the run logs of ``make paper`` and writes markdown: one
 verdict per claim of the paper, with the numbers behind it, then the ``baornn report``
 tables. :func:`check_claims` is the pure verdict logic over a report table. The
-thresholds are the acceptance criteria of ``baornn run`` (issue 3): converged within
+thresholds are the acceptance criteria of ``baornn run``: converged within
 :data:`CONVERGE_WITHIN_S` from home, RMS error after convergence at most
 :data:`STEADY_RMS_MAX_M`, with the report's 3 mm convergence band.
 
