@@ -2,8 +2,9 @@
 
 Import ``baornn_cli/foxglove-layout.json`` once in Foxglove (Layouts → Import from file) and
 any ``baornn run`` log opens ready to watch: the arm, obstacle, reference and executed paths
-and the closest-point segment in 3-D (fixed frame ``world``), the tracking error and minimum
-distance, and the joint angles from ``/baornn/step``. ``baornn layout -o FILE`` writes it.
+and the closest-point segment in 3-D (fixed frame ``world``; moving obstacles move with their
+``/tf`` frames), the tracking error, the distances (minimum, per obstacle, self) and the
+joint angles from ``/baornn/step``. ``baornn layout -o FILE`` writes it.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from baornn_cli.runlog.proto import LIVE_TOPIC, SCENE_TOPIC, STEP_TOPIC
 
 LAYOUT_FILE = Path(__file__).resolve().parents[1] / "foxglove-layout.json"
 JOINTS_PLOTTED = 7  # a series per joint; extra joints of another robot are simply absent
+OBSTACLES_PLOTTED = 3  # per-obstacle distances, metadata ``obstacle_names`` order; absent ones too
 
 
 def _series(field: str, label: str) -> fl.PlotSeries:
@@ -41,8 +43,18 @@ def build_layout() -> fl.Layout:
         config=fl.PlotConfig(paths=[_series("error", "||x_ref - x_ee||")], show_legend=True),
     )
     distance = fl.PlotPanel(
-        title="minimum link-obstacle distance [m]",
-        config=fl.PlotConfig(paths=[_series("min_distance", "min distance")], show_legend=True),
+        title="distances [m]",
+        config=fl.PlotConfig(
+            paths=[
+                _series("min_distance", "min link-obstacle distance"),
+                *(
+                    _series(f"obstacle_distances[{i}]", f"obstacle {i + 1}")
+                    for i in range(OBSTACLES_PLOTTED)
+                ),
+                _series("self_distance", "self distance (--self-collision)"),
+            ],
+            show_legend=True,
+        ),
     )
     joints = fl.PlotPanel(
         title="joint angles [rad]",
