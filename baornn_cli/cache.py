@@ -48,6 +48,7 @@ _BUILDERS = (
     "inputs/trajectory_files.py",
     "inputs/curves.py",
     "inputs/pointcloud.py",
+    "inputs/userfiles.py",
     "geometry/decompose.py",
     "robot/urdf.py",
 )

@@ -68,10 +68,11 @@ class GreedyBaornn:
         g_right = obj.value(right, x) if right else math.inf
         towards = 1.0 if g_right > g_left else -1.0  # away from the worse tip
         jump = self._feasible(q + towards * self.c2 * lam * b)
+        g_jump = obj.value(jump, x) if jump else math.inf
         best, g_best = here, g
-        for s in (left, right, jump):
-            if s is not None and obj.value(s, x) < g_best:
-                best, g_best = s, obj.value(s, x)
+        for s, g_s in ((left, g_left), (right, g_right), (jump, g_jump)):
+            if s is not None and g_s < g_best:
+                best, g_best = s, g_s
         moved = best is not here
         return StepOutput(best.q if moved else q, moved, g_best, lam, self.c2 * lam, best)
 

@@ -10,6 +10,7 @@ import atexit
 import os
 import shutil
 import tempfile
+from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
@@ -28,6 +29,16 @@ from baornn_cli.sim.loop import Experiment, prepare
 if "BAORNN_CACHE_DIR" not in os.environ:
     os.environ["BAORNN_CACHE_DIR"] = tempfile.mkdtemp(prefix="baornn-test-cache-")
     atexit.register(shutil.rmtree, os.environ["BAORNN_CACHE_DIR"], ignore_errors=True)
+
+
+@dataclass
+class StubState:
+    """The state an analytic test objective returns (the fields the controller reads)."""
+
+    q: np.ndarray
+    x_ee: np.ndarray
+    penalty: float
+    feasible: bool
 
 
 class MemorySink:

@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import MemorySink, short_experiment
+from conftest import MemorySink, StubState, short_experiment
 
 from baornn_cli.control.baornn import Baornn, BaornnGains
 from baornn_cli.errors import ConfigError
@@ -16,14 +15,6 @@ from baornn_cli.runlog.reader import read_run
 from baornn_cli.runlog.runparams import run_config
 from baornn_cli.sim.loop import simulate
 from baornn_cli.sim.runner import record_run
-
-
-@dataclass
-class _State:
-    q: np.ndarray
-    x_ee: np.ndarray
-    penalty: float
-    feasible: bool
 
 
 class QuadraticObjective:
@@ -35,18 +26,18 @@ class QuadraticObjective:
         self.infeasible_above = infeasible_above
         self.evaluated: list[np.ndarray] = []
 
-    def state(self, q: np.ndarray) -> _State:
+    def state(self, q: np.ndarray) -> StubState:
         self.evaluated.append(q.copy())
-        return _State(q.copy(), q[:3].copy(), 0.0, bool(q[0] <= self.infeasible_above))
+        return StubState(q.copy(), q[:3].copy(), 0.0, bool(q[0] <= self.infeasible_above))
 
-    def states(self, Q: np.ndarray) -> list[_State]:
+    def states(self, Q: np.ndarray) -> list[StubState]:
         return [self.state(q) for q in Q]
 
     @staticmethod
-    def tracking(state: _State, x_ref: np.ndarray) -> float:
+    def tracking(state: StubState, x_ref: np.ndarray) -> float:
         return float(np.linalg.norm(x_ref - state.x_ee))
 
-    def value(self, state: _State, x_ref: np.ndarray) -> float:
+    def value(self, state: StubState, x_ref: np.ndarray) -> float:
         return self.tracking(state, x_ref) + state.penalty
 
 

@@ -10,12 +10,11 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import write_file
+from conftest import StubState, write_file
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
@@ -106,28 +105,20 @@ def ball_run(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, object]:
 # --- The controller: an infeasible resting state gives way ----------------------------------
 
 
-@dataclass
-class _State:
-    q: np.ndarray
-    x_ee: np.ndarray
-    penalty: float
-    feasible: bool
-
-
 class _WalledObjective:
     """g = ||q[:3] - x_ref|| + 0.01; q[0] > 0.5 is infeasible (an obstacle arrived there)."""
 
     moving = True
     lower, upper = -np.ones(4), np.ones(4)
 
-    def state(self, q: np.ndarray) -> _State:
-        return _State(q.copy(), q[:3].copy(), 0.01, bool(q[0] <= 0.5))
+    def state(self, q: np.ndarray) -> StubState:
+        return StubState(q.copy(), q[:3].copy(), 0.01, bool(q[0] <= 0.5))
 
     @staticmethod
-    def tracking(state: _State, x_ref) -> float:
+    def tracking(state: StubState, x_ref) -> float:
         return float(np.linalg.norm(np.asarray(x_ref) - state.x_ee))
 
-    def value(self, state: _State, x_ref) -> float:
+    def value(self, state: StubState, x_ref) -> float:
         return self.tracking(state, x_ref) + state.penalty
 
 

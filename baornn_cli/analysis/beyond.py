@@ -36,7 +36,9 @@ from baornn_cli.analysis.beyond_data import (
     beyond_table,
     check_cost,
 )
-from baornn_cli.analysis.paper import CONVERGE_WITHIN_S, Claim, render_claims
+from baornn_cli.analysis.paper import CONVERGE_WITHIN_S, Claim, render_claims, run_statuses
+from baornn_cli.analysis.report_text import markdown_table
+from baornn_cli.analysis.steps import obstacle_names
 
 __all__ = ["FIGURES", "beyond_report", "write_figures"]
 
@@ -50,7 +52,7 @@ FIGURES = {
 
 
 def _obstacle_series(log: Any, obstacle: str) -> np.ndarray | None:
-    names = list(log.meta.get("obstacle_names") or log.meta.get("obstacles") or [])
+    names = obstacle_names(log.meta) or []
     if obstacle not in names or "obstacle_distances" not in log.steps.columns:
         return None
     od = np.asarray(log.steps["obstacle_distances"].to_list(), dtype=float)
@@ -119,8 +121,7 @@ def write_figures(data: BeyondData, out_dir: Path) -> dict[str, Path]:
     if two:
         fig, (a, b) = _figure(2)
         for (name, log), ls in zip(two, ("-", ":"), strict=False):
-            names = list(log.meta.get("obstacle_names") or log.meta.get("obstacles") or [])
-            for o in names:
+            for o in obstacle_names(log.meta) or []:
                 d = _obstacle_series(log, o)
                 if d is not None:
                     a.plot(log.steps["t"].to_numpy(), d * 1e3, ls=ls, lw=1, label=f"{name}: {o}")
@@ -144,12 +145,6 @@ def write_figures(data: BeyondData, out_dir: Path) -> dict[str, Path]:
 
 
 # ------------------------------------------------------------------ the report
-def _md_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
-    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
-    lines += ["| " + " | ".join(r) + " |" for r in rows]
-    return "\n".join(lines)
-
-
 def _cost_rows(ref: dict[str, Any] | None, cost: pl.DataFrame) -> list[list[str]]:
     """Rows of the cost table: the reference run, then every other run against it."""
     rows = []
@@ -180,8 +175,10 @@ def beyond_report(mcaps: Sequence[Path], out_md: Path) -> list[Claim]:
     cost, cost_table = check_cost(data.table)
     figures = write_figures(data, out_md.parent)
     t = data.table
-    statuses = ", ".join(f"{r} ({s})" for r, s in zip(t["run"], t["status"], strict=True))
-    runs = _md_table(["run", "world"], [[f"`{r}`", RUNS.get(r, "—")] for r in t["run"].to_list()])
+    statuses = run_statuses(t)
+    runs = markdown_table(
+        ["run", "world"], [[f"`{r}`", RUNS.get(r, "—")] for r in t["run"].to_list()]
+    )
     obstacle_rows = [
         [o["run"], o["obstacle"], mm(o["min_distance_m"]), f"{o['t_s']:.2f}", o["link"] or "—"]
         for o in data.obstacles.iter_rows(named=True)
@@ -229,7 +226,7 @@ def beyond_report(mcaps: Sequence[Path], out_md: Path) -> list[Claim]:
             f"preempted*: without the steps above {PREEMPTED_FACTOR:g}× the run's median "
             "(the process descheduled); the ratios are to the first row.",
             "",
-            _md_table(
+            markdown_table(
                 [
                     "run",
                     "mean [µs]",
@@ -245,11 +242,11 @@ def beyond_report(mcaps: Sequence[Path], out_md: Path) -> list[Claim]:
             "",
             "## Distance to each obstacle",
             "",
-            _md_table(["run", "obstacle", "min distance", "t [s]", "link"], obstacle_rows),
+            markdown_table(["run", "obstacle", "min distance", "t [s]", "link"], obstacle_rows),
             "",
             "## Self distance",
             "",
-            _md_table(
+            markdown_table(
                 ["run", "self_collision", "min (recomputed)", "pair", "t [s]", "min (logged)"],
                 self_rows,
             ),

@@ -26,17 +26,15 @@ exceeds :data:`BLOCKED_ERROR_MIN_M`.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from typing import Any
 
 import polars as pl
 
 from baornn_cli.analysis.paper import (
     CONVERGE_WITHIN_S,
-    NOT_REPRODUCED,
-    NOT_TESTED,
-    REPRODUCED,
+    STEADY_RMS_MAX_M,
     Claim,
+    verdict,
 )
 
 __all__ = [
@@ -49,11 +47,10 @@ __all__ = [
     "check_claims",
     "mm",
     "row_of",
-    "verdict",
 ]
 
-TRACKED_RMS_MAX_M = 0.001
-"""A path is "tracked" if its RMS error after convergence is at most this [m] (as the paper's)."""
+TRACKED_RMS_MAX_M = STEADY_RMS_MAX_M
+"""A path is "tracked" if its RMS error after convergence is at most this [m] (the paper's)."""
 BLOCKED_ERROR_MIN_M = 0.05
 """A path is "blocked" if, after the warm-up, the error exceeds this [m] (2.5 d_min)."""
 BINDING_FACTOR = 1.5
@@ -85,13 +82,6 @@ def mm(v: Any) -> str:
     if isinstance(v, float) and math.isinf(v):
         return "∞"
     return f"{v * 1e3:.2f} mm"
-
-
-def verdict(checks: Sequence[bool]) -> str:
-    """The verdict of a claim from its checks (none: not tested)."""
-    if not checks:
-        return NOT_TESTED
-    return REPRODUCED if all(checks) else NOT_REPRODUCED
 
 
 def row_of(table: pl.DataFrame, run: str) -> dict[str, Any] | None:
@@ -305,7 +295,7 @@ def _fold(table: pl.DataFrame) -> Claim:
 def check_claims(table: pl.DataFrame, obstacles: pl.DataFrame) -> list[Claim]:
     """Return the verdict on each claim beyond the paper from the run and obstacle tables.
 
-    A claim whose runs are missing is :data:`NOT_TESTED`.
+    A claim whose runs are missing is :data:`~baornn_cli.analysis.paper.NOT_TESTED`.
 
     Args:
         table: One row per run (:func:`beyond_table`); needs ``run``, ``status``, ``steps``,

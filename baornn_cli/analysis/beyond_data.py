@@ -17,13 +17,9 @@ from typing import Any
 import numpy as np
 import polars as pl
 
-from baornn_cli.analysis.beyond_claims import (
-    BLOCKED_ERROR_MIN_M,
-    DEFAULT_RUN,
-    row_of,
-    verdict,
-)
-from baornn_cli.analysis.paper import CONVERGE_WITHIN_S, NOT_TESTED, Claim
+from baornn_cli.analysis.beyond_claims import BLOCKED_ERROR_MIN_M, DEFAULT_RUN, row_of
+from baornn_cli.analysis.paper import CONVERGE_WITHIN_S, NOT_TESTED, Claim, verdict
+from baornn_cli.analysis.steps import step_period
 
 __all__ = [
     "COST_MAX_RATIO",
@@ -153,14 +149,6 @@ def self_distance_series(log: Any, stride: int = SELF_STRIDE) -> SelfSeries:
     return SelfSeries(t[idx], d, arg, pairs)
 
 
-def _logged_self_min(log: Any) -> float | None:
-    if "self_distance" not in log.steps.columns or log.steps.height == 0:
-        return None
-    d = log.steps["self_distance"].to_numpy().astype(float)
-    d = d[np.isfinite(d)]
-    return float(d.min()) if d.size else None
-
-
 def _error_at(log: Any, t: float) -> float | None:
     """Tracking error [m] at the first step at or after sim time ``t``."""
     ts = log.steps["t"].to_numpy()
@@ -183,8 +171,7 @@ def _late_error(log: Any) -> tuple[float | None, float]:
     late = t >= CONVERGE_WITHIN_S
     if not late.any():
         return None, 0.0
-    ts = float(log.meta.get("ts") or 0.0) or (float(np.median(np.diff(t))) if len(t) > 1 else 0.0)
-    return float(e[late].max()), float((e[late] > BLOCKED_ERROR_MIN_M).sum() * ts)
+    return float(e[late].max()), float((e[late] > BLOCKED_ERROR_MIN_M).sum() * step_period(log))
 
 
 @dataclass(frozen=True, slots=True)
@@ -239,7 +226,6 @@ def beyond_table(mcaps: Sequence[Path]) -> BeyondData:
             "self_min_distance_m": float(s.d[k]) if k >= 0 and np.isfinite(s.d[k]) else None,
             "t_self_min_s": float(s.t[k]) if k >= 0 else None,
             "self_pair": "|".join(s.pairs[s.pair[k]]) if k >= 0 and s.pair[k] >= 0 else None,
-            "self_min_logged_m": _logged_self_min(log),
             "error_at_self_min_m": _error_at(log, float(s.t[k])) if k >= 0 else None,
         })  # fmt: skip
     schema = {"run": pl.String, "dmin_constraint": pl.Boolean, "self_collision": pl.Boolean,
@@ -247,7 +233,7 @@ def beyond_table(mcaps: Sequence[Path]) -> BeyondData:
               "compute_us_mean_unpreempted": pl.Float64, "error_at_self_min_m": pl.Float64,
               "error_max_late_m": pl.Float64, "time_blocked_s": pl.Float64,
               "self_min_distance_m": pl.Float64, "t_self_min_s": pl.Float64,
-              "self_pair": pl.String, "self_min_logged_m": pl.Float64}  # fmt: skip
+              "self_pair": pl.String}  # fmt: skip
     cols = ["run", "status", "steps", "trajectory", "Lambda", "d_min", "t_converge_s",
             "settled_error_rms_m", "settled_error_max_m", "min_distance_m", "steps_below_dmin",
             "compute_us_median"]  # fmt: skip
@@ -261,7 +247,9 @@ def beyond_table(mcaps: Sequence[Path]) -> BeyondData:
             _error_at(logs[names.index(e["run"])], t_fold) if at and t_fold is not None else None
         )
     schema |= {"self_at_fold_m": pl.Float64, "error_at_fold_m": pl.Float64}
-    table = report.select(cols).join(
+    # The logged self_distance minimum is the report's (None with self-collision off).
+    logged = pl.col("self_min_distance_m").alias("self_min_logged_m")
+    table = report.select(*cols, logged).join(
         pl.DataFrame(extra, schema=schema, orient="row"), on="run", how="left"
     )
     return BeyondData(

@@ -12,6 +12,7 @@ from pathlib import Path
 import polars as pl
 
 from baornn_cli.analysis.metrics import DEFAULT_SETTLE_TOL, group_runs, report_table
+from baornn_cli.analysis.report_text import markdown_table
 from baornn_cli.runlog.reader import read_run
 
 # (report column, heading, scale to display units, digits)
@@ -54,15 +55,15 @@ def _cell(mean: float | None, std: float | None, scale: float, digits: int) -> s
 def comparison_markdown(table: pl.DataFrame) -> str:
     """The comparison as a Markdown table (mean ± std where several runs differ)."""
     head = ["path", "controller", "runs", *(h for _, h, _, _ in COLUMNS)]
-    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    for row in table.iter_rows(named=True):
-        cells = [row["trajectory"], row["controller"], str(row["runs"])]
-        cells += [
+    rows = [
+        [row["trajectory"], row["controller"], str(row["runs"])]
+        + [
             _cell(row[f"{c}_mean"], row[f"{c}_std"], scale, digits)
             for c, _, scale, digits in COLUMNS
         ]
-        lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines) + "\n"
+        for row in table.iter_rows(named=True)
+    ]
+    return markdown_table(head, rows) + "\n"
 
 
 def write_comparison(paths: Sequence[Path], out_md: Path) -> None:

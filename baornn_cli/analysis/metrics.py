@@ -32,6 +32,7 @@ from baornn_cli.analysis.steps import (
     episodes,
     list_array,
     list_width,
+    obstacle_names,
     settle_index,
     step_period,
 )
@@ -115,7 +116,7 @@ def obstacle_table(logs: Sequence[RunLogLike], names: Sequence[str]) -> pl.DataF
         od = list_array(steps, "obstacle_distances")
         ld = list_array(steps, "link_distances")
         t = steps["t"].to_numpy()
-        obstacles = list(log.meta.get("obstacle_names") or log.meta.get("obstacles") or [])
+        obstacles = obstacle_names(log.meta) or []
         links = list(log.meta.get("link_names") or [])
         for o in range(od.shape[1]):
             i = int(np.argmin(od[:, o]))

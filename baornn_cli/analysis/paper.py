@@ -51,7 +51,8 @@ def _mm(v: Any) -> str:
     return "—" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v * 1e3:.2f} mm"
 
 
-def _verdict(checks: Sequence[bool]) -> str:
+def verdict(checks: Sequence[bool]) -> str:
+    """The verdict of a claim from its checks (none: not tested)."""
     if not checks:
         return NOT_TESTED
     return REPRODUCED if all(checks) else NOT_REPRODUCED
@@ -72,7 +73,7 @@ def _lambda0_collides(t: pl.DataFrame) -> Claim:
     if runs.height and len(paths) < 2:
         ev.append(f"only {', '.join(paths)} was run with Lambda = 0 (the paper: both paths)")
     return Claim(
-        "Lambda = 0 (avoidance off) collides on both paths (Fig. 3)", _verdict(ok), tuple(ev)
+        "Lambda = 0 (avoidance off) collides on both paths (Fig. 3)", verdict(ok), tuple(ev)
     )
 
 
@@ -102,7 +103,7 @@ def _larger_lambda_clearance(t: pl.DataFrame) -> Claim:
             )
     return Claim(
         "Larger Lambda gives a larger minimum distance (Fig. 4a vs 4f, 5a vs 5f)",
-        _verdict(ok),
+        verdict(ok),
         tuple(ev),
     )
 
@@ -129,7 +130,7 @@ def _converges(t: pl.DataFrame) -> Claim:
     return Claim(
         f"The error converges from home and stays small (here: within {CONVERGE_WITHIN_S:g} s, "
         f"RMS after convergence ≤ {STEADY_RMS_MAX_M * 1e3:g} mm)",
-        _verdict(ok),
+        verdict(ok),
         tuple(ev),
     )
 
@@ -156,7 +157,7 @@ def _constraints(t: pl.DataFrame) -> Claim:
             parts.append("d_min constraint off")
         ok.append(good)
         ev.append(f"{r['run']}: " + ", ".join(parts))
-    return Claim("Joint limits, and d_min when active, are never violated", _verdict(ok), tuple(ev))
+    return Claim("Joint limits, and d_min when active, are never violated", verdict(ok), tuple(ev))
 
 
 def _monotone(t: pl.DataFrame) -> Claim:
@@ -170,7 +171,7 @@ def _monotone(t: pl.DataFrame) -> Claim:
         ok.append(r["objective_increases"] == 0)
     return Claim(
         f"g is monotone for a fixed reference (Theorem 1; the `{FIXED_REFERENCE}` run)",
-        _verdict(ok),
+        verdict(ok),
         tuple(ev),
     )
 
@@ -203,6 +204,11 @@ def render_claims(claims: Sequence[Claim]) -> str:
     return "\n".join(lines)
 
 
+def run_statuses(table: pl.DataFrame) -> str:
+    """Return ``run (status)`` for each row of a report table, comma-separated."""
+    return ", ".join(f"{r} ({s})" for r, s in zip(table["run"], table["status"], strict=True))
+
+
 def paper_table(mcaps: Sequence[Path]) -> tuple[pl.DataFrame, pl.DataFrame]:
     """Read run logs; return their report table (plus ``dmin_constraint``) and link table."""
     from baornn_cli.analysis import metrics as report
@@ -227,7 +233,7 @@ def paper_report(mcaps: Sequence[Path], out_md: Path) -> list[Claim]:
 
     table, links = paper_table(mcaps)
     claims = check_claims(table)
-    statuses = ", ".join(f"{r} ({s})" for r, s in zip(table["run"], table["status"], strict=True))
+    statuses = run_statuses(table)
     text = "\n".join(
         [
             "# Reproduction of Khan, Li, Luo (2020), Section IV",

@@ -16,13 +16,20 @@ import polars as pl
 
 from baornn_cli.analysis.report_keys import JSON_KEYS
 
-__all__ = ["render_text"]
+__all__ = ["markdown_table", "render_text"]
 
 _SECTIONS = (
     ("tracking", "Tracking error"),
     ("distance", "Clearance and joint limits"),
     ("run", "Run"),
 )
+
+
+def markdown_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
+    """Return a plain markdown table (left-aligned columns, no trailing newline)."""
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(lines)
 
 
 def _label(key: str) -> str:

@@ -17,7 +17,15 @@ import polars as pl
 
 from baornn_cli.runlog.runparams import run_params
 
-__all__ = ["RunLogLike", "episodes", "list_array", "list_width", "settle_index", "step_period"]
+__all__ = [
+    "RunLogLike",
+    "episodes",
+    "list_array",
+    "list_width",
+    "obstacle_names",
+    "settle_index",
+    "step_period",
+]
 
 
 class RunLogLike(Protocol):
@@ -40,6 +48,12 @@ def step_period(log: RunLogLike) -> float:
         return float(ts)
     t = log.steps["t"].to_numpy()
     return float(np.median(np.diff(t))) if t.size > 1 else math.nan
+
+
+def obstacle_names(meta: Mapping[str, Any]) -> list[str] | None:
+    """The obstacle names of a run's metadata, or None for a log that lists none."""
+    names = meta.get("obstacle_names", meta.get("obstacles"))
+    return [str(n) for n in names] if isinstance(names, list) else None
 
 
 def list_width(s: pl.Series) -> int:

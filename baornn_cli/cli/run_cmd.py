@@ -98,7 +98,6 @@ def run(
     (lambda, dmin, ee_link, gains, ...); flags given override the file. The log's path
     is in the summary; 'baornn report' and 'baornn plot' read it.
     """
-    from baornn_cli.control.registry import check_controller
     from baornn_cli.inputs.config import load_run_config
     from baornn_cli.sim.loop import prepare
     from baornn_cli.sim.runner import default_output, record_run
@@ -109,8 +108,7 @@ def run(
         if getattr(ctx.get_parameter_source(param_name(opt)), "name", None) in _GIVEN
     }
     cfg = load_run_config(config, overrides)
-    check_controller(cfg)  # names the flag or file key of a bad controller or gain
-    exp = prepare(cfg)
+    exp = prepare(cfg)  # first checks the controller and gains, naming the flag or file key
     path = cfg.out if cfg.out is not None else default_output(exp)
     for line in exp.warnings:
         warn(line)

@@ -148,9 +148,13 @@ def check_controller(config: RunConfig) -> ControllerEntry:
     Raises:
         ConfigError: ``run.yaml: controller: ...``, ``command line: --gain: K: ...``, ...
     """
+    return _checked(config)[0]
+
+
+def _checked(config: RunConfig) -> tuple[ControllerEntry, Any]:
+    """A run's controller entry and its gains dataclass (errors name the file or flag)."""
     entry = resolve(config.controller, config.origin("controller"))
-    check_gains(entry, config.gains, config.origin("gains"))
-    return entry
+    return entry, check_gains(entry, config.gains, config.origin("gains"))
 
 
 def setup(exp: Experiment, objective: Objective, gains: Any) -> Setup:
@@ -169,9 +173,8 @@ def make_controller(exp: Experiment, objective: Objective) -> Controller:
     Raises:
         ConfigError: A gain the controller does not accept, or one out of range.
     """
-    cfg = exp.config
-    entry = resolve(cfg.controller, cfg.origin("controller"))
-    return entry.build(setup(exp, objective, check_gains(entry, cfg.gains, cfg.origin("gains"))))
+    entry, gains = _checked(exp.config)
+    return entry.build(setup(exp, objective, gains))
 
 
 def build_controller(

@@ -79,7 +79,11 @@ class CoalEngine(CullingMixin, Engine):
                 strict=True,
             )
         ]
-        self._part_geom = parts
+        # Each obstacle's part geometry objects (parts are obstacle-major): set_time moves them.
+        self._obstacle_geoms = [
+            parts[s : s + len(o.parts)]
+            for s, o in zip(self._part_starts.tolist(), scene.obstacles, strict=True)
+        ]
         pair_link = []
         for li, a in enumerate(links):
             for b in parts:
@@ -132,11 +136,10 @@ class CoalEngine(CullingMixin, Engine):
     def _place(self, poses: list[tuple[int, np.ndarray]]) -> None:
         self._queried = None  # the obstacles moved: no pair's result is current
         objects = self.geometry.geometryObjects
-        starts = self._part_starts.tolist()
         for i, T in poses:
             M = se3(T)
-            for k in range(len(self.scene.obstacles[i].parts)):
-                objects[self._part_geom[starts[i] + k]].placement = M
+            for g in self._obstacle_geoms[i]:
+                objects[g].placement = M
 
     def _self_query(self) -> int:
         """Every self pair's distance at the FK of the last query; the closest pair's index."""
@@ -155,8 +158,7 @@ class CoalEngine(CullingMixin, Engine):
         else:
             if self._rest:
                 self._rest -= 1
-            self._queried = q.tobytes()  # as in _query, without the call
-            k = pin.computeDistances(self.model, self._data, self.geometry, self._gdata, q)
+            k = self._query(q)
             d = self._results[k].min_distance if k < n else math.inf
         x_ee = pin.updateFramePlacement(self.model, self._data, self._ee).translation
         d_self = self._self_min(q) if self._self_on else math.inf

@@ -101,23 +101,16 @@ class CollisionWorld:
     def _exact(
         self, T_links: np.ndarray, links: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Exact distance of each link in ``links`` to its nearest obstacle, with witnesses."""
-        return self._exact_pairs(T_links[links, :3, :3], T_links[links, :3, 3], links)
-
-    def _exact_pairs(
-        self, R: np.ndarray, t: np.ndarray, links: np.ndarray
-    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Exact distance of link ``links[i]`` at pose ``(R[i], t[i])`` to its nearest obstacle.
+        """Exact distance of each link in ``links`` to its nearest obstacle, with witnesses.
 
         Args:
-            R: Link rotations, shape (k, 3, 3).
-            t: Link translations [m], shape (k, 3).
-            links: Link index of each pair, shape (k,); repeats allowed.
+            T_links: World poses of the links, shape (L, 4, 4).
+            links: Link indices, shape (k,).
 
         Returns:
             ``(d (k,), p_link (k, 3), p_obstacle (k, 3))`` [m], world frame.
         """
-        d, pa, pb = self._part_table(R, t, links)
+        d, pa, pb = self._part_table(T_links[links, :3, :3], T_links[links, :3, 3], links)
         if d.shape[1] == 1:
             return d[:, 0], pa[:, 0], pb[:, 0]
         j = np.argmin(d, axis=1)
@@ -194,12 +187,6 @@ class CollisionWorld:
             out[n] = certify_pair(d, res.nearest_points, wa, wb)
         return out
 
-    def self_lower_bounds(
-        self, T_links: np.ndarray, pairs: Sequence[tuple[int, int]]
-    ) -> np.ndarray:
-        """Lower bounds of each pair's distance from the links' bounding capsules [m], (P,)."""
-        return pair_lower_bounds(self._links, T_links, pairs)
-
     def self_min_distance(self, T_links: np.ndarray, pairs: Sequence[tuple[int, int]]) -> float:
         """Exact minimum of :meth:`self_distances`, skipping pairs whose bound cannot win.
 
@@ -208,7 +195,7 @@ class CollisionWorld:
         """
         if not len(pairs):
             return float("inf")
-        lb = self.self_lower_bounds(T_links, pairs)
+        lb = pair_lower_bounds(self._links, T_links, pairs)
         order = np.argsort(lb).tolist()
         best = float("inf")
         for k in order:

@@ -26,25 +26,24 @@ import numpy as np
 
 from baornn_cli.errors import SceneError, TrajectoryError, where
 from baornn_cli.inputs.curves import Circle, Polyline
-from baornn_cli.inputs.trajectory import Trajectory, circle, rectangle, waypoints
+from baornn_cli.inputs.trajectory import Trajectory, build_trajectory
 from baornn_cli.inputs.trajectory_files import (
-    BOUNDARIES,
+    FILE_KEYS,
     TRAJECTORY_SUFFIXES,
     read_csv,
     read_trajectory_file,
+    shape_args,
+    waypoint_choices,
 )
 from baornn_cli.inputs.userfiles import as_number, as_numbers, as_str, as_vector3, as_vectors
 
 MOTION_TYPES = ("circle", "rectangle", "waypoints")
 """The ``type`` values a ``motion:`` mapping may name."""
 
+# The keys of a trajectory file's types, but no ``name`` (the obstacle names the motion).
 _KEYS = {
-    "rectangle": (("type", "corners", "duration"), ()),
-    "circle": (("type", "center", "axis_a", "axis_b", "radius", "duration"), ("phase",)),
-    "waypoints": (
-        ("type",),
-        ("times", "points", "file", "interpolation", "boundary", "duration"),
-    ),
+    kind: (required, tuple(k for k in optional if k != "name"))
+    for kind, (required, optional) in FILE_KEYS.items()
 }
 
 
@@ -166,8 +165,7 @@ def parse_motion(
             )
         path = _path(src, f"{at}.motion", item["motion"], files)
     periodic = path is not None and path.kind in ("circle", "rectangle")
-    start = position if path is None else np.asarray(path.sample(0.0), dtype=float)
-    start = np.array(start, dtype=float)
+    start = np.array(position if path is None else path.sample(0.0), dtype=float)
     return Motion(path, periodic, start, np.array(rotation), spin, tuple(files))
 
 
@@ -200,11 +198,7 @@ def _path(src: Path, at: str, spec: Any, files: list[Path]) -> Trajectory:
                 f"{prefix}: expected a mapping with type: {', '.join(MOTION_TYPES)} or a "
                 f"trajectory file path, got {spec!r}"
             )
-        if kind == "rectangle":
-            return rectangle(**kwargs)
-        if kind == "circle":
-            return circle(**kwargs)
-        return waypoints(**kwargs)
+        return build_trajectory(kind, **kwargs)
     except TrajectoryError as exc:
         text = str(exc)
         if not text.startswith(prefix):  # a message about the file only
@@ -235,41 +229,27 @@ def _inline(
     def at(key: str) -> str:
         return f"{prefix}.{key}"
 
-    kw: dict[str, Any] = {}
     E = SceneError
-    if kind == "rectangle":
-        kw["corners"] = as_vectors(spec["corners"], at("corners"), E)
-        kw["duration"] = as_number(spec["duration"], at("duration"), E)
-    elif kind == "circle":
-        for key in ("center", "axis_a", "axis_b"):
-            kw[key] = as_vector3(spec[key], at(key), E)
-        for key in ("radius", "duration"):
-            kw[key] = as_number(spec[key], at(key), E)
-        kw["phase"] = as_number(spec.get("phase", 0.0), at("phase"), E)
-    else:
-        if "file" in spec:
-            for key in ("times", "points"):
-                if key in spec:
-                    raise E(f"{at(key)}: not allowed together with file (allowed: one of them)")
-            csv = Path(as_str(spec["file"], at("file"), E)).expanduser()
-            csv = csv if csv.is_absolute() else src.parent / csv
-            if not csv.is_file():
-                raise E(f"{at('file')}: file not found: {csv}")
-            files.append(csv.resolve())
-            kw["times"], kw["points"] = read_csv(csv)
-        else:
-            for key in ("times", "points"):
-                if key not in spec:
-                    raise E(f"{at(key)}: missing (required: times and points, or file)")
-            kw["times"] = as_numbers(spec["times"], at("times"), E)
-            kw["points"] = as_vectors(spec["points"], at("points"), E)
-        for key, allowed in (("interpolation", ("linear", "cubic")), ("boundary", BOUNDARIES)):
+    if kind in ("rectangle", "circle"):
+        return kind, shape_args(kind, spec, at, E)
+    kw: dict[str, Any] = {}
+    if "file" in spec:
+        for key in ("times", "points"):
             if key in spec:
-                if spec[key] not in allowed:
-                    raise E(
-                        f"{at(key)}: unknown value {spec[key]!r} (allowed: {', '.join(allowed)})"
-                    )
-                kw[key] = spec[key]
-        if "duration" in spec:
-            kw["duration"] = as_number(spec["duration"], at("duration"), E)
+                raise E(f"{at(key)}: not allowed together with file (allowed: one of them)")
+        csv = Path(as_str(spec["file"], at("file"), E)).expanduser()
+        csv = csv if csv.is_absolute() else src.parent / csv
+        if not csv.is_file():
+            raise E(f"{at('file')}: file not found: {csv}")
+        files.append(csv.resolve())
+        kw["times"], kw["points"] = read_csv(csv)
+    else:
+        for key in ("times", "points"):
+            if key not in spec:
+                raise E(f"{at(key)}: missing (required: times and points, or file)")
+        kw["times"] = as_numbers(spec["times"], at("times"), E)
+        kw["points"] = as_vectors(spec["points"], at("points"), E)
+    kw.update(waypoint_choices(spec, at, E))
+    if "duration" in spec:
+        kw["duration"] = as_number(spec["duration"], at("duration"), E)
     return kind, kw

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -296,11 +297,16 @@ def load_trajectory(spec: str | Path) -> Trajectory:
     else:
         path = Path(spec).expanduser()
     kind, kwargs = read_trajectory_file(path)
+    return build_trajectory(kind, **kwargs, source=path)
+
+
+def build_trajectory(kind: str, **kwargs: Any) -> Trajectory:
+    """Make a trajectory of ``kind`` (:data:`KINDS`) with that builder's keyword arguments."""
     if kind == "rectangle":
-        return rectangle(**kwargs, source=path)
+        return rectangle(**kwargs)
     if kind == "circle":
-        return circle(**kwargs, source=path)
-    return waypoints(**kwargs, source=path)
+        return circle(**kwargs)
+    return waypoints(**kwargs)
 
 
 def is_builtin_name(spec: str) -> bool:

@@ -31,12 +31,13 @@ in :mod:`baornn_cli.inputs.trajectory`, which is where trajectories are made.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from baornn_cli.errors import TrajectoryError
+from baornn_cli.errors import InputError, TrajectoryError
 from baornn_cli.inputs.userfiles import (
     as_mapping,
     as_number,
@@ -57,7 +58,7 @@ BOUNDARIES = ("natural", "clamped", "periodic")
 CSV_HEADER = ("t", "x", "y", "z")
 
 _E = TrajectoryError
-_KEYS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
+FILE_KEYS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
     "rectangle": (("type", "corners", "duration"), ("name",)),
     "circle": (("type", "center", "axis_a", "axis_b", "radius", "duration"), ("name", "phase")),
     "waypoints": (
@@ -65,6 +66,7 @@ _KEYS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
         ("name", "times", "points", "file", "interpolation", "boundary", "duration"),
     ),
 }
+"""Required and optional keys of each trajectory ``type`` in a trajectory file."""
 
 
 def read_trajectory_file(path: Path) -> tuple[str, dict[str, Any]]:
@@ -90,32 +92,63 @@ def read_trajectory_file(path: Path) -> tuple[str, dict[str, Any]]:
         return "waypoints", {"times": times, "points": points, "name": path.stem}
     data = read_yaml(path, _E)
     if data is None:
-        raise _E(f"{path}: empty file (required: type, one of {', '.join(_KEYS)})")
+        raise _E(f"{path}: empty file (required: type, one of {', '.join(FILE_KEYS)})")
     data = as_mapping(data, str(path), _E)
     if "type" not in data:
-        raise _E(f"{path}: type: missing (allowed: {', '.join(_KEYS)})")
+        raise _E(f"{path}: type: missing (allowed: {', '.join(FILE_KEYS)})")
     kind = data["type"]
-    if kind not in _KEYS:
-        raise _E(f"{path}: type: unknown value {kind!r} (allowed: {', '.join(_KEYS)})")
-    required, optional = _KEYS[kind]
+    if kind not in FILE_KEYS:
+        raise _E(f"{path}: type: unknown value {kind!r} (allowed: {', '.join(FILE_KEYS)})")
+    required, optional = FILE_KEYS[kind]
     check_keys(data, str(path), _E, required, optional)
 
     def at(key: str) -> str:
         return f"{path}: {key}"
 
     kwargs: dict[str, Any] = {"name": as_str(data.get("name", path.stem), at("name"), _E)}
-    if kind == "rectangle":
-        kwargs["corners"] = as_vectors(data["corners"], at("corners"), _E)
-        kwargs["duration"] = as_number(data["duration"], at("duration"), _E)
-    elif kind == "circle":
-        for key in ("center", "axis_a", "axis_b"):
-            kwargs[key] = as_vector3(data[key], at(key), _E)
-        for key in ("radius", "duration"):
-            kwargs[key] = as_number(data[key], at(key), _E)
-        kwargs["phase"] = as_number(data.get("phase", 0.0), at("phase"), _E)
+    if kind in ("rectangle", "circle"):
+        kwargs.update(shape_args(kind, data, at, _E))
     else:
         kwargs.update(_waypoint_args(path, data))
     return kind, kwargs
+
+
+def shape_args(
+    kind: str, data: dict[str, Any], at: Callable[[str], str], error: type[InputError]
+) -> dict[str, Any]:
+    """Keyword arguments of the ``rectangle`` or ``circle`` builder from a checked mapping.
+
+    Args:
+        kind: ``"rectangle"`` or ``"circle"``.
+        data: The mapping, its keys already checked for ``kind``.
+        at: The field of a key as messages name it.
+        error: Exception class raised for a bad value.
+    """
+    kwargs: dict[str, Any] = {}
+    if kind == "rectangle":
+        kwargs["corners"] = as_vectors(data["corners"], at("corners"), error)
+        kwargs["duration"] = as_number(data["duration"], at("duration"), error)
+    else:
+        for key in ("center", "axis_a", "axis_b"):
+            kwargs[key] = as_vector3(data[key], at(key), error)
+        for key in ("radius", "duration"):
+            kwargs[key] = as_number(data[key], at(key), error)
+        kwargs["phase"] = as_number(data.get("phase", 0.0), at("phase"), error)
+    return kwargs
+
+
+def waypoint_choices(
+    data: dict[str, Any], at: Callable[[str], str], error: type[InputError]
+) -> dict[str, str]:
+    """The ``interpolation`` and ``boundary`` values a waypoint mapping gives, checked."""
+    out: dict[str, str] = {}
+    for key, allowed in (("interpolation", ("linear", "cubic")), ("boundary", BOUNDARIES)):
+        if key in data:
+            value = data[key]
+            if value not in allowed:
+                raise error(f"{at(key)}: unknown value {value!r} (allowed: {', '.join(allowed)})")
+            out[key] = value
+    return out
 
 
 def _waypoint_args(path: Path, data: dict[str, Any]) -> dict[str, Any]:
@@ -136,12 +169,7 @@ def _waypoint_args(path: Path, data: dict[str, Any]) -> dict[str, Any]:
                 raise _E(f"{path}: {key}: missing (required: times and points, or file)")
         out["times"] = as_numbers(data["times"], f"{path}: times", _E)
         out["points"] = as_vectors(data["points"], f"{path}: points", _E)
-    for key, allowed in (("interpolation", ("linear", "cubic")), ("boundary", BOUNDARIES)):
-        if key in data:
-            value = data[key]
-            if value not in allowed:
-                raise _E(f"{path}: {key}: unknown value {value!r} (allowed: {', '.join(allowed)})")
-            out[key] = value
+    out.update(waypoint_choices(data, lambda key: f"{path}: {key}", _E))
     if "boundary" in data and data.get("interpolation", "linear") != "cubic":
         raise _E(f"{path}: boundary: only used with interpolation: cubic")
     if "duration" in data:

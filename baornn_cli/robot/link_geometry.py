@@ -123,11 +123,11 @@ def _circumscribed_sphere(radius: float) -> trimesh.Trimesh:
 
 def geometry_mesh(
     spec: GeometrySpec, urdf: Path, package_paths: Sequence[Path]
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Return (points, vertices, faces) of one collision element in the link frame.
+) -> tuple[np.ndarray, np.ndarray]:
+    """Return (vertices, faces) of one collision element in the link frame.
 
-    ``points`` is what distances use: a box's 8 corners, a primitive's circumscribed
-    tessellation, or the mesh vertices; ``vertices``/``faces`` is a display mesh.
+    The vertices are both what distances use (a box's 8 corners, a primitive's
+    circumscribed tessellation, or the mesh vertices) and, with ``faces``, a display mesh.
     """
     import trimesh
 
@@ -135,36 +135,31 @@ def geometry_mesh(
         mesh = _load_mesh(resolve_mesh(spec.filename, urdf, package_paths), urdf)
         verts = np.asarray(mesh.vertices, dtype=float) * spec.scale
         faces = np.asarray(mesh.faces, dtype=np.int64)
-        points = verts
     elif spec.kind == "box":
-        box = trimesh.creation.box(extents=spec.size)
+        box = trimesh.creation.box(extents=spec.size)  # exactly the 8 corners
         verts, faces = np.asarray(box.vertices, dtype=float), np.asarray(box.faces)
-        points = verts  # exactly the 8 corners
     elif spec.kind == "cylinder":
         cyl = _circumscribed_cylinder(float(spec.size[0]), float(spec.size[1]))
         verts, faces = np.asarray(cyl.vertices, dtype=float), np.asarray(cyl.faces)
-        points = verts
     else:  # sphere (the loader allows nothing else)
         sph = _circumscribed_sphere(float(spec.size[0]))
         verts, faces = np.asarray(sph.vertices, dtype=float), np.asarray(sph.faces)
-        points = verts
     R, t = spec.origin[:3, :3], spec.origin[:3, 3]
-    return points @ R.T + t, verts @ R.T + t, faces.astype(np.int64)
+    return verts @ R.T + t, faces.astype(np.int64)
 
 
 def link_geometry(
     name: str, specs: Sequence[GeometrySpec], urdf: Path, package_paths: Sequence[Path]
 ) -> LinkGeometry:
     """Merge all collision elements of link ``name`` into one :class:`LinkGeometry`."""
-    points, verts, faces = [], [], []
+    verts, faces = [], []
     offset = 0
     for spec in specs:
-        p, v, f = geometry_mesh(spec, urdf, package_paths)
-        points.append(p)
+        v, f = geometry_mesh(spec, urdf, package_paths)
         verts.append(v)
         faces.append(f + offset)
         offset += len(v)
-    merged = np.vstack(points)
+    merged = np.vstack(verts)
     try:
         hull = convex_hull(merged).vertices
     except ValueError as exc:
@@ -173,6 +168,6 @@ def link_geometry(
         name=name,
         points=merged,
         hull=hull,
-        vertices=np.vstack(verts),
+        vertices=merged.copy(),
         faces=np.vstack(faces),
     )

@@ -31,7 +31,6 @@ if TYPE_CHECKING:  # polars costs ~0.1 s to import: only reading a run needs it
 from baornn_cli.runlog.proto import (
     RESULT_META,
     RUN_META,
-    STEP_FIELDS,
     STEP_TOPIC,
     encode_meta,
     step_message_class,
@@ -39,8 +38,6 @@ from baornn_cli.runlog.proto import (
 from baornn_cli.runlog.step_decode import decode_steps
 
 MAGIC = b"\x89MCAP0\r\n"
-STEP_COLUMNS = tuple(name for name, *_ in STEP_FIELDS)
-"""Columns of :attr:`RunLog.steps`: the ``baornn.Step`` fields, in field-number order."""
 
 
 @dataclass(frozen=True, slots=True)

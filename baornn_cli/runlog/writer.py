@@ -241,7 +241,7 @@ class Recorder:
             ns,
         )  # fmt: skip
         self.steps += 1
-        if poses is not None and t >= self._next_frame - 1e-9:
+        if poses is not None and self.frame_due(t):
             self._write_frame(ns, t, poses, x_ee, closest, min_distance, obstacle_poses)
         self._countdown -= 1
         if self._countdown <= 0:

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from baornn_cli.analysis.steps import obstacle_names
 from baornn_cli.runlog.frames import SCENE_SCHEMA, TF_SCHEMA, _pose, _triangles
 
 
@@ -33,12 +34,6 @@ class ObstacleShape:
     start: np.ndarray
     end: np.ndarray | None
     path: np.ndarray
-
-
-def obstacle_names(meta: Mapping[str, Any]) -> list[str] | None:
-    """The obstacle names of a run's metadata, or None for a log that lists none."""
-    names = meta.get("obstacle_names", meta.get("obstacles"))
-    return [str(n) for n in names] if isinstance(names, list) else None
 
 
 def read_obstacles(path: Path, meta: Mapping[str, Any]) -> list[ObstacleShape] | None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from itertools import takewhile
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
@@ -33,9 +33,6 @@ from baornn_cli.analysis.plots.style import (
 )
 from baornn_cli.analysis.steps import RunLogLike, list_width
 from baornn_cli.runlog.runparams import joint_limits, run_params
-
-if TYPE_CHECKING:
-    pass
 
 
 def _panel_b(ax: Any, log: RunLogLike, st: FigStyle) -> Legend:
