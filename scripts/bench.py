@@ -78,20 +78,20 @@ class TimingSink:
     a microsecond of keyword re-packing per step and be charged to the recorder).
     """
 
-    def __init__(self, inner: StepSink, n: int) -> None:
+    def __init__(self, inner: StepSink) -> None:
         self.inner = inner
         self.write_step = inner.write_step
-        self.stamps = np.zeros(n + 1, dtype=np.int64)
-        self.k = 0
+        self._inner_due = inner.frame_due
+        self.stamps: list[int] = []
+        self._stamp, self._clock = self.stamps.append, time.perf_counter_ns
 
     def frame_due(self, t: float) -> bool:
-        self.stamps[self.k] = time.perf_counter_ns()
-        self.k += 1
-        return self.inner.frame_due(t)
+        self._stamp(self._clock())
+        return self._inner_due(t)
 
     def step_us(self) -> np.ndarray:
         """Per-step wall times [µs], shape (steps - 1,): from one step's stamp to the next."""
-        return np.diff(self.stamps[: self.k]) * 1e-3
+        return np.diff(np.array(self.stamps, dtype=np.int64)) * 1e-3
 
 
 def experiment(world: str, engine: str, steps: int) -> Experiment:
@@ -103,7 +103,7 @@ def experiment(world: str, engine: str, steps: int) -> Experiment:
 def run_simulate(exp: Experiment, out: Path | None) -> tuple[np.ndarray, np.ndarray]:
     """Per-step times [µs] and final q of :func:`simulate`, recorded into ``out`` unless None."""
     rec = None if out is None else open_recorder(exp, out, ["bench"], overwrite=True)
-    sink = TimingSink(NullSink() if rec is None else rec, len(exp.times))
+    sink = TimingSink(NullSink() if rec is None else rec)
     try:
         q_final = simulate(exp, sink).q_final
     finally:
@@ -188,31 +188,32 @@ def breakdown(tmp: Path) -> dict[str, float]:
 
     def write(frame: bool) -> None:
         k = next(frames) * steps_per_frame  # a frame is due at every call
-        poses = closest = None
+        transforms = closest = None
         if frame:
-            poses, closest = engine.poses(q), engine.closest_points(q, link)[:2]
+            transforms, closest = engine.transforms(q), engine.closest_points(q, link)[:2]
         rec.write_step(
             k, k * exp.config.ts, q, x_ref, x_ee, 0.1, d_min, d_links, 0.1, True, 1e-3, 2e-3,
-            10.0, poses, closest,
+            10.0, transforms, closest,
         )  # fmt: skip
 
     try:
         out = {
-            "engine.evaluate(q)": best_us(lambda: engine.evaluate(q), 5000),
+            "engine.evaluate(q), new q": best_us(lambda: engine.evaluate(next(qs)), 5000),
+            "engine.evaluate(q), q just evaluated": best_us(lambda: engine.evaluate(q), 5000),
             "engine.link_distances(q), new q": best_us(
                 lambda: engine.link_distances(next(qs)), 5000
             ),
             "engine.link_distances(q), q just evaluated": best_us(
                 lambda: engine.link_distances(q), 5000
             ),
-            "objective.state(q)": best_us(lambda: objective.state(q), 5000),
+            "objective.state(q), new q": best_us(lambda: objective.state(next(qs)), 5000),
             "controller.step (g_k cached: 3 states)": best_us(step, 2000),
             "recorder.write_step, no frame": best_us(lambda: write(False), 5000),
         }
         frame = best_us(lambda: write(True), 500) - out["recorder.write_step, no frame"]
     finally:
         rec.close("complete")
-    out["frame: poses + closest points + /tf, live scene"] = frame
+    out["frame: transforms + closest points + /tf, live scene"] = frame
     out[f"frames per step (1 in {steps_per_frame})"] = frame / steps_per_frame
     return out
 

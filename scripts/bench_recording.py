@@ -30,7 +30,7 @@ def main() -> None:
         rng.random((1000, 3)),
     )
     Q, X, LD = rng.normal(size=(n, 7)), rng.normal(size=(n, 3)), rng.random((n, 8))
-    poses = np.tile(np.eye(4), (F, 1, 1))
+    transforms = np.tile([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0], (F, 1))  # identity poses
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "bench.mcap"
         rec = Recorder(path, {"ts": 0.001}, static)
@@ -55,7 +55,7 @@ def main() -> None:
                 0.01,
                 0.02,
                 50.0,
-                poses=poses if due else None,
+                transforms=transforms if due else None,
                 closest=closest,
             )
             (framed if due else plain).append(perf() - t0)

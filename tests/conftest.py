@@ -7,6 +7,7 @@ Every helper that writes a file or builds a robot and a collision world lives he
 from __future__ import annotations
 
 import atexit
+import inspect
 import os
 import shutil
 import tempfile
@@ -22,7 +23,7 @@ from baornn_cli.inputs.config import load_run_config
 from baornn_cli.inputs.scene import load_scene
 from baornn_cli.robot.loader import load_robot
 from baornn_cli.robot.model import Robot
-from baornn_cli.sim.loop import Experiment, prepare
+from baornn_cli.sim.loop import Experiment, StepSink, prepare
 
 # The tests load many robots from temporary directories: keep their load-cache entries out of
 # the user's cache (subprocesses inherit the variable). Tests of the cache set their own.
@@ -41,6 +42,10 @@ class StubState:
     feasible: bool
 
 
+#: The fields of a step, in the order the loop passes them to ``write_step``.
+STEP_FIELDS = tuple(inspect.signature(StepSink.write_step).parameters)[1:]
+
+
 class MemorySink:
     """Keeps every step in memory (tests only; the recorder streams to disk)."""
 
@@ -50,7 +55,9 @@ class MemorySink:
     def frame_due(self, t: float) -> bool:
         return False
 
-    def write_step(self, **fields: object) -> None:
+    def write_step(self, *args: object, **fields: object) -> None:
+        # The loop passes the fields positionally, in the order of StepSink.write_step.
+        fields = {**dict(zip(STEP_FIELDS, args, strict=False)), **fields}
         # Vectors are copied: a writer may pass buffers it reuses for the next step.
         row = {
             k: np.array(v, copy=True) if isinstance(v, np.ndarray | list | tuple) else v

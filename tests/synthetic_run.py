@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from baornn_cli.geometry.engine import pose_transforms
 from baornn_cli.robot.loader import load_robot
 from baornn_cli.runlog.writer import Recorder, StaticScene
 
@@ -117,7 +118,7 @@ def write_run(
                 antenna_length=0.0,
                 step_size=0.0,
                 compute_us=float(compute[k]),
-                poses=poses[k] if due else None,
+                transforms=pose_transforms(poses[k]) if due else None,
                 closest=(x_ee[k], BOX_CENTER) if due else None,
             )
     return {

@@ -77,7 +77,7 @@ class _FillsUp:
 def _step(rec: Recorder, k: int, rng: np.random.Generator) -> None:
     q = rng.normal(size=7)
     rec.write_step(k, k * 1e-3, q, q[:3], [0.0, 0.0, 0.0], 0.1, 0.2, rng.random(8), 1.0,
-                   True, 1e-3, 1e-3, 10.0, poses=np.tile(np.eye(4), (3, 1, 1)))  # fmt: skip
+                   True, 1e-3, 1e-3, 10.0, transforms=np.tile(np.eye(1, 7, 6), (3, 1)))  # fmt: skip
 
 
 def test_recorder_stops_at_the_first_failed_write(tmp_path: Path, monkeypatch) -> None:

@@ -25,7 +25,7 @@ from test_collision import brute_distance, intersects
 
 from baornn_cli.errors import ConfigError
 from baornn_cli.geometry.coal_engine import CoalEngine
-from baornn_cli.geometry.engine import ENGINES, Engine
+from baornn_cli.geometry.engine import ENGINES, Engine, pose_transforms
 from baornn_cli.geometry.engines import make_engine
 from baornn_cli.inputs.resources import default_scene, default_urdf
 from baornn_cli.inputs.scene import Scene, load_scene
@@ -695,6 +695,37 @@ def test_empty_scene_is_infinitely_far(engine_name: str) -> None:
             assert d == math.inf and np.isnan(p_link).all() and np.isnan(p_obs).all()
 
 
+
+@pytest.mark.parametrize("name", ENGINES)
+@pytest.mark.parametrize("path", FK_ROBOTS.values(), ids=FK_ROBOTS.keys())
+def test_transforms_are_the_poses_translation_and_quaternion(name: str, path: Path) -> None:
+    """engine.transforms(q) (what /tf logs): each frame's translation and a unit quaternion
+    (x, y, z, w) of its rotation; scipy's quaternion of our FK rotations, up to sign, 1e-12."""
+    robot = load_robot(path)
+    engine = make_engine(name, robot, Scene(()))
+    for q in random_q(robot, np.random.default_rng(5), 20):
+        poses = robot.fk(q)[0]
+        tf = engine.transforms(q)
+        assert tf.shape == (len(robot.frame_names), 7)
+        np.testing.assert_allclose(tf[:, :3], poses[:, :3, 3], rtol=0, atol=1e-12)
+        want = Rotation.from_matrix(poses[:, :3, :3]).as_quat()
+        sign = np.sign(np.sum(tf[:, 3:] * want, axis=1, keepdims=True))
+        np.testing.assert_allclose(tf[:, 3:], sign * want, rtol=0, atol=1e-12)
+
+
+def test_pose_transforms_of_every_shepperd_branch() -> None:
+    """pose_transforms picks the largest quaternion component: rotations by ~pi about x, y
+    and z (each branch) and small ones (the trace branch) match scipy, up to sign."""
+    rotvecs = np.array([[3.1, 0.1, 0.0], [0.0, 3.1, 0.2], [0.1, 0.0, 3.1], [0.01, -0.02, 0.03]])
+    poses = np.tile(np.eye(4), (4, 1, 1))
+    poses[:, :3, :3] = Rotation.from_rotvec(rotvecs).as_matrix()
+    poses[:, :3, 3] = np.arange(12).reshape(4, 3)
+    tf = pose_transforms(poses)
+    want = Rotation.from_rotvec(rotvecs).as_quat()
+    sign = np.sign(np.sum(tf[:, 3:] * want, axis=1, keepdims=True))
+    np.testing.assert_allclose(tf[:, 3:], sign * want, rtol=0, atol=1e-14)
+    np.testing.assert_array_equal(tf[:, :3], poses[:, :3, 3])
+
 # ------------------------------------------------------------------ 7. a short run
 class FrameSink(MemorySink):
     """A memory sink that asks for frames every step (so poses and witnesses are logged)."""
@@ -702,10 +733,10 @@ class FrameSink(MemorySink):
     def frame_due(self, t: float) -> bool:
         return True
 
-    def write_step(self, **fields: object) -> None:
-        super().write_step(**fields)
-        self.rows[-1]["poses"] = np.array(fields["poses"], copy=True)
-        self.rows[-1]["closest"] = np.array(fields["closest"], copy=True)
+    def write_step(self, *args: object, **fields: object) -> None:
+        super().write_step(*args, **fields)
+        row = self.rows[-1]
+        row["transforms"], row["closest"] = np.array(row["transforms"]), np.array(row["closest"])
 
 
 RUNS = {
@@ -718,7 +749,8 @@ RUNS = {
 @pytest.mark.parametrize("overrides", RUNS.values(), ids=RUNS.keys())
 def test_short_run_is_the_same_with_either_engine(overrides: dict) -> None:
     """A 0.3 s run (301 control steps) of the default controller gives the same joint path
-    (1e-9), logged link distances and minimum distance (1e-9 m) and frame poses (1e-9) with
+    (1e-9), logged link distances and minimum distance (1e-9 m) and frame transforms (1e-9;
+    a quaternion up to its sign) with
     coal and with fcl; each engine's logged witness points are the logged d_min apart."""
     sinks = {}
     for name in ENGINES:
@@ -728,8 +760,12 @@ def test_short_run_is_the_same_with_either_engine(overrides: dict) -> None:
         result = simulate(exp, sinks[name])
         assert result.status == "complete" and result.steps == 301
     coal, fcl = sinks["coal"], sinks["fcl"]
-    for key in ("q", "link_distances", "min_distance", "poses"):
+    for key in ("q", "link_distances", "min_distance"):
         np.testing.assert_allclose(coal.column(key), fcl.column(key), rtol=0, atol=1e-9)
+    tf = {n: s.column("transforms") for n, s in sinks.items()}  # quaternions: q and -q alike
+    sign = np.sign(np.sum(tf["coal"][..., 3:] * tf["fcl"][..., 3:], axis=-1, keepdims=True))
+    np.testing.assert_allclose(tf["coal"][..., :3], tf["fcl"][..., :3], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(tf["coal"][..., 3:], sign * tf["fcl"][..., 3:], rtol=0, atol=1e-9)
     np.testing.assert_array_equal(coal.column("accepted"), fcl.column("accepted"))
     for sink in sinks.values():
         gap = np.linalg.norm(np.diff(sink.column("closest"), axis=1)[:, 0], axis=1)

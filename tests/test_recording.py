@@ -61,11 +61,13 @@ def _rot(k: int) -> np.ndarray:
     return Rotation.from_rotvec(np.outer(np.arange(len(FRAMES)), [0.2, -0.1, 0.01 * k + 3.1]))
 
 
-def poses(k: int) -> np.ndarray:
-    T = np.tile(np.eye(4), (len(FRAMES), 1, 1))
-    T[:, :3, :3] = _rot(k).as_matrix()
-    T[:, :3, 3] = np.arange(len(FRAMES))[:, None] * [0.0, 0.0, 0.1] + k * 1e-4
-    return T
+def translations(k: int) -> np.ndarray:
+    return np.arange(len(FRAMES))[:, None] * [0.0, 0.0, 0.1] + k * 1e-4
+
+
+def transforms(k: int) -> np.ndarray:
+    """Each frame's translation and quaternion (x, y, z, w) at step k, by scipy."""
+    return np.hstack([translations(k), _rot(k).as_quat()])
 
 
 def write_run(path: Path, n: int, status: str = "complete", **kw) -> Recorder:
@@ -78,7 +80,7 @@ def write_run(path: Path, n: int, status: str = "complete", **kw) -> Recorder:
     for k in range(n):
         due = rec.frame_due(k * TS)
         closest = (np.array([0.1, 0.2, k * 1e-3]), np.array([0.5, 0.0, 0.3])) if due else None
-        rec.write_step(**step_values(k), poses=poses(k) if due else None, closest=closest)
+        rec.write_step(**step_values(k), transforms=transforms(k) if due else None, closest=closest)
     rec.close(status, {"note": "synthetic"})
     return rec
 
@@ -127,7 +129,8 @@ def test_encoder_bytes_identical_to_official_serializer() -> None:
                      objective=-0.0 if zeros else 2.0, accepted=not zeros, antenna_length=1e-9,
                      step_size=0.0, compute_us=12.5, obstacle_distances=rng.random(no).tolist(),
                      self_distance=0.0 if zeros else float("inf"))  # fmt: skip
-            ours = StepEncoder(m, nl, no).encode(**v)
+            arrays = {k: np.array(v[k]) for k in ("q", "x_ref", "link_distances", "obstacle_distances")}
+            ours = StepEncoder(m, nl, no).encode(**{**v, **arrays})
             if nl:  # proto serializers omit an empty packed field; decoding still agrees
                 assert ours == cls(**v).SerializeToString()
             back = cls.FromString(ours)
@@ -152,7 +155,7 @@ def test_tf_timestamps_rate_and_poses(run_file: Path) -> None:
             quat = [tf.rotation.x, tf.rotation.y, tf.rotation.z, tf.rotation.w]
             assert np.allclose(Rotation.from_quat(quat).as_matrix(), R[i], atol=1e-12)
             tr = [tf.translation.x, tf.translation.y, tf.translation.z]
-            assert np.allclose(tr, poses(k)[i, :3, 3])
+            assert np.allclose(tr, translations(k)[i])
 
 
 def test_scene_topics(run_file: Path) -> None:
@@ -273,7 +276,7 @@ CHILD = textwrap.dedent(
     k = 0
     while True:
         rec.write_step(k, k * 0.001, q, x, x, 0.1, 1.0, ld, 0.2, True, 0.1, 0.1, 5.0,
-                       poses=np.eye(4)[None], closest=None)
+                       transforms=np.eye(1, 7, 6), closest=None)
         print(k, time.monotonic(), flush=True)  # the writer's clock when step k was written
         k += 1
         time.sleep(0.0003)  # ~2-3k steps/s: a 1 MB chunk would take longer than 1 s to fill
@@ -362,8 +365,7 @@ def test_fast_decoder_matches_generic_decoder() -> None:
     cls = step_message_class()
     enc = StepEncoder(M, L, NO)
     vals = [step_values(k) for k in (0, 1, 127, 128, 16383, 16384, 70000)]
-    ours = [enc.encode(**{k: v.tolist() if isinstance(v, np.ndarray) else v
-                          for k, v in d.items()}) for d in vals]  # fmt: skip
+    ours = [enc.encode(**d) for d in vals]
     official = [cls(**{k: v.tolist() if isinstance(v, np.ndarray) else v
                        for k, v in d.items()}).SerializeToString() for d in vals]  # fmt: skip
     official[0] = cls(step=0, q=[0.0] * M, x_ref=[0.0] * 3, x_ee=[0.0] * 3,
@@ -375,3 +377,16 @@ def test_fast_decoder_matches_generic_decoder() -> None:
             assert np.array_equal(fast[name][1:], slow[name][1:]), name
     assert fast["step"].tolist() == [0, 1, 127, 128, 16383, 16384, 70000]
     assert slow["t"][0] == 0.0 and slow["q"][0].tolist() == [0.0] * M
+
+
+def test_recorder_rejects_vectors_it_cannot_pack_as_float64(tmp_path: Path) -> None:
+    """The step encoder packs the vectors' bytes: a float32 q (or a list) at the first step is
+    a TypeError naming the field, not a corrupt log."""
+    rec = Recorder(tmp_path / "r.mcap", {"ts": TS}, StaticScene(frame_names=("a",)))
+    v = step_values(0)
+    for name, bad in (("q", v["q"].astype(np.float32)), ("link_distances", [0.1] * L)):
+        with pytest.raises(TypeError, match=name):
+            rec.write_step(**{**v, name: bad})
+    rec.write_step(**v)
+    rec.close("complete")
+    assert len(decoded(tmp_path / "r.mcap", "/baornn/step")) == 1

@@ -71,7 +71,7 @@ class Baornn:
         self._state: State | None = None  # the current configuration's state
         self._moving = getattr(objective, "moving", False)  # obstacles move: no state lasts
         self._directions = np.zeros((0, len(objective.lower)))  # drawn ahead, in draw order
-        self._margin: tuple[State | None, float] = (None, 0.0)  # a state's distance to a limit
+        self._margin: tuple[np.ndarray | None, float] = (None, 0.0)  # a q's distance to a limit
 
     def step(self, q: np.ndarray, x_ref: np.ndarray, xdot_ref: np.ndarray) -> StepOutput:
         """Run ``iterations`` search iterations against the reference of this step.
@@ -121,9 +121,9 @@ class Baornn:
 
         If not, no point ``q_k + s b`` with ``|s| <= step`` needs clipping (``|b_i| <= 1``).
         """
-        if self._margin[0] is not state:
+        if self._margin[0] is not state.q:
             q, lower, upper = state.q, self.objective.lower, self.objective.upper
-            self._margin = state, min(np.minimum(q - lower, upper - q).tolist())
+            self._margin = q, min(np.minimum(q - lower, upper - q).tolist())
         return step + 1e-9 >= self._margin[1]
 
     def _direction(self) -> np.ndarray:

@@ -19,6 +19,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import partial
 from typing import NamedTuple
 
 import numpy as np
@@ -76,6 +77,11 @@ class State(NamedTuple):
     self_distance: float = math.inf
 
 
+#: ``State(*fields)`` without the Python frame of a named tuple's own ``__new__`` (~0.1 µs of
+#: the ~1 µs a state costs beyond its engine query).
+_new_state = partial(tuple.__new__, State)
+
+
 class Objective:
     """The objective of one run: an engine and the weights.
 
@@ -115,7 +121,7 @@ class Objective:
         feasible = (not self._constraint or d > self._dmin) and (
             not self._self or d_self > self._dself_min
         )
-        return State(q, tuple(x_ee.tolist()), d, link, penalty, feasible, d_self)
+        return _new_state((q, tuple(x_ee.tolist()), d, link, penalty, feasible, d_self))
 
     @staticmethod
     def tracking(state: State, x_ref: Sequence[float]) -> float:

@@ -81,7 +81,8 @@ class CullingMixin:
     def _query(self, q: np.ndarray) -> int:
         """FK, placements and every link-obstacle pair's distance at ``q``; the closest pair."""
         self._queried = q.tobytes()
-        return pin.computeDistances(self.model, self._data, self.geometry, self._gdata, q)
+        self._k: int = pin.computeDistances(self.model, self._data, self.geometry, self._gdata, q)
+        return self._k
 
     # ------------------------------------------------------------ self pairs
     def _init_self_pairs(
@@ -150,6 +151,7 @@ class CullingMixin:
                 if k not in live:
                     self._ndata.deactivateCollisionPair(k)
             self._nresults = list(self._ndata.distanceResults)[:n_obstacle_pairs]
+            self._ee_near = self._ndata.oMg[self._ee_geom]  # the end effector, as placed here
             self._near = dict.fromkeys(self._cullable, True)  # pair -> active in _ndata
             A = displacement_bounds(robot)
             self._cull_A = A[sorted({self._pair_link[i] for i in self._cullable})].max(axis=0)

@@ -29,13 +29,15 @@ index of the closest pair, so the minimum costs one result read; all link distan
 log) cost one read per pair (~0.1 µs each). A query of all pairs leaves every pair's result in
 place: ``distance_table``, ``link_distances`` and ``closest_points`` at the configuration of
 the last such query (equal values; an accepted candidate's, in the run loop) read those
-results instead of querying again.
+results instead of querying again, and so does ``evaluate`` (without self pairs, whose
+minimum needs the FK of ``q``); ``closest_points`` elsewhere computes only its link's pairs.
 """
 
 from __future__ import annotations
 
 import math
 
+import coal
 import numpy as np
 import pinocchio as pin
 
@@ -79,11 +81,13 @@ class CoalEngine(CullingMixin, Engine):
                 strict=True,
             )
         ]
-        # Each obstacle's part geometry objects (parts are obstacle-major): set_time moves them.
-        self._obstacle_geoms = [
-            parts[s : s + len(o.parts)]
-            for s, o in zip(self._part_starts.tolist(), scene.obstacles, strict=True)
-        ]
+        # The end effector as a point in no pair: every ``computeDistances`` places it with
+        # the rest, so ``evaluate`` reads its position with no frame update of its own.
+        self._ee_geom = geometry.addGeometryObject(
+            pin.GeometryObject(
+                "ee", joint[robot.ee_frame], placement[robot.ee_frame], coal.Sphere(0)
+            )
+        )
         pair_link = []
         for li, a in enumerate(links):
             for b in parts:
@@ -94,6 +98,12 @@ class CoalEngine(CullingMixin, Engine):
         for a, b in candidates:
             geometry.addCollisionPair(pin.CollisionPair(links[a], links[b]))
         self.model, self.geometry = model, geometry
+        # Each obstacle's parts (obstacle-major) as geometry-object proxies, for set_time: they
+        # are live (setting one's placement sets the model's).
+        self._obstacle_parts = [
+            [geometry.geometryObjects[g] for g in parts[s : s + len(o.parts)]]
+            for s, o in zip(self._part_starts.tolist(), scene.obstacles, strict=True)
+        ]
         self._data = model.createData()
         self._frames_oMf = [self._data.oMf[f] for f in frames]  # live proxies, as below
         # Two geometry data: link-obstacle pairs in one, self pairs in the other, so each
@@ -107,6 +117,7 @@ class CoalEngine(CullingMixin, Engine):
         # Proxies of each pair's result, held in a list: they stay live (each query updates
         # them in place), and reading them costs a tenth of indexing the bound vector.
         self._results = list(self._gdata.distanceResults)[:n_obstacle_pairs]
+        self._ee_placed = self._gdata.oMg[self._ee_geom]  # live, as the results
         self._self_results = list(self._sdata.distanceResults)[n_obstacle_pairs:]
         self._pair_link = pair_link
         self._n_pairs = n_obstacle_pairs
@@ -119,6 +130,7 @@ class CoalEngine(CullingMixin, Engine):
         # result keeps that value). ``_static`` is the smallest such (distance, link).
         self._static = (math.inf, -1)
         self._queried = None  # the q (bytes) of the last query of all link-obstacle pairs
+        self._k = 0  # and the index of its closest pair
         moving_parts = {
             j for j, i in enumerate(self.part_obstacle.tolist()) if scene.obstacles[i].moving
         }
@@ -135,11 +147,10 @@ class CoalEngine(CullingMixin, Engine):
 
     def _place(self, poses: list[tuple[int, np.ndarray]]) -> None:
         self._queried = None  # the obstacles moved: no pair's result is current
-        objects = self.geometry.geometryObjects
         for i, T in poses:
-            M = se3(T)
-            for g in self._obstacle_geoms[i]:
-                objects[g].placement = M
+            M = pin.SE3(T[:3, :3], T[:3, 3])
+            for part in self._obstacle_parts[i]:
+                part.placement = M
 
     def _self_query(self) -> int:
         """Every self pair's distance at the FK of the last query; the closest pair's index."""
@@ -151,16 +162,21 @@ class CoalEngine(CullingMixin, Engine):
         return pin.updateFramePlacement(self.model, self._data, self._ee).translation
 
     def evaluate(self, q: np.ndarray) -> tuple[np.ndarray, float, int, float]:  # noqa: D102
-        # The hot path (three calls a control step): one C++ call and two reads.
+        # The hot path (three calls a control step): one C++ call and three reads.
         n = self._n_pairs
         if self._cull and not self._rest:
             k, d = self._near_query(q)
+            x_ee = self._ee_near.translation
         else:
             if self._rest:
                 self._rest -= 1
-            k = self._query(q)
+            qb = q.tobytes()
+            if qb != self._queried or self._self_on:  # else q's results are current: reused
+                self._queried = qb  # self._query(q), inlined: this is the hot path
+                self._k = pin.computeDistances(self.model, self._data, self.geometry, self._gdata, q)
+            k = self._k
             d = self._results[k].min_distance if k < n else math.inf
-        x_ee = pin.updateFramePlacement(self.model, self._data, self._ee).translation
+            x_ee = self._ee_placed.translation
         d_self = self._self_min(q) if self._self_on else math.inf
         if k < n and d <= self._static[0]:  # else every pair is static
             return x_ee, d, self._pair_link[k], d_self
@@ -201,10 +217,14 @@ class CoalEngine(CullingMixin, Engine):
             raise IndexError(f"link index {link} out of range (0..{self.n_links - 1})")
         if not self._pair_link:
             return np.full(3, np.nan), np.full(3, np.nan), math.inf
-        self._results_at(q)
-        first = link * self._n_parts
-        pairs = self._results[first : first + self._n_parts]
-        best = min(pairs, key=lambda r: r.min_distance)
+        pairs = range(link * self._n_parts, (link + 1) * self._n_parts)
+        if q.tobytes() == self._queried:
+            results = [self._results[i] for i in pairs]
+        else:  # this link's pairs alone, at q (the other pairs' results then stop being q's)
+            self._queried = None
+            pin.updateGeometryPlacements(self.model, self._data, self.geometry, self._gdata, q)
+            results = [pin.computeDistance(self.geometry, self._gdata, i) for i in pairs]
+        best = min(results, key=lambda r: r.min_distance)
         return best.getNearestPoint1(), best.getNearestPoint2(), best.min_distance
 
     def poses(self, q: np.ndarray) -> np.ndarray:
@@ -214,3 +234,12 @@ class CoalEngine(CullingMixin, Engine):
         """
         pin.framesForwardKinematics(self.model, self._data, q)
         return np.array([M.homogeneous for M in self._frames_oMf])
+
+    def transforms(self, q: np.ndarray) -> np.ndarray:
+        """:meth:`poses` as translation and quaternion, shape (F, 7), from pinocchio (in C++).
+
+        The rotations of :func:`~baornn_cli.geometry.engine.pose_transforms` (maybe of the
+        opposite sign, the same rotation); tested.
+        """
+        pin.framesForwardKinematics(self.model, self._data, q)
+        return np.array([pin.SE3ToXYZQUAT(M) for M in self._frames_oMf])

@@ -3,7 +3,8 @@
 For a configuration ``q`` an engine gives the end-effector position, every collision link's
 distance to the obstacles (the minimum over obstacles and their convex parts; per obstacle in
 :meth:`Engine.distance_table`), the distances of the self-collision pairs, the witness points
-of a link's closest pair, frame poses and point Jacobians. Obstacles are placed at the time
+of a link's closest pair, frame poses (and as ``/tf`` carries them, :meth:`Engine.transforms`)
+and point Jacobians. Obstacles are placed at the time
 given to :meth:`Engine.set_time` (once per control step; nothing to do for a static scene).
 Two engines implement it:
 
@@ -22,6 +23,7 @@ with :func:`baornn_cli.geometry.engines.make_engine`.
 
 from __future__ import annotations
 
+import math
 from abc import ABC, abstractmethod
 from typing import ClassVar
 
@@ -33,7 +35,33 @@ from baornn_cli.inputs.config import ENGINES
 from baornn_cli.inputs.scene import Obstacle, Scene
 from baornn_cli.robot.model import Robot
 
-__all__ = ["ENGINES", "Engine", "adjacent_links", "obstacle_hull", "part_names"]
+__all__ = ["ENGINES", "Engine", "adjacent_links", "obstacle_hull", "part_names", "pose_transforms"]
+
+
+def pose_transforms(poses: np.ndarray) -> np.ndarray:
+    """Translation and unit quaternion of each pose, shape (N, 7): x, y, z, qx, qy, qz, qw.
+
+    ``poses``: homogeneous transforms, shape (N, 4, 4). The quaternion by Shepperd's method
+    (the largest of its four components first, so no division by a small number).
+    """
+    out = []
+    for m in np.asarray(poses, dtype=float)[:, :3].tolist():  # rows 0-2 of each pose
+        (m00, m01, m02, x), (m10, m11, m12, y), (m20, m21, m22, z) = m
+        tr = m00 + m11 + m22
+        if tr > 0.0:
+            s = 2.0 * math.sqrt(tr + 1.0)
+            quat = ((m21 - m12) / s, (m02 - m20) / s, (m10 - m01) / s, 0.25 * s)
+        elif m00 > m11 and m00 > m22:
+            s = 2.0 * math.sqrt(1.0 + m00 - m11 - m22)
+            quat = (0.25 * s, (m01 + m10) / s, (m02 + m20) / s, (m21 - m12) / s)
+        elif m11 > m22:
+            s = 2.0 * math.sqrt(1.0 + m11 - m00 - m22)
+            quat = ((m01 + m10) / s, 0.25 * s, (m12 + m21) / s, (m02 - m20) / s)
+        else:
+            s = 2.0 * math.sqrt(1.0 + m22 - m00 - m11)
+            quat = ((m02 + m20) / s, (m12 + m21) / s, 0.25 * s, (m10 - m01) / s)
+        out.append((x, y, z, *quat))
+    return np.array(out, dtype=float).reshape(-1, 7)
 
 
 def obstacle_hull(o: Obstacle, part: int = 0, pose: np.ndarray | None = None) -> np.ndarray:
@@ -105,6 +133,9 @@ class Engine(ABC):
         self.self_pairs: list[tuple[int, int]] = []
         self.time = 0.0
         self._moving = [i for i, o in enumerate(scene.obstacles) if o.moving]
+        # Every obstacle's pose at ``time``: the static ones' for good, the moving ones' from
+        # the last set_time.
+        self._poses = np.array([o.pose_at(0.0) for o in scene.obstacles], float).reshape(-1, 4, 4)
 
     def _candidate_self_pairs(self) -> list[tuple[int, int]]:
         """Non-adjacent collision-link pairs (before the home check), ``a < b``."""
@@ -124,16 +155,17 @@ class Engine(ABC):
         """
         self.time = float(t)
         if self._moving:
-            self._place([(i, self.scene.obstacles[i].pose_at(t)) for i in self._moving])
+            poses = [(i, self.scene.obstacles[i].pose_at(t)) for i in self._moving]
+            for i, T in poses:
+                self._poses[i] = T
+            self._place(poses)
 
     def _place(self, poses: list[tuple[int, np.ndarray]]) -> None:  # noqa: B027
         """Move obstacles ``i`` to world poses ``(4, 4)`` (subclasses update their geometry)."""
 
     def obstacle_poses(self) -> np.ndarray:
         """World pose of every obstacle frame at :attr:`time`, shape (O, 4, 4)."""
-        return np.array([o.pose_at(self.time) for o in self.scene.obstacles], dtype=float).reshape(
-            -1, 4, 4
-        )
+        return self._poses.copy()
 
     @abstractmethod
     def ee_position(self, q: np.ndarray) -> np.ndarray:
@@ -193,6 +225,10 @@ class Engine(ABC):
     def poses(self, q: np.ndarray) -> np.ndarray:
         """World pose of every robot frame (``robot.frame_names``), shape (F, 4, 4)."""
         return self.robot.chain.fk(q)
+
+    def transforms(self, q: np.ndarray) -> np.ndarray:
+        """:meth:`poses` as ``/tf`` carries them, shape (F, 7): see :func:`pose_transforms`."""
+        return pose_transforms(self.poses(q))
 
     def ee_jacobian(self, q: np.ndarray, poses: np.ndarray | None = None) -> np.ndarray:
         """Position Jacobian of the end effector, d x_ee / d q, shape (3, m).

@@ -81,6 +81,7 @@ class Motion:
     files: tuple[Path, ...] = ()
     _fast: tuple[Any, ...] | None = field(default=None, repr=False, compare=False)
     _spinning: bool = field(default=False, repr=False, compare=False)
+    _still: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         # Plain-float copies of a polyline's or circle's data: a pose per control step then
@@ -94,6 +95,9 @@ class Motion:
             fast = ("circle", c, a, b, curve.radius, curve.omega, curve.phase)
         object.__setattr__(self, "_fast", fast)
         object.__setattr__(self, "_spinning", bool(np.any(self.spin)))
+        still = np.eye(4)  # the pose without its origin, when the frame does not turn
+        still[:3, :3] = self.rotation
+        object.__setattr__(self, "_still", still)
 
     def origin(self, t: float) -> np.ndarray:
         """World position of the obstacle origin at time ``t`` [s], shape (3,) [m]."""
@@ -108,7 +112,8 @@ class Motion:
             _, c, a, b, r, omega, phase = fast
             phi = phase + omega * tt
             ca, sb = r * math.cos(phi), r * math.sin(phi)
-            return np.array([c[k] + ca * a[k] + sb * b[k] for k in range(3)])
+            return np.array((c[0] + ca * a[0] + sb * b[0], c[1] + ca * a[1] + sb * b[1],
+                             c[2] + ca * a[2] + sb * b[2]))  # fmt: skip
         _, knots, points, rate = fast
         if len(knots) == 1:
             return np.array(points[0], dtype=float)
@@ -116,16 +121,17 @@ class Motion:
         i = min(max(bisect.bisect_right(knots, s) - 1, 0), len(knots) - 2)
         f = (s - knots[i]) / (knots[i + 1] - knots[i])
         p, q = points[i], points[i + 1]
-        return np.array([p[k] + f * (q[k] - p[k]) for k in range(3)])
+        return np.array(
+            (p[0] + f * (q[0] - p[0]), p[1] + f * (q[1] - p[1]), p[2] + f * (q[2] - p[2]))
+        )
 
     def pose(self, t: float) -> np.ndarray:
         """World pose of the obstacle frame at time ``t`` [s], shape (4, 4)."""
-        T = np.empty((4, 4))
-        T[3] = (0.0, 0.0, 0.0, 1.0)
         if self._spinning:
+            T = np.eye(4)
             T[:3, :3] = axis_angle_matrix(self.spin * float(t)) @ self.rotation
         else:
-            T[:3, :3] = self.rotation
+            T = self._still.copy()  # type: ignore[union-attr]
         T[:3, 3] = self.origin(t)
         return T
 

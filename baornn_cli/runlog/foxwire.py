@@ -5,7 +5,8 @@ raw foxglove-sdk channels whose schemas are the SDK's own (``get_schema()``:
 the official FileDescriptorSets, so Foxglove and any protobuf reader decode them).
 Why not the SDK's message objects: one ``FrameTransforms`` of 9 frames built from
 Python objects costs ~20 µs, a mesh of 100k vertices as ``Point3`` objects
-~100 ms; here the transforms cost ~9 µs and meshes are one numpy pass.
+~100 ms; here the transforms cost ~4 µs (from translations and quaternions) and meshes are
+one numpy pass.
 Every sub-message we use is written in full (zeros included), which proto3
 decoders accept; the decoded values are what the official encoder would give.
 
@@ -16,9 +17,8 @@ wrong. The only convention is Foxglove's: Z-up, right-handed, metres.
 
 from __future__ import annotations
 
-import math
 import struct
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from functools import lru_cache
 
 import numpy as np
@@ -27,7 +27,7 @@ from baornn_cli.runlog.step_encode import varint
 
 _F64 = struct.Struct("<d").pack
 _VEC3 = struct.Struct("<BdBdBd").pack
-_TF_BODY = struct.Struct("<BBBdBdBdBBBdBdBdBd").pack  # translation + rotation fields
+_TF_BODY_FORMAT = "BBBdBdBdBBBdBdBdBd"  # a transform's translation and rotation fields
 _POINT3 = np.dtype(
     [("tag", "u1"), ("len", "u1"), ("tx", "u1"), ("x", "<f8"), ("ty", "u1"), ("y", "<f8"),
      ("tz", "u1"), ("z", "<f8")]
@@ -51,7 +51,12 @@ def f64(field: int, value: float) -> bytes:
 def timestamp(ns: int) -> bytes:
     """Return a ``google.protobuf.Timestamp`` body for ``ns`` nanoseconds since the epoch."""
     sec, nsec = divmod(ns, 1_000_000_000)
-    return b"\x08" + varint(sec) + b"\x10" + varint(nsec)
+    return _varint_field(1, sec) + _varint_field(2, nsec)
+
+
+@lru_cache(maxsize=256)  # a second's frames repeat their nanoseconds every second (50 at 50 Hz)
+def _varint_field(field: int, value: int) -> bytes:
+    return bytes(((field << 3),)) + varint(value)
 
 
 @lru_cache(maxsize=2)  # a frame's /tf and live-scene entities share one stamp
@@ -61,7 +66,7 @@ def stamp(ns: int) -> bytes:
 
 
 @lru_cache(maxsize=64)  # a handful of entities, written at every frame
-def _entity_ids(frame_id: str, entity_id: str) -> bytes:
+def entity_ids(frame_id: str, entity_id: str) -> bytes:
     """Return a ``SceneEntity``'s fields 2 and 3: its frame and its id."""
     return ld(2, frame_id.encode()) + ld(3, entity_id.encode())
 
@@ -106,8 +111,16 @@ def line(points: np.ndarray | bytes, rgba: tuple[float, ...], thickness: float,
     ``thickness`` is in screen pixels (``scale_invariant`` true).
     """
     pts = points if isinstance(points, bytes) else points3(5, points)
+    head, tail = line_parts(rgba, thickness, kind)
+    return head + pts + tail
+
+
+@lru_cache(maxsize=16)
+def line_parts(rgba: tuple[float, ...], thickness: float,
+               kind: int = LINE_STRIP) -> tuple[bytes, bytes]:  # fmt: skip
+    """Return a ``LinePrimitive`` body's fields before and after its points (see :func:`line`)."""
     head = bytes((0x08, kind)) + _LINE_POSE + f64(3, thickness) + b"\x20\x01"
-    return head + pts + color(6, rgba)
+    return head, color(6, rgba)
 
 
 def sphere(center: Sequence[float], diameter: float, rgba: tuple[float, ...]) -> bytes:
@@ -116,11 +129,34 @@ def sphere(center: Sequence[float], diameter: float, rgba: tuple[float, ...]) ->
     return pose + point3(2, (diameter, diameter, diameter)) + color(3, rgba)
 
 
+def segment(a: Sequence[float], b: Sequence[float], rgba: tuple[float, ...], thickness: float,
+            diameter: float) -> bytes:  # fmt: skip
+    """Return a ``SceneEntity``'s fields for the segment ``a``-``b`` with a sphere at each end.
+
+    The bytes of :func:`entity`'s ``spheres=[sphere(a, ...), sphere(b, ...)]`` and
+    ``lines=[line(a and b, ...)]``: only the two points vary (packed once each).
+    """
+    va, vb = _VEC3(9, a[0], 17, a[1], 25, a[2]), _VEC3(9, b[0], 17, b[1], 25, b[2])
+    s0, s1, l0, l1, l2 = _segment_parts(rgba, thickness, diameter)
+    return b"".join((s0, va, s1, s0, vb, s1, l0, va, l1, vb, l2))
+
+
+@lru_cache(maxsize=8)
+def _segment_parts(rgba: tuple[float, ...], thickness: float, diameter: float) -> tuple[bytes, ...]:
+    """The constant bytes around the points of :func:`segment`: split at two marker points."""
+    a, b = (1.25, 2.5, 3.75), (4.25, 5.5, 6.75)
+    va, vb = point3(5, a)[2:], point3(5, b)[2:]  # the points' 25-byte Vector3 bodies
+    s0, s1 = ld(9, sphere(a, diameter, rgba)).split(va)
+    l0, rest = ld(11, line(point3(5, a) + point3(5, b), rgba, thickness)).split(va)
+    l1, l2 = rest.split(vb)
+    return s0, s1, l0, l1, l2
+
+
 def entity(ns: int, frame_id: str, entity_id: str, *, frame_locked: bool = False,
            lines: Iterable[bytes] = (), triangles: Iterable[bytes] = (),
            spheres: Iterable[bytes] = ()) -> bytes:  # fmt: skip
     """Return a ``SceneEntity`` body stamped ``ns``, lifetime 0 (stays until replaced)."""
-    parts = [stamp(ns), _entity_ids(frame_id, entity_id)]
+    parts = [stamp(ns), entity_ids(frame_id, entity_id)]
     if frame_locked:
         parts.append(b"\x28\x01")
     parts += [ld(9, s) for s in spheres]
@@ -134,26 +170,6 @@ def scene_update(entities: Iterable[bytes]) -> bytes:
     return b"".join(ld(2, e) for e in entities)
 
 
-def quaternion(m: Sequence[Sequence[float]]) -> tuple[float, float, float, float]:
-    """Return the unit quaternion (x, y, z, w) of a transform's rotation (Shepperd).
-
-    ``m``: the top three rows of a homogeneous transform (3x4, nested lists).
-    """
-    (m00, m01, m02, _), (m10, m11, m12, _), (m20, m21, m22, _) = m
-    tr = m00 + m11 + m22
-    if tr > 0.0:
-        s = 2.0 * math.sqrt(tr + 1.0)
-        return ((m21 - m12) / s, (m02 - m20) / s, (m10 - m01) / s, 0.25 * s)
-    if m00 > m11 and m00 > m22:
-        s = 2.0 * math.sqrt(1.0 + m00 - m11 - m22)
-        return (0.25 * s, (m01 + m10) / s, (m02 + m20) / s, (m21 - m12) / s)
-    if m11 > m22:
-        s = 2.0 * math.sqrt(1.0 + m11 - m00 - m22)
-        return ((m01 + m10) / s, 0.25 * s, (m12 + m21) / s, (m02 - m20) / s)
-    s = 2.0 * math.sqrt(1.0 + m22 - m00 - m11)
-    return ((m02 + m20) / s, (m12 + m21) / s, 0.25 * s, (m10 - m01) / s)
-
-
 class TfEncoder:
     """Encode ``foxglove.FrameTransforms`` for fixed frame names under one parent.
 
@@ -163,21 +179,28 @@ class TfEncoder:
 
     """
 
-    __slots__ = ("_names",)
+    __slots__ = ("_names", "_packs")
 
     def __init__(self, frame_names: Sequence[str], parent: str = "world") -> None:
         par = ld(2, parent.encode())
         self._names = [par + ld(3, n.encode()) for n in frame_names]
+        self._packs: dict[int, Callable[..., bytes]] = {}  # by the stamp's length
 
-    def encode(self, ns: int, poses: np.ndarray) -> bytes:
-        """Return one message stamped ``ns`` from world poses ``poses`` (F,4,4)."""
+    def encode(self, ns: int, transforms: np.ndarray) -> bytes:
+        """Return one message stamped ``ns``: a transform per row of ``transforms``, (F, 7).
+
+        A row is a frame's world translation [m] and unit quaternion: x, y, z, qx, qy, qz, qw.
+        The message is one ``struct`` pack: for a given stamp length its layout is fixed.
+        """
         ts = stamp(ns)
-        out = []
-        for names, m in zip(self._names, poses[:, :3].tolist(), strict=True):  # rows 0-2
-            qx, qy, qz, qw = quaternion(m)
-            body = ts + names + _TF_BODY(
-                0x22, 27, 9, m[0][3], 17, m[1][3], 25, m[2][3],
-                0x2A, 36, 9, qx, 17, qy, 25, qz, 33, qw,
+        pack = self._packs.get(len(ts))
+        if pack is None:
+            fmt = "".join(f"BB{len(ts)}s{len(n)}s" + _TF_BODY_FORMAT for n in self._names)
+            pack = self._packs[len(ts)] = struct.Struct("<" + fmt).pack
+        args: list[object] = []
+        for names, (x, y, z, qx, qy, qz, qw) in zip(self._names, transforms.tolist(), strict=True):
+            args += (
+                0x0A, len(ts) + len(names) + 67, ts, names,  # transforms[i]: a 67-byte tail
+                0x22, 27, 9, x, 17, y, 25, z, 0x2A, 36, 9, qx, 17, qy, 25, qz, 33, qw,
             )  # fmt: skip
-            out.append(ld(1, body))
-        return b"".join(out)
+        return pack(*args)

@@ -18,7 +18,6 @@ the recorder decides when to write them.
 
 from __future__ import annotations
 
-from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -43,7 +42,7 @@ class StaticScene:
     """What the scene topics show besides the moving state.
 
     Attributes:
-        frame_names: Child frame of each row of ``poses`` passed to
+        frame_names: Child frame of each row of ``transforms`` passed to
             :meth:`Recorder.write_step` (URDF link names); parent is ``parent_frame``.
         link_meshes: ``(frame_name, vertices (V,3) in that frame [m], faces (F,3))``.
         obstacles: ``(name, vertices (V,3) [m], faces (F,3))``: vertices in the world
@@ -51,7 +50,7 @@ class StaticScene:
         reference_path: Sampled reference path, shape (N,3), world [m]; may be empty.
         parent_frame: Fixed frame of every transform.
         moving_obstacles: Obstacles that move: each has a frame ``obstacle/<name>`` whose
-            poses (rows of ``obstacle_poses`` of :meth:`Recorder.write_step`, this order)
+            poses (rows of ``obstacle_transforms`` of :meth:`Recorder.write_step`, this order)
             go to ``/tf`` with the links'.
 
     """
@@ -75,7 +74,13 @@ class SceneEncoder:
 
     def __init__(self, static: StaticScene, trail_points: int) -> None:
         self._static = static
-        self._trail: deque[bytes] = deque(maxlen=max(2, trail_points))
+        # The trail: its last points' encoded bytes (a fixed-size window, 29 B a point); the
+        # live entities' fields that never change are encoded once.
+        self._trail, self._trail_bytes = b"", 29 * max(2, trail_points)
+        parent = static.parent_frame
+        self._path_ids = foxwire.entity_ids(parent, "ee_path")
+        self._closest_ids = foxwire.entity_ids(parent, "closest")
+        self._path_head, self._path_color = foxwire.line_parts(_PATH_RGBA, 3.0)
         self._tf = foxwire.TfEncoder(static.frame_names, static.parent_frame)
         self._tf_obstacles = foxwire.TfEncoder(
             [obstacle_frame(n) for n in static.moving_obstacles], static.parent_frame
@@ -111,26 +116,27 @@ class SceneEncoder:
         ]
         return foxwire.scene_update(entities)
 
-    def transforms(self, ns: int, poses: np.ndarray, obstacle_poses: np.ndarray | None) -> bytes:
-        """Return the ``/tf`` message: the frames' poses, then the moving obstacles' (if any)."""
-        tf = self._tf.encode(ns, poses)
-        if obstacle_poses is not None:  # one more repeated `transforms` entry per obstacle
-            tf += self._tf_obstacles.encode(ns, obstacle_poses)
+    def transforms(self, ns: int, transforms: np.ndarray,
+                   obstacle_transforms: np.ndarray | None) -> bytes:  # fmt: skip
+        """Return the ``/tf`` message: the frames' transforms, then the moving obstacles'.
+
+        Both as rows of translation and quaternion, (F, 7) and (M, 7) (see
+        :class:`~baornn_cli.runlog.foxwire.TfEncoder`); ``obstacle_transforms`` may be None.
+        """
+        tf = self._tf.encode(ns, transforms)
+        if obstacle_transforms is not None:  # one more repeated `transforms` entry per obstacle
+            tf += self._tf_obstacles.encode(ns, obstacle_transforms)
         return tf
 
     def live(self, ns: int, x_ee: Sequence[float],
              closest: tuple[np.ndarray, np.ndarray] | None, d: float) -> bytes:  # fmt: skip
         """Return the live ``SceneUpdate``: the trail (``x_ee`` appended) and closest pair."""
-        self._trail.append(foxwire.point3(5, x_ee))
-        parent = self._static.parent_frame
-        path = foxwire.line(b"".join(self._trail), _PATH_RGBA, 3.0)
-        live = [foxwire.entity(ns, parent, "ee_path", lines=[path])]
-        if closest is not None:
-            a, b = closest[0].tolist(), closest[1].tolist()
-            rgba = _HIT_RGBA if d <= 0.0 else _CLOSE_RGBA
-            live.append(foxwire.entity(
-                ns, parent, "closest",
-                lines=[foxwire.line(foxwire.point3(5, a) + foxwire.point3(5, b), rgba, 2.0)],
-                spheres=[foxwire.sphere(a, 0.01, rgba), foxwire.sphere(b, 0.01, rgba)],
-            ))  # fmt: skip
-        return foxwire.scene_update(live)
+        self._trail = (self._trail + foxwire.point3(5, x_ee))[-self._trail_bytes :]
+        ts = foxwire.stamp(ns)
+        path = self._path_head + self._trail + self._path_color
+        msg = foxwire.ld(2, ts + self._path_ids + foxwire.ld(11, path))
+        if closest is None:
+            return msg
+        rgba = _HIT_RGBA if d <= 0.0 else _CLOSE_RGBA
+        pair = foxwire.segment(closest[0].tolist(), closest[1].tolist(), rgba, 2.0, 0.01)
+        return msg + foxwire.ld(2, ts + self._closest_ids + pair)

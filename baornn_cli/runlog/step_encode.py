@@ -3,7 +3,7 @@
 :class:`StepEncoder` writes every field of the schema in field-number order, so its bytes
 equal the official serializer's for the ``proto2`` schema with explicit presence.
 Why hand-packed: a reused generated message (fields assigned, ``q[:] = ...``,
-``SerializeToString``) costs ~6 µs per step here, this encoder ~1.5 µs; see
+``SerializeToString``) costs ~6 µs per step here, this encoder ~1 µs; see
 :mod:`baornn_cli.runlog.writer` for the measurements.
 """
 
@@ -13,13 +13,17 @@ import math
 import struct
 from collections.abc import Sequence
 
-__all__ = ["StepEncoder", "packed_len", "varint"]
+import numpy as np
+
+__all__ = ["StepEncoder", "check_float64", "packed_len", "varint"]
 
 
 def varint(value: int) -> bytes:
     """Return the protobuf varint encoding of ``value`` (negative: 10-byte two's complement)."""
     if 0 <= value < 0x80:
         return _SMALL_VARINTS[value]
+    if 0 < value < 0x4000:  # two bytes: the lengths of most live-scene fields
+        return bytes(((value & 0x7F) | 0x80, value >> 7))
     if value < 0:
         value += 1 << 64
     out = bytearray()
@@ -37,8 +41,9 @@ class StepEncoder:
     """Encode ``baornn.Step`` messages for a fixed number of joints, links and obstacles.
 
     Everything after the ``step`` varint has a fixed layout for given ``(m, L, O)``, so
-    it is one precompiled :class:`struct.Struct`; the constant tags are baked into
-    the format as ``B`` arguments.
+    it is one precompiled :class:`struct.Struct`; the constant tags are baked into the
+    format as ``B`` arguments and the packed vectors are the arrays' own bytes (float64,
+    little-endian: a packed ``double`` field is exactly that).
 
     Args:
         n_joints: m, length of ``q``.
@@ -56,29 +61,37 @@ class StepEncoder:
         fmt_q, self._len_q = packed_len(8 * n_joints)
         fmt_l, self._len_l = packed_len(8 * n_links)
         fmt_o, self._len_o = packed_len(8 * n_obstacles)
-        obst = f"B{fmt_o}{n_obstacles}d" if n_obstacles else ""
-        fmt = f"<Bd B{fmt_q}{n_joints}d BB3d BB3d Bd Bd B{fmt_l}{n_links}d Bd BB Bd Bd Bd {obst} Bd"
+        obst = f"B{fmt_o}{8 * n_obstacles}s" if n_obstacles else ""
+        fmt = (
+            f"<Bd B{fmt_q}{8 * n_joints}s BB24s BB3d Bd Bd B{fmt_l}{8 * n_links}s Bd BB Bd Bd Bd "
+            f"{obst} Bd"
+        )
         self._pack = struct.Struct(fmt.replace(" ", "")).pack
 
     def encode(
         self,
         step: int,
         t: float,
-        q: list[float],
-        x_ref: list[float],
+        q: np.ndarray,
+        x_ref: np.ndarray,
         x_ee: Sequence[float],
         error: float,
         min_distance: float,
-        link_distances: list[float],
+        link_distances: np.ndarray,
         objective: float,
         accepted: bool,
         antenna_length: float,
         step_size: float,
         compute_us: float,
-        obstacle_distances: list[float] = (),  # type: ignore[assignment]
+        obstacle_distances: np.ndarray | None = None,
         self_distance: float = math.inf,
     ) -> bytes:
-        """Return the wire bytes of one step (sequences as Python lists, for speed)."""
+        """Return the wire bytes of one step.
+
+        ``q``, ``x_ref``, ``link_distances`` and ``obstacle_distances`` are float64 arrays
+        (of the lengths given at construction; not checked here, see
+        :func:`check_float64`); ``x_ee`` is three floats.
+        """
         if 0 <= step < 0x80:
             head = bytes((0x08, step))
         elif 0 <= step < 0x4000:
@@ -89,20 +102,31 @@ class StepEncoder:
             head = b"\x08" + varint(step)
         return head + self._pack(
             0x11, t,
-            0x1A, self._len_q, *q,
-            0x22, 24, *x_ref,
+            0x1A, self._len_q, q.tobytes(),
+            0x22, 24, x_ref.tobytes(),
             0x2A, 24, *x_ee,
             0x31, error,
             0x39, min_distance,
-            0x42, self._len_l, *link_distances,
+            0x42, self._len_l, link_distances.tobytes(),
             0x49, objective,
             0x50, 1 if accepted else 0,
             0x59, antenna_length,
             0x61, step_size,
             0x69, compute_us,
-            *((0x72, self._len_o, *obstacle_distances) if self.n_obstacles else ()),
+            *((0x72, self._len_o, obstacle_distances.tobytes()) if self.n_obstacles else ()),  # type: ignore[union-attr]
             0x79, self_distance,
         )  # fmt: skip
+
+
+def check_float64(**arrays: np.ndarray) -> None:
+    """Raise ``TypeError`` unless every array is float64 in this machine's (little) byte order.
+
+    The encoder packs the arrays' bytes as they are; the recorder checks its first step.
+    """
+    for name, a in arrays.items():
+        if not isinstance(a, np.ndarray) or a.dtype != np.dtype("<f8"):
+            raise TypeError(f"{name}: expected a float64 array, got {type(a).__name__} "
+                            f"{getattr(a, 'dtype', '')}".rstrip())  # fmt: skip
 
 
 def packed_len(nbytes: int) -> tuple[str, int]:

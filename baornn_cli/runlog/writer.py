@@ -16,12 +16,14 @@ foxglove-sdk raw-bytes channel ``log`` ~1.1 µs per message, the pure-Python
 Message bytes are hand-packed (:mod:`~baornn_cli.runlog.step_encode`,
 :mod:`~baornn_cli.runlog.foxwire`): ~1.4 µs per step message versus ~2.7 µs for a reused
 generated message. Chunks are zstd level 1 (~10% faster than the default at ~5% larger
-files), compressed by one zstd worker thread: in the loop's own thread compression cost
-~4 µs per recorded step (the 50 Hz frames' trail most of it); the worker took ~2 µs off the
-mean and ~30 µs off the p99 step time on this 2-core machine (a sweep, one process per core,
-does the same work in more threads). The decoded messages are the same either way. The
-end-effector trail is the bulk of the raw bytes (29 B per point per frame), hence a 2 s
-default window.
+files), compressed by one zstd worker thread, in chunks of 4 MiB (:data:`CHUNK_SIZE`; a
+chunk also closes at every flush, below). Measured side by side on the default circle
+(4 interleaved runs of 30,000 steps each, one process): compression in the
+loop's own thread cost ~1 µs per step more and raised the p99 by ~25 µs; with the worker but
+the SDK's default 1 MiB chunks, the step after each 50 Hz frame ran ~14 µs slower and the
+mean was ~1.5 µs higher than with 2-4 MiB chunks. The decoded messages are the same either
+way. The end-effector trail is the bulk of the raw bytes (29 B per point per frame), hence a
+2 s default window.
 
 Never lose a run: every ``_FLUSH_CHECK`` steps the wall clock is read; after
 ``flush_interval_s`` the open chunk is closed and handed to the OS, so a SIGKILL
@@ -60,13 +62,14 @@ from baornn_cli.runlog.proto import (
     step_schema_data,
 )
 from baornn_cli.runlog.scene import SceneEncoder, StaticScene
-from baornn_cli.runlog.step_encode import StepEncoder
+from baornn_cli.runlog.step_encode import StepEncoder, check_float64
 
 __all__ = ["T0_NS", "Recorder", "StaticScene"]  # StaticScene: from runlog.scene, its input
 
 T0_NS = 1_704_067_200_000_000_000  # 2024-01-01T00:00:00Z: fixed, so equal runs give equal logs
 STATUSES = ("complete", "interrupted", "failed")
 _FLUSH_CHECK = 64  # steps between wall-clock reads
+CHUNK_SIZE = 4 << 20  # uncompressed bytes per MCAP chunk (see the module docstring)
 
 
 class Recorder:
@@ -132,8 +135,9 @@ class Recorder:
 
         self._ctx = foxglove.Context()
         opts = MCAPWriteOptions(
-            compression=MCAPCompression.Zstd, compression_level=1, compression_threads=1
-        )
+            compression=MCAPCompression.Zstd, compression_level=1, compression_threads=1,
+            chunk_size=CHUNK_SIZE,
+        )  # fmt: skip
         # A file object, not the path: the first failed write stops the run (runlog.outfile).
         self._out = GuardedFile(self.path, overwrite)
         self._writer = foxglove.open_mcap(self._out, context=self._ctx, writer_options=opts)
@@ -170,8 +174,8 @@ class Recorder:
             topic, schema=foxglove.Schema(name=schema, encoding="protobuf", data=data),
             message_encoding="protobuf", context=self._ctx,
         )  # fmt: skip
-        base_log = ch.base.log
-        return lambda msg, log_time: base_log(msg, log_time, None)
+        log: Callable[[bytes, int], None] = ch.base.log
+        return log
 
     def _write_static(self, ns: int) -> None:
         msg = self._scene.static_update(ns)
@@ -197,13 +201,16 @@ class Recorder:
         antenna_length: float,
         step_size: float,
         compute_us: float,
-        poses: np.ndarray | None = None,
+        transforms: np.ndarray | None = None,
         closest: tuple[np.ndarray, np.ndarray] | None = None,
         obstacle_distances: np.ndarray | None = None,
         self_distance: float = math.inf,
-        obstacle_poses: np.ndarray | None = None,
+        obstacle_transforms: np.ndarray | None = None,
     ) -> None:
         """Record control step ``step`` (state after the step) at sim time ``t`` [s].
+
+        The vectors ``q``, ``x_ref``, ``link_distances`` and ``obstacle_distances`` are
+        float64 arrays (packed as their bytes; the first step's are checked: ``TypeError``).
 
         Args:
             step: Step index k; ``log_time = t0_ns + k * ts``.
@@ -219,30 +226,35 @@ class Recorder:
             antenna_length: lambda_k.
             step_size: delta_k.
             compute_us: Wall time of the control step [µs].
-            poses: World poses of ``static.frame_names``, shape (F,4,4); needed only
-                when :meth:`frame_due` (otherwise ignored). None skips the frame.
+            transforms: World translation and unit quaternion of each of
+                ``static.frame_names``, rows of (x, y, z, qx, qy, qz, qw), shape (F, 7)
+                (``Engine.transforms``); needed only when :meth:`frame_due` (otherwise
+                ignored). None skips the frame.
             closest: ``(p_robot, p_obstacle)`` world [m] of the closest pair, or None.
             obstacle_distances: Per obstacle, shape (O,) [m] (metadata ``obstacle_names``
                 order); None: none logged.
             self_distance: Minimum over the self pairs [m]; +inf with self-collision off.
-            obstacle_poses: World poses of ``static.moving_obstacles``, shape (M,4,4),
-                with ``poses``; None writes no obstacle frame.
+            obstacle_transforms: The same for ``static.moving_obstacles``, shape (M, 7),
+                with ``transforms``; None writes no obstacle frame.
 
         """
-        d_obst = [] if obstacle_distances is None else obstacle_distances.tolist()
         enc = self._encoder
-        if enc is None:
-            enc = self._encoder = StepEncoder(len(q), len(link_distances), len(d_obst))
+        if enc is None:  # the first step: the layout, and arrays the encoder can pack as bytes
+            check_float64(q=q, x_ref=x_ref, link_distances=link_distances)
+            if obstacle_distances is not None:
+                check_float64(obstacle_distances=obstacle_distances)
+            n_obst = 0 if obstacle_distances is None else len(obstacle_distances)
+            enc = self._encoder = StepEncoder(len(q), len(link_distances), n_obst)
         ns = self.t0_ns + round(step * self._ts_ns)
         self._log_step(
-            enc.encode(step, t, q.tolist(), x_ref.tolist(), x_ee, error,
-                       min_distance, link_distances.tolist(), objective, accepted,
-                       antenna_length, step_size, compute_us, d_obst, self_distance),
+            enc.encode(step, t, q, x_ref, x_ee, error, min_distance, link_distances, objective,
+                       accepted, antenna_length, step_size, compute_us, obstacle_distances,
+                       self_distance),
             ns,
         )  # fmt: skip
         self.steps += 1
-        if poses is not None and self.frame_due(t):
-            self._write_frame(ns, t, poses, x_ee, closest, min_distance, obstacle_poses)
+        if transforms is not None and self.frame_due(t):
+            self._write_frame(ns, t, transforms, x_ee, closest, min_distance, obstacle_transforms)
         self._countdown -= 1
         if self._countdown <= 0:
             self._countdown = _FLUSH_CHECK
@@ -258,11 +270,11 @@ class Recorder:
         self.close("failed", {"error": f"write failed: {self._out.error}"})
         raise write_failure(self._out, self.steps)
 
-    def _write_frame(self, ns: int, t: float, poses: np.ndarray, x_ee: Sequence[float],
+    def _write_frame(self, ns: int, t: float, transforms: np.ndarray, x_ee: Sequence[float],
                      closest: tuple[np.ndarray, np.ndarray] | None, d: float,
-                     obstacle_poses: np.ndarray | None = None) -> None:  # fmt: skip
+                     obstacle_transforms: np.ndarray | None = None) -> None:  # fmt: skip
         self._next_frame = (int(t * self.frame_rate_hz + 1e-6) + 1) * self._frame_dt
-        self._log_tf(self._scene.transforms(ns, poses, obstacle_poses), ns)
+        self._log_tf(self._scene.transforms(ns, transforms, obstacle_transforms), ns)
         self._log_live(self._scene.live(ns, x_ee, closest, d), ns)
         if t >= self._next_static - 1e-9:
             self._next_static += self._static_period

@@ -20,7 +20,7 @@ import numpy as np
 from baornn_cli.control.base import Controller
 from baornn_cli.control.objective import Objective, ObjectiveParams
 from baornn_cli.control.registry import check_controller, make_controller
-from baornn_cli.geometry.engine import Engine
+from baornn_cli.geometry.engine import Engine, pose_transforms
 from baornn_cli.geometry.engines import make_engine
 from baornn_cli.inputs.config import RunConfig
 from baornn_cli.inputs.reach import check_reach, check_workspace
@@ -43,7 +43,7 @@ class StepSink(Protocol):
     """Where the loop sends each step (the recorder implements this)."""
 
     def frame_due(self, t: float) -> bool:
-        """Whether a visual frame (poses, closest points) is wanted at time ``t``."""
+        """Whether a visual frame (frame transforms, closest points) is wanted at time ``t``."""
         ...
 
     def write_step(
@@ -61,16 +61,17 @@ class StepSink(Protocol):
         antenna_length: float,
         step_size: float,
         compute_us: float,
-        poses: np.ndarray | None = None,
+        transforms: np.ndarray | None = None,
         closest: tuple[np.ndarray, np.ndarray] | None = None,
         obstacle_distances: np.ndarray | None = None,
         self_distance: float = math.inf,
-        obstacle_poses: np.ndarray | None = None,
+        obstacle_transforms: np.ndarray | None = None,
     ) -> None:
         """Record one control step (fields as in the ``/baornn/step`` message).
 
-        ``obstacle_poses``: world poses of the moving obstacles (``Scene.moving`` order),
-        shape (M, 4, 4), with ``poses`` on a frame step of a moving scene, else None.
+        ``transforms``: the robot frames' :meth:`Engine.transforms` (F, 7) on a frame step,
+        else None; ``obstacle_transforms``: the moving obstacles' (``Scene.moving`` order),
+        shape (M, 7), with ``transforms`` on a frame step of a moving scene, else None.
         """
         ...
 
@@ -230,46 +231,32 @@ def simulate(
             status = "interrupted"
             break
         t, x_ref = t_all[i], x_ref_all[i]
-        if moving:
+        if moving:  # q_k's distances at t_k, now: the controller's first query (at q_k) reuses it
             engine.set_time(t)
+            d_links, d_obst, link, d_min = _distances(engine, q, n_links, n_obst)
         c0 = perf()
         out = controller.step(q, x_ref, xdot_ref_all[i])
         compute_us = (perf() - c0) * 1e-3
         if out.q is not q:  # a step that did not move keeps its state and distances
             q, moved = out.q, True
             state = out.state if out.state is not None else objective.state(q)
-        if moved or moving:  # the accepted state's distances, once: one engine query
+        if moved:  # the accepted state's distances, once (the candidate's query: reused)
             moved = False
             d_links, d_obst, link, d_min = _distances(engine, q, n_links, n_obst)
             d_self = state.self_distance if self_on else math.inf
         err = objective.tracking(state, x_list[i])
-        poses = closest = obstacle_poses = None
+        transforms = closest = obstacle_transforms = None
         if sink.frame_due(t):
-            poses = engine.poses(q)
+            transforms = engine.transforms(q)
             if link >= 0 and math.isfinite(d_min):
                 closest = engine.closest_points(q, link)[:2]
             if shown:
-                obstacle_poses = engine.obstacle_poses()[shown]
-        sink.write_step(
-            step=k,
-            t=t,
-            q=q,
-            x_ref=x_ref,
-            x_ee=state.x_ee,
-            error=err,
-            min_distance=d_min,
-            link_distances=d_links,
-            objective=out.objective,
-            accepted=out.accepted,
-            antenna_length=out.antenna_length,
-            step_size=out.step_size,
-            compute_us=compute_us,
-            poses=poses,
-            closest=closest,
-            obstacle_distances=d_obst,
-            self_distance=d_self,
-            obstacle_poses=obstacle_poses,
-        )
+                obstacle_transforms = pose_transforms(engine.obstacle_poses()[shown])
+        sink.write_step(  # positional: 18 keyword arguments cost ~0.7 µs a call more
+            k, t, q, x_ref, state.x_ee, err, d_min, d_links, out.objective, out.accepted,
+            out.antenna_length, out.step_size, compute_us, transforms, closest, d_obst, d_self,
+            obstacle_transforms,
+        )  # fmt: skip
         stats.add(t, err, d_min, link, out.accepted, compute_us, d_self)
         if progress is not None and (k + 1) % progress_every == 0:
             progress(k + 1, total)
@@ -281,7 +268,7 @@ def simulate(
 def _distances(
     engine: Engine, q: np.ndarray, n_links: int, n_obst: int
 ) -> tuple[np.ndarray, np.ndarray, int, float]:
-    """``(d_links, d_obst, link, d_min)`` of ``q``: one ``distance_table`` query.
+    """``(d_links, d_obst, link, d_min)`` of ``q``: one engine query (or its reuse).
 
     Per-link (L,) and per-obstacle (O,) distances, each a minimum over the other axis and the
     obstacles' convex parts (+inf per link in an empty scene), the closest link (-1 without
@@ -290,9 +277,13 @@ def _distances(
     if not n_obst or not n_links:
         link = 0 if n_links else -1  # the first of equal (infinite) distances, as argmin
         return np.full(n_links, math.inf), np.full(n_obst, math.inf), link, math.inf
+    if n_obst == 1:  # the common case: one query's link distances, no table
+        d_links = engine.link_distances(q)
+        ds = d_links.tolist()
+        d_min = min(ds)
+        link = ds.index(d_min)  # the first of equal distances, as argmin
+        return d_links, d_links[link : link + 1], link, d_min
     table = engine.distance_table(q)
-    d_links = table[:, 0] if n_obst == 1 else table.min(axis=1)
+    d_links = table.min(axis=1)
     link = int(d_links.argmin())
-    # One obstacle: its distance is the closest link's (a view: no second pass over the links).
-    d_obst = d_links[link : link + 1] if n_obst == 1 else table.min(axis=0)
-    return d_links, d_obst, link, float(d_links[link])
+    return d_links, table.min(axis=0), link, float(d_links[link])
