@@ -695,7 +695,6 @@ def test_empty_scene_is_infinitely_far(engine_name: str) -> None:
             assert d == math.inf and np.isnan(p_link).all() and np.isnan(p_obs).all()
 
 
-
 @pytest.mark.parametrize("name", ENGINES)
 @pytest.mark.parametrize("path", FK_ROBOTS.values(), ids=FK_ROBOTS.keys())
 def test_transforms_are_the_poses_translation_and_quaternion(name: str, path: Path) -> None:
@@ -725,6 +724,7 @@ def test_pose_transforms_of_every_shepperd_branch() -> None:
     sign = np.sign(np.sum(tf[:, 3:] * want, axis=1, keepdims=True))
     np.testing.assert_allclose(tf[:, 3:], sign * want, rtol=0, atol=1e-14)
     np.testing.assert_array_equal(tf[:, :3], poses[:, :3, 3])
+
 
 # ------------------------------------------------------------------ 7. a short run
 class FrameSink(MemorySink):

@@ -25,7 +25,8 @@ def _log(path: Path, meta: dict) -> None:
             ball = np.array([0.1 * k, 2.0, 3.0, 0.0, 0.0, 0.0, 1.0])  # translation, quaternion
             rec.write_step(k, 0.02 * k, np.zeros(2), np.zeros(3), [0.0, 0.0, 0.0], 0.0, 0.1,
                            np.array([0.1]), 0.0, True, 0.0, 0.0, 1.0,
-                           transforms=np.tile(np.eye(1, 7, 6), (2, 1)), obstacle_transforms=ball[None],
+                           transforms=np.tile(np.eye(1, 7, 6), (2, 1)),
+                           obstacle_transforms=ball[None],
                            obstacle_distances=np.array([0.3, 0.2]))  # fmt: skip
 
 

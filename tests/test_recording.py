@@ -129,7 +129,8 @@ def test_encoder_bytes_identical_to_official_serializer() -> None:
                      objective=-0.0 if zeros else 2.0, accepted=not zeros, antenna_length=1e-9,
                      step_size=0.0, compute_us=12.5, obstacle_distances=rng.random(no).tolist(),
                      self_distance=0.0 if zeros else float("inf"))  # fmt: skip
-            arrays = {k: np.array(v[k]) for k in ("q", "x_ref", "link_distances", "obstacle_distances")}
+            vectors = ("q", "x_ref", "link_distances", "obstacle_distances")
+            arrays = {k: np.array(v[k]) for k in vectors}
             ours = StepEncoder(m, nl, no).encode(**{**v, **arrays})
             if nl:  # proto serializers omit an empty packed field; decoding still agrees
                 assert ours == cls(**v).SerializeToString()

@@ -77,11 +77,13 @@ class CullingMixin:
     _pair_link: list[int]
     _n_parts: int
     _queried: bytes | None
+    _k: int
+    _ee_geom: int
 
     def _query(self, q: np.ndarray) -> int:
         """FK, placements and every link-obstacle pair's distance at ``q``; the closest pair."""
         self._queried = q.tobytes()
-        self._k: int = pin.computeDistances(self.model, self._data, self.geometry, self._gdata, q)
+        self._k = pin.computeDistances(self.model, self._data, self.geometry, self._gdata, q)
         return self._k
 
     # ------------------------------------------------------------ self pairs

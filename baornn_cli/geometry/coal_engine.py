@@ -145,10 +145,10 @@ class CoalEngine(CullingMixin, Engine):
         # GeometryData and proves the rest farther (see coal_culling).
         self._init_near_set(robot, n_obstacle_pairs, moving_parts)
 
-    def _place(self, poses: list[tuple[int, np.ndarray]]) -> None:
+    def _place(self, placed: list[tuple[int, np.ndarray, np.ndarray]]) -> None:
         self._queried = None  # the obstacles moved: no pair's result is current
-        for i, T in poses:
-            M = pin.SE3(T[:3, :3], T[:3, 3])
+        for i, R, p in placed:
+            M = pin.SE3(R, p)
             for part in self._obstacle_parts[i]:
                 part.placement = M
 
@@ -173,7 +173,9 @@ class CoalEngine(CullingMixin, Engine):
             qb = q.tobytes()
             if qb != self._queried or self._self_on:  # else q's results are current: reused
                 self._queried = qb  # self._query(q), inlined: this is the hot path
-                self._k = pin.computeDistances(self.model, self._data, self.geometry, self._gdata, q)
+                self._k = pin.computeDistances(
+                    self.model, self._data, self.geometry, self._gdata, q
+                )
             k = self._k
             d = self._results[k].min_distance if k < n else math.inf
             x_ee = self._ee_placed.translation

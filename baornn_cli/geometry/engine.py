@@ -133,9 +133,9 @@ class Engine(ABC):
         self.self_pairs: list[tuple[int, int]] = []
         self.time = 0.0
         self._moving = [i for i, o in enumerate(scene.obstacles) if o.moving]
-        # Every obstacle's pose at ``time``: the static ones' for good, the moving ones' from
-        # the last set_time.
-        self._poses = np.array([o.pose_at(0.0) for o in scene.obstacles], float).reshape(-1, 4, 4)
+        # The obstacles' poses at t = 0, and the moving ones' placements at ``time``.
+        self._poses0 = np.array([o.pose_at(0.0) for o in scene.obstacles], float).reshape(-1, 4, 4)
+        self._placed: list[tuple[int, np.ndarray, np.ndarray]] = []
 
     def _candidate_self_pairs(self) -> list[tuple[int, int]]:
         """Non-adjacent collision-link pairs (before the home check), ``a < b``."""
@@ -155,17 +155,22 @@ class Engine(ABC):
         """
         self.time = float(t)
         if self._moving:
-            poses = [(i, self.scene.obstacles[i].pose_at(t)) for i in self._moving]
-            for i, T in poses:
-                self._poses[i] = T
-            self._place(poses)
+            obstacles = self.scene.obstacles
+            self._placed = [(i, *obstacles[i].motion.placement(t)) for i in self._moving]  # type: ignore[union-attr]
+            self._place(self._placed)
 
-    def _place(self, poses: list[tuple[int, np.ndarray]]) -> None:  # noqa: B027
-        """Move obstacles ``i`` to world poses ``(4, 4)`` (subclasses update their geometry)."""
+    def _place(self, placed: list[tuple[int, np.ndarray, np.ndarray]]) -> None:  # noqa: B027
+        """Move each obstacle ``i`` of ``(i, R, p)`` to rotation ``R`` and origin ``p`` [m].
+
+        Subclasses update their geometry; ``R`` is (3, 3), ``p`` (3,).
+        """
 
     def obstacle_poses(self) -> np.ndarray:
         """World pose of every obstacle frame at :attr:`time`, shape (O, 4, 4)."""
-        return self._poses.copy()
+        poses = self._poses0.copy()
+        for i, R, p in self._placed:
+            poses[i, :3, :3], poses[i, :3, 3] = R, p
+        return poses
 
     @abstractmethod
     def ee_position(self, q: np.ndarray) -> np.ndarray:

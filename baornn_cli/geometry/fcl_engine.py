@@ -37,8 +37,10 @@ class FclEngine(Engine):
                 kept = zip(candidates, d.tolist(), strict=True)
                 self.self_pairs = [p for p, di in kept if di > 0]
 
-    def _place(self, poses: list[tuple[int, np.ndarray]]) -> None:
-        for i, T in poses:
+    def _place(self, placed: list[tuple[int, np.ndarray, np.ndarray]]) -> None:
+        for i, R, p in placed:
+            T = np.eye(4)
+            T[:3, :3], T[:3, 3] = R, p
             self.world.set_pose(i, T)
 
     def _links(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -81,7 +81,6 @@ class Motion:
     files: tuple[Path, ...] = ()
     _fast: tuple[Any, ...] | None = field(default=None, repr=False, compare=False)
     _spinning: bool = field(default=False, repr=False, compare=False)
-    _still: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         # Plain-float copies of a polyline's or circle's data: a pose per control step then
@@ -95,9 +94,6 @@ class Motion:
             fast = ("circle", c, a, b, curve.radius, curve.omega, curve.phase)
         object.__setattr__(self, "_fast", fast)
         object.__setattr__(self, "_spinning", bool(np.any(self.spin)))
-        still = np.eye(4)  # the pose without its origin, when the frame does not turn
-        still[:3, :3] = self.rotation
-        object.__setattr__(self, "_still", still)
 
     def origin(self, t: float) -> np.ndarray:
         """World position of the obstacle origin at time ``t`` [s], shape (3,) [m]."""
@@ -125,14 +121,19 @@ class Motion:
             (p[0] + f * (q[0] - p[0]), p[1] + f * (q[1] - p[1]), p[2] + f * (q[2] - p[2]))
         )
 
+    def placement(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Rotation (3, 3) and origin (3,) [m] of the obstacle frame at time ``t`` [s].
+
+        Without a spin the rotation is the one array :attr:`rotation` (do not modify it).
+        """
+        if self._spinning:
+            return axis_angle_matrix(self.spin * float(t)) @ self.rotation, self.origin(t)
+        return self.rotation, self.origin(t)
+
     def pose(self, t: float) -> np.ndarray:
         """World pose of the obstacle frame at time ``t`` [s], shape (4, 4)."""
-        if self._spinning:
-            T = np.eye(4)
-            T[:3, :3] = axis_angle_matrix(self.spin * float(t)) @ self.rotation
-        else:
-            T = self._still.copy()  # type: ignore[union-attr]
-        T[:3, 3] = self.origin(t)
+        T = np.eye(4)
+        T[:3, :3], T[:3, 3] = self.placement(t)
         return T
 
 

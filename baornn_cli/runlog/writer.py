@@ -14,7 +14,7 @@ foxglove-sdk raw-bytes channel ``log`` ~1.1 µs per message, the pure-Python
 (a ``Channel`` with a ``Schema``), so every topic goes through it, in one private
 ``Context`` per recorder (no global state; several recorders per process work).
 Message bytes are hand-packed (:mod:`~baornn_cli.runlog.step_encode`,
-:mod:`~baornn_cli.runlog.foxwire`): ~1.4 µs per step message versus ~2.7 µs for a reused
+:mod:`~baornn_cli.runlog.foxwire`): ~1 µs per step message versus ~2.7 µs for a reused
 generated message. Chunks are zstd level 1 (~10% faster than the default at ~5% larger
 files), compressed by one zstd worker thread, in chunks of 4 MiB (:data:`CHUNK_SIZE`; a
 chunk also closes at every flush, below). Measured side by side on the default circle
