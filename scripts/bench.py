@@ -24,7 +24,8 @@ Variants, run interleaved in one process (one run of each per repeat and world):
   ratio is to the straightforward loop's mean over the same first steps;
 - ``straightforward``: Algorithm 1 written plainly below on the coal engine: every step
   ``g_k`` from scratch, two antennae, the candidate (four ``objective.state`` calls), no
-  cache, no link distances, no recording. It follows :func:`simulate`'s trajectory to
+  cache, no link distances, no recording (the engine's own reuse of a query at the ``q`` it
+  just queried spares it the ``g_k`` query after an accepted step). It follows :func:`simulate`'s trajectory to
   rounding (coal's distances depend on the order of queries at ~1e-16 m, so not bitwise;
   the largest difference of the final configurations to ``coal``'s is printed).
 
