@@ -25,9 +25,10 @@ Variants, run interleaved in one process (one run of each per repeat and world):
 - ``straightforward``: Algorithm 1 written plainly below on the coal engine: every step
   ``g_k`` from scratch, two antennae, the candidate (four ``objective.state`` calls), no
   cache, no link distances, no recording (the engine's own reuse of a query at the ``q`` it
-  just queried spares it the ``g_k`` query after an accepted step). It follows :func:`simulate`'s trajectory to
-  rounding (coal's distances depend on the order of queries at ~1e-16 m, so not bitwise;
-  the largest difference of the final configurations to ``coal``'s is printed).
+  just queried spares it the ``g_k`` query after an accepted step). It follows
+  :func:`simulate`'s trajectory to rounding (coal's distances depend on the order of queries
+  at ~1e-16 m, so not bitwise; the largest difference of the final configurations to
+  ``coal``'s is printed).
 
 Per-step time = wall time from one step to the next: the loop, controller and recorder (a
 :class:`TimingSink` stamps each step; the straightforward loop stamps each iteration).
