@@ -454,22 +454,27 @@ def test_culled_self_minimum_is_the_minimum_of_all_pairs(robot):
         assert d_self == pytest.approx(full.self_distances(q).min(), abs=1e-10)
 
 
+@pytest.mark.parametrize("self_collision", [False, True], ids=["obstacles", "and-self"])
 @pytest.mark.parametrize("scene_name", ["arch", "two_obstacles"])
-def test_near_set_minimum_is_the_minimum_of_all_pairs(robot, scene_name):
+def test_near_set_minimum_is_the_minimum_of_all_pairs(robot, scene_name, self_collision):
     """With many pairs the coal engine's evaluate queries a near set; its d_min and link are
-    the minimum over every pair, step after step of a random walk with jumps."""
+    the minimum over every pair, step after step of a random walk with jumps; with the self
+    pairs culled too (each culling keeps its own state), d_self is theirs."""
     scene = load_scene(SCENES / f"{scene_name}.yaml")
-    engine = make_engine("coal", robot, scene)
+    engine = make_engine("coal", robot, scene, self_collision=self_collision)
+    full = make_engine("coal", robot, Scene(()), self_collision=self_collision)
     assert engine._cull  # the near set is in use in these worlds
     rng = np.random.default_rng(7)
     q = robot.home.copy()
     for step in range(600):
         sigma = 0.02 if step % 100 else 0.5
         q = np.clip(q + rng.normal(0, sigma, robot.n_joints), robot.lower, robot.upper)
-        _, d, link, _ = engine.evaluate(q)
+        _, d, link, d_self = engine.evaluate(q)
         table = engine.distance_table(q)
         assert d == pytest.approx(table.min(), abs=1e-12)
         assert table[link].min() == pytest.approx(d, abs=1e-12)
+        if self_collision:
+            assert d_self == pytest.approx(full.self_distances(q).min(), abs=1e-10)
 
 
 @pytest.mark.parametrize("world", ["moving", "arch", "points", "self"])

@@ -119,8 +119,8 @@ class CullingMixin:
         best = pin.computeDistance(geometry, sdata, index[k]).min_distance
         if self._ref_second - self._self_Bmax @ dq > best + SELF_MARGIN:
             return best  # no other pair can be closer (one bound for all of them)
-        self._misses += 1
-        if self._misses >= SELF_STALE:  # the reference is far: all pairs, new reference
+        self._self_misses += 1
+        if self._self_misses >= SELF_STALE:  # the reference is far: all pairs, new reference
             pin.computeDistances(geometry, sdata)
             self._set_reference(q)
             return float(self._ref_d[self._ref_k])
@@ -139,7 +139,7 @@ class CullingMixin:
         order = np.argsort(self._ref_d)
         self._ref_k = int(order[0])
         self._ref_second = float(self._ref_d[order[1]]) if len(order) > 1 else math.inf
-        self._misses = 0
+        self._self_misses = 0
 
     # -------------------------------------------------------------- near set
     def _init_near_set(self, robot: Robot, n_obstacle_pairs: int, moving_parts: set[int]) -> None:
@@ -160,7 +160,7 @@ class CullingMixin:
             self._near_q = np.array(robot.home, dtype=float)
             self._far = -math.inf  # the first evaluation selects the near set
         # Consecutive near-set re-selections, and evaluations left that query all pairs.
-        self._misses = self._rest = 0
+        self._near_misses = self._rest = 0
 
     def _near_query(self, q: np.ndarray) -> tuple[int, float]:
         """The closest link-obstacle pair and its distance at ``q``, by the near set."""
@@ -168,11 +168,11 @@ class CullingMixin:
         k = pin.computeDistances(self.model, self._data, self.geometry, self._ndata, q)
         d = self._nresults[k].min_distance if k < n else math.inf
         if self._far - self._cull_A @ np.abs(q - self._near_q) > d + CULL_EPS:
-            self._misses = 0
+            self._near_misses = 0
             return k, d  # every culled pair is provably farther
-        self._misses += 1
-        if self._misses >= CULL_MISSES:  # far-apart queries (sampling): all pairs for a while
-            self._misses, self._rest = 0, CULL_PAUSE
+        self._near_misses += 1
+        if self._near_misses >= CULL_MISSES:  # far-apart queries (sampling): all pairs for a while
+            self._near_misses, self._rest = 0, CULL_PAUSE
         # Re-select: all pairs at q; the near set is those within CULL_MARGIN of the closest.
         k = self._query(q)
         d = self._results[k].min_distance if k < n else math.inf
