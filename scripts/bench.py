@@ -24,8 +24,8 @@ Variants, run interleaved in one process (one run of each per repeat and world):
   ratio is to the straightforward loop's mean over the same first steps;
 - ``straightforward``: Algorithm 1 written plainly below on the coal engine: every step
   ``g_k`` from scratch, two antennae, the candidate (four ``objective.state`` calls), no
-  cache, no link distances, no recording (the engine's own reuse of a query at the ``q`` it
-  just queried spares it the ``g_k`` query after an accepted step). It follows
+  cache, no link distances, no recording (``engine.forget()`` before ``g_k``'s: the engine's
+  reuse of a query at the ``q`` it just queried is a cache too). It follows
   :func:`simulate`'s trajectory to rounding (coal's distances depend on the order of queries
   at ~1e-16 m, so not bitwise; the largest difference of the final configurations to
   ``coal``'s is printed).
@@ -135,6 +135,7 @@ def run_straightforward(exp: Experiment) -> tuple[np.ndarray, np.ndarray]:
     for k, x_ref in enumerate(x_refs):
         if engine.moving:
             engine.set_time(float(exp.times[k]))
+        engine.forget()  # g_k by a query too (after an accepted step the engine would reuse one)
         g_k = objective.value(objective.state(q), x_ref)
         lam = c1 * math.sqrt(g_k) if math.isfinite(g_k) else 0.0
         b = rng.standard_normal(len(q))

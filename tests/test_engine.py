@@ -780,3 +780,27 @@ def test_unknown_engine_is_a_config_error_naming_the_allowed_ones() -> None:
     message = str(err.value)
     assert "nope" in message
     assert all(name in message for name in ENGINES)
+
+
+def test_evaluate_reuses_a_query_at_the_same_q_unless_forgotten(monkeypatch) -> None:
+    """A second evaluate at the q just queried makes no computeDistances call (same answer);
+    after forget() it queries again; a query elsewhere in between means a new one at q."""
+    import pinocchio as pin
+
+    engine = make_engine("coal", load_robot(), load_scene(None))
+    calls = []
+    compute = pin.computeDistances
+
+    def counted(*args: object) -> int:
+        calls.append(len(args))
+        return compute(*args)
+
+    monkeypatch.setattr(pin, "computeDistances", counted)
+    q = engine.robot.home + 0.1
+    first = engine.evaluate(q)
+    assert engine.evaluate(q.copy()) == first and len(calls) == 1  # by value, not identity
+    engine.forget()
+    assert engine.evaluate(q) == first and len(calls) == 2
+    engine.evaluate(q + 0.01)
+    again = engine.evaluate(q)  # a new query (GJK starts from the last one's guess: to 1e-12)
+    assert len(calls) == 4 and again[1] == pytest.approx(first[1], abs=1e-12)

@@ -121,7 +121,7 @@ class Objective:
         feasible = (not self._constraint or d > self._dmin) and (
             not self._self or d_self > self._dself_min
         )
-        return _new_state((q, tuple(x_ee.tolist()), d, link, penalty, feasible, d_self))
+        return _new_state((q, x_ee, d, link, penalty, feasible, d_self))
 
     @staticmethod
     def tracking(state: State, x_ref: Sequence[float]) -> float:

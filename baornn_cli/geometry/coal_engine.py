@@ -117,7 +117,9 @@ class CoalEngine(CullingMixin, Engine):
         # Proxies of each pair's result, held in a list: they stay live (each query updates
         # them in place), and reading them costs a tenth of indexing the bound vector.
         self._results = list(self._gdata.distanceResults)[:n_obstacle_pairs]
-        self._ee_placed = self._gdata.oMg[self._ee_geom]  # live, as the results
+        # The end effector's position, a live view (each query updates it in place, as the
+        # results); read as floats at once.
+        self._ee_placed = self._gdata.oMg[self._ee_geom].translation
         self._self_results = list(self._sdata.distanceResults)[n_obstacle_pairs:]
         self._pair_link = pair_link
         self._n_pairs = n_obstacle_pairs
@@ -152,6 +154,9 @@ class CoalEngine(CullingMixin, Engine):
             for part in self._obstacle_parts[i]:
                 part.placement = M
 
+    def forget(self) -> None:  # noqa: D102
+        self._queried = None
+
     def _self_query(self) -> int:
         """Every self pair's distance at the FK of the last query; the closest pair's index."""
         pin.updateGeometryPlacements(self.model, self._data, self.geometry, self._sdata)
@@ -161,12 +166,12 @@ class CoalEngine(CullingMixin, Engine):
         pin.forwardKinematics(self.model, self._data, q)
         return pin.updateFramePlacement(self.model, self._data, self._ee).translation
 
-    def evaluate(self, q: np.ndarray) -> tuple[np.ndarray, float, int, float]:  # noqa: D102
+    def evaluate(self, q: np.ndarray) -> tuple[tuple[float, ...], float, int, float]:  # noqa: D102
         # The hot path (three calls a control step): one C++ call and three reads.
         n = self._n_pairs
         if self._cull and not self._rest:
             k, d = self._near_query(q)
-            x_ee = self._ee_near.translation
+            x_ee = tuple(self._ee_near.tolist())
         else:
             if self._rest:
                 self._rest -= 1
@@ -178,7 +183,7 @@ class CoalEngine(CullingMixin, Engine):
                 )
             k = self._k
             d = self._results[k].min_distance if k < n else math.inf
-            x_ee = self._ee_placed.translation
+            x_ee = tuple(self._ee_placed.tolist())
         d_self = self._self_min(q) if self._self_on else math.inf
         if k < n and d <= self._static[0]:  # else every pair is static
             return x_ee, d, self._pair_link[k], d_self

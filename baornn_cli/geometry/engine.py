@@ -165,6 +165,12 @@ class Engine(ABC):
         Subclasses update their geometry; ``R`` is (3, 3), ``p`` (3,).
         """
 
+    def forget(self) -> None:  # noqa: B027
+        """Forget the last query, so that the next one at any ``q`` is computed afresh.
+
+        Results are the same either way; a benchmark of a loop without reuse calls this.
+        """
+
     def obstacle_poses(self) -> np.ndarray:
         """World pose of every obstacle frame at :attr:`time`, shape (O, 4, 4)."""
         poses = self._poses0.copy()
@@ -177,14 +183,15 @@ class Engine(ABC):
         """End-effector position [m], shape (3,), for joint values ``q``, shape (m,)."""
 
     @abstractmethod
-    def evaluate(self, q: np.ndarray) -> tuple[np.ndarray, float, int, float]:
+    def evaluate(self, q: np.ndarray) -> tuple[tuple[float, ...], float, int, float]:
         """End effector, minimum link–obstacle distance and minimum self distance in one query.
 
         Args:
             q: Joint values [rad or m], shape (m,).
 
         Returns:
-            ``(x_ee (3,), d_min, link, d_self)``: end-effector position [m], the smallest
+            ``(x_ee, d_min, link, d_self)``: end-effector position [m] as three floats (what
+            the objective's tracking term takes), the smallest
             distance between a collision link and an obstacle part [m], its link index
             (``(inf, -1)`` without obstacles or links), and the smallest distance over
             :attr:`self_pairs` [m] (``inf`` when self-collision is off or there are no pairs).

@@ -50,11 +50,11 @@ class FclEngine(Engine):
     def ee_position(self, q: np.ndarray) -> np.ndarray:  # noqa: D102
         return self._links(q)[1]
 
-    def evaluate(self, q: np.ndarray) -> tuple[np.ndarray, float, int, float]:  # noqa: D102
+    def evaluate(self, q: np.ndarray) -> tuple[tuple[float, ...], float, int, float]:  # noqa: D102
         T, x_ee = self._links(q)
         d, link = self.world.min_distance(T)
         d_self = self.world.self_min_distance(T, self.self_pairs) if self.self_pairs else math.inf
-        return x_ee, d, link, d_self
+        return tuple(x_ee.tolist()), d, link, d_self
 
     def distance_table(self, q: np.ndarray) -> np.ndarray:  # noqa: D102
         d = self.world.part_distances(self._links(q)[0])
