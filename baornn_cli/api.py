@@ -139,7 +139,7 @@ def run(
         BaornnError: The log could not be written (e.g. the disk is full).
 
     """
-    from baornn_cli.runlog.reader import read_run
+    from baornn_cli.runlog.reader import read_result
     from baornn_cli.sim.loop import prepare
     from baornn_cli.sim.runner import default_output, record_run
 
@@ -152,8 +152,8 @@ def run(
     with _ctrl_c_stops() as stop:
         result = record_run(exp, path, force=force, command_line=[f"{SOURCE[:-1]}{args})"],
                             should_stop=stop.is_set)  # fmt: skip
-    log = read_run(path)
-    return RunOutcome(path, result.status, result.steps, dict(log.result or {}), cfg, exp.warnings)
+    summary = read_result(path) or {}
+    return RunOutcome(path, result.status, result.steps, summary, cfg, exp.warnings)
 
 
 def read_steps(path: Path | str) -> pl.DataFrame:

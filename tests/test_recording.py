@@ -22,7 +22,7 @@ from scipy.spatial.transform import Rotation
 
 from baornn_cli.errors import OutputExistsError, RunLogError
 from baornn_cli.runlog.proto import step_message_class
-from baornn_cli.runlog.reader import read_run, repair
+from baornn_cli.runlog.reader import read_result, read_run, repair
 from baornn_cli.runlog.step_decode import decode_steps
 from baornn_cli.runlog.step_encode import StepEncoder
 from baornn_cli.runlog.writer import T0_NS, Recorder, StaticScene
@@ -391,3 +391,18 @@ def test_recorder_rejects_vectors_it_cannot_pack_as_float64(tmp_path: Path) -> N
     rec.write_step(**v)
     rec.close("complete")
     assert len(decoded(tmp_path / "r.mcap", "/baornn/step")) == 1
+
+
+@pytest.mark.parametrize("fraction", [1.0, 0.999, 0.5])
+def test_read_result_is_read_runs_result(chunked_file: Path, tmp_path: Path,
+                                         fraction: float) -> None:  # fmt: skip
+    """read_result (the summary's metadata index: no message read) gives read_run's result,
+    for a complete log and, read front to back, for torn ones (cut in the summary: the
+    result, written before it, is still there; cut in the data: no result)."""
+    data = chunked_file.read_bytes()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[: int(len(data) * fraction)])
+    want = read_run(cut).result
+    assert read_result(cut) == want
+    assert (want is None) == (fraction == 0.5)
+    assert want is None or want["note"] == "synthetic"

@@ -5,6 +5,8 @@ to back with the ``mcap`` non-seeking stream reader, so neither summary nor foot
 a file cut at any byte (a SIGKILLed run, a full disk) yields every record before the tear,
 then None. :func:`read_run` (the steps and metadata), :func:`repair` and
 :func:`baornn_cli.runlog.frames.read_frames` (``/tf`` and the scene) all read through it.
+The one exception is :func:`read_result`: a complete log's summary indexes its metadata, so
+the result of a run just written is read without decompressing its messages.
 
 Step messages are decoded with the generated ``baornn.Step`` class into preallocated numpy
 columns (see :func:`baornn_cli.runlog.step_decode.decode_steps`), then one polars frame whose
@@ -95,6 +97,29 @@ def records(path: Path | str) -> Iterator[McapRecord | None]:
             footer = False
         if not footer:
             yield None
+
+
+def read_result(path: Path | str) -> dict[str, Any] | None:
+    """Return the ``baornn.result`` metadata of the run log ``path`` (None if it has none).
+
+    Read through the summary's metadata index of a complete log (~1 ms for a 50 s run,
+    against ~0.5 s for :func:`read_run`); a log without a readable summary (torn) is read
+    front to back, as :func:`read_run` reads it.
+
+    Raises:
+        RunLogError: As :func:`read_run`.
+    """
+    from mcap.reader import make_reader
+
+    try:
+        with open(path, "rb") as f:
+            reader = make_reader(f)
+            if reader.get_summary() is not None:
+                results = (m for m in reader.iter_metadata() if m.name == RESULT_META)
+                return next((decode_meta(m.metadata) for m in results), None)
+    except Exception:  # no readable summary: read the file front to back
+        pass
+    return read_run(path).result
 
 
 def read_run(path: Path | str) -> RunLog:
