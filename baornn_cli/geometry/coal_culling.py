@@ -153,7 +153,7 @@ class CullingMixin:
                 if k not in live:
                     self._ndata.deactivateCollisionPair(k)
             self._nresults = list(self._ndata.distanceResults)[:n_obstacle_pairs]
-            self._ee_near = self._ndata.oMg[self._ee_geom].translation  # live, as _ee_placed
+            self._ee_xyz_near = self._ndata.oMg[self._ee_geom].translation  # live, as _ee_xyz
             self._near = dict.fromkeys(self._cullable, True)  # pair -> active in _ndata
             A = displacement_bounds(robot)
             self._cull_A = A[sorted({self._pair_link[i] for i in self._cullable})].max(axis=0)

@@ -73,7 +73,6 @@ class SceneEncoder:
     """
 
     def __init__(self, static: StaticScene, trail_points: int) -> None:
-        self._static = static
         # The trail: its last points' encoded bytes (a fixed-size window, 29 B a point); the
         # live entities' fields that never change are encoded once.
         self._trail, self._trail_bytes = b"", 29 * max(2, trail_points)
