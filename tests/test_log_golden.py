@@ -51,7 +51,8 @@ def log_digest(path: Path) -> dict[str, object]:
             counts[channel.topic] = counts.get(channel.topic, 0) + 1
         for rec in reader.iter_metadata():
             if rec.name == RUN_META:
-                meta = {k: v for k, v in rec.metadata.items() if k not in ("version", "command_line")}
+                skip = ("version", "command_line")
+                meta = {k: v for k, v in rec.metadata.items() if k not in skip}
     return {"messages": h.hexdigest(), "counts": counts, "run_meta": meta}
 
 
