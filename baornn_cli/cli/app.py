@@ -16,7 +16,7 @@ from typing import Annotated
 import typer
 
 from baornn_cli import __version__
-from baornn_cli.cli import inspect_cmd, report_cmds, run_cmd, sweep_cmd
+from baornn_cli.cli import export_cmd, inspect_cmd, report_cmds, run_cmd, sweep_cmd
 from baornn_cli.cli.common import EXIT_INTERRUPTED
 from baornn_cli.errors import BaornnError
 
@@ -42,6 +42,7 @@ app.command(short_help="Check a robot and scene: joints, links, distances at q."
 )
 app.command(short_help="Make a torn run log a valid, indexed MCAP file.")(report_cmds.repair)
 app.command(short_help="Print or write the Foxglove layout for run logs.")(report_cmds.layout)
+app.command(short_help="Write a run log as a ROS 2 bag (rosbag2, MCAP + CDR).")(export_cmd.export)
 app.command("write-report", hidden=True)(report_cmds.write_report)
 
 
