@@ -5,11 +5,13 @@ The directory is what ``ros2 bag record`` leaves.
 CDR comes from the ``mcap_ros2`` library (``mcap-ros2-support``): each topic's encoder is the
 library's ``serialize_dynamic`` of the type's full ``ros2msg`` definition
 (:func:`baornn_cli.runlog.ros2_msgs.full_text`), the very function its ``Writer`` uses, so no
-byte of CDR is packed here. What that ``Writer`` cannot express is done the plain way, with the
-``mcap`` writer underneath it: it registers channels without metadata, while rosbag2 keeps
-each topic's ``offered_qos_profiles`` (a YAML string) in its channel's metadata, and that is
-what ``ros2 bag play`` offers late subscribers (``/robot_description`` transient-local);
-and it knows nothing of ``metadata.yaml``, written here from the counts and times of the
+byte of CDR is packed here. What that ``Writer`` cannot express is done the plain way: it
+registers channels without metadata, while rosbag2 keeps each topic's ``offered_qos_profiles``
+(a YAML string) in its channel's metadata, and that is what ``ros2 bag play`` offers late
+subscribers (``/robot_description`` transient-local). So the MCAP file is written by the
+recorder's writer, foxglove-sdk (profile ``ros2``; channels with metadata; ~1 µs a message
+against ~12 µs for ``mcap.writer.Writer.add_message``, which ``mcap_ros2.writer`` uses: 2.4 s
+of a full circle's 205,000 messages). And ``mcap_ros2`` knows nothing of ``metadata.yaml``, written here from the counts and times of the
 messages written (rosbag2 ``version: 8``: the QoS enums as numbers, which every reader from
 Humble on accepts). ``type_description_hash`` is left empty, as rosbag2 leaves it for types
 whose description it does not know (computing REP 2011 hashes would need the IDL).
@@ -22,9 +24,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import foxglove
 import yaml
-from mcap.writer import CompressionType, Writer
-from mcap_ros2 import __version__ as mcap_ros2_version
+from foxglove.mcap import MCAPCompression, MCAPWriteOptions
 from mcap_ros2._dynamic import serialize_dynamic  # the encoder factory of mcap_ros2.writer
 
 from baornn_cli.runlog.ros2_msgs import full_text, ros_type
@@ -65,7 +67,6 @@ class _Topic:
     name: str
     type: str
     qos: str
-    channel: int
     encode: Callable[[Any], bytes]
     count: int = 0
 
@@ -85,10 +86,15 @@ class BagWriter:
     ) -> None:
         self.dir = Path(bag_dir)
         self.file_name = file_name
-        self._f = open(self.dir / self.file_name, "wb")  # noqa: SIM115 (closed in close())
-        self._mcap = Writer(self._f, chunk_size=4 << 20, compression=CompressionType.ZSTD)
-        self._mcap.start(profile="ros2", library=f"baornn mcap-ros2-support/{mcap_ros2_version}")
-        self._schemas: dict[str, tuple[int, Callable[[Any], bytes]]] = {}
+        self._ctx = foxglove.Context()
+        opts = MCAPWriteOptions(
+            compression=MCAPCompression.Zstd, compression_level=1, chunk_size=4 << 20,
+            profile="ros2",
+        )  # fmt: skip
+        self._mcap = foxglove.open_mcap(
+            self.dir / self.file_name, context=self._ctx, writer_options=opts
+        )
+        self._schemas: dict[str, tuple[foxglove.Schema, Callable[[Any], bytes]]] = {}
         self._topics: dict[str, _Topic] = {}
         self._t_min: int | None = None
         self._t_max: int | None = None
@@ -102,18 +108,19 @@ class BagWriter:
         if msg_type not in self._schemas:
             ros = ros_type(msg_type)
             text = full_text(msg_type)
-            sid = self._mcap.register_schema(ros, "ros2msg", text.encode())
-            self._schemas[msg_type] = (sid, serialize_dynamic(ros, text)[ros])
-        sid, encode = self._schemas[msg_type]
+            schema = foxglove.Schema(name=ros, encoding="ros2msg", data=text.encode())
+            self._schemas[msg_type] = (schema, serialize_dynamic(ros, text)[ros])
+        schema, encode = self._schemas[msg_type]
         qos = qos_profile(latched)
-        channel = self._mcap.register_channel(
-            name, "cdr", sid, {"offered_qos_profiles": qos, "topic_type_hash": ""}
-        )
-        topic = self._topics[name] = _Topic(name, ros_type(msg_type), qos, channel, encode)
-        add = self._mcap.add_message
+        channel = foxglove.Channel(
+            name, schema=schema, message_encoding="cdr", context=self._ctx,
+            metadata={"offered_qos_profiles": qos, "topic_type_hash": ""},
+        )  # fmt: skip
+        topic = self._topics[name] = _Topic(name, ros_type(msg_type), qos, encode)
+        log = channel.base.log  # raw bytes, as the recorder logs them
 
         def write(msg: Any, ns: int) -> None:
-            add(channel, ns, encode(msg), ns, topic.count)
+            log(encode(msg), ns)
             topic.count += 1
             self._span(ns)
 
@@ -131,8 +138,7 @@ class BagWriter:
 
     def close(self) -> dict[str, Any]:
         """Finish the MCAP file and write ``metadata.yaml``; return its content."""
-        self._mcap.finish()
-        self._f.close()
+        self._mcap.close()
         start = self._t_min or 0
         duration = (self._t_max or 0) - start
         total = sum(t.count for t in self._topics.values())
