@@ -17,7 +17,7 @@ added to the schema appears as a column without a change here.
 from __future__ import annotations
 
 import json
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -122,8 +122,13 @@ def read_result(path: Path | str) -> dict[str, Any] | None:
     return read_run(path).result
 
 
-def read_run(path: Path | str) -> RunLog:
+def read_run(path: Path | str, also: Callable[[McapRecord], None] | None = None) -> RunLog:
     """Read the run log ``path``: metadata, result and every complete step.
+
+    Args:
+        path: The run log.
+        also: Called with every record but the step messages, in file order: another reader
+            of the same pass (the ROS 2 export reads ``/tf`` and the scene so).
 
     Raises:
         RunLogError: Not an MCAP file (or not readable), or neither a ``/baornn/step``
@@ -140,10 +145,13 @@ def read_run(path: Path | str) -> RunLog:
     for record in records(path):
         if record is None:
             torn = True
-        elif isinstance(record, Message):
-            if record.channel_id in step_channels:
-                payloads.append(record.data)
-        elif isinstance(record, Channel) and record.topic == STEP_TOPIC:
+            continue
+        if isinstance(record, Message) and record.channel_id in step_channels:
+            payloads.append(record.data)
+            continue
+        if also is not None:
+            also(record)
+        if isinstance(record, Channel) and record.topic == STEP_TOPIC:
             step_channels.add(record.id)
         elif isinstance(record, Metadata):
             if record.name == RUN_META:

@@ -1,20 +1,21 @@
 """Write a rosbag2 bag: one MCAP file (storage ``mcap``, serialization ``cdr``), metadata.yaml.
 
-The directory is what ``ros2 bag record`` leaves.
+The directory is what ``ros2 bag record`` leaves. CDR comes from the ``mcap_ros2`` library
+(``mcap-ros2-support``): each topic's encoder is the library's ``serialize_dynamic`` of the
+type's full ``ros2msg`` definition (:func:`baornn_cli.runlog.ros2_msgs.full_text`), the very
+function its ``Writer`` uses, so no byte of CDR is packed here.
 
-CDR comes from the ``mcap_ros2`` library (``mcap-ros2-support``): each topic's encoder is the
-library's ``serialize_dynamic`` of the type's full ``ros2msg`` definition
-(:func:`baornn_cli.runlog.ros2_msgs.full_text`), the very function its ``Writer`` uses, so no
-byte of CDR is packed here. What that ``Writer`` cannot express is done the plain way: it
-registers channels without metadata, while rosbag2 keeps each topic's ``offered_qos_profiles``
-(a YAML string) in its channel's metadata, and that is what ``ros2 bag play`` offers late
-subscribers (``/robot_description`` transient-local). So the MCAP file is written by the
-recorder's writer, foxglove-sdk (profile ``ros2``; channels with metadata; ~1 µs a message
-against ~12 µs for ``mcap.writer.Writer.add_message``, which ``mcap_ros2.writer`` uses: 2.4 s
-of a full circle's 205,000 messages). And ``mcap_ros2`` knows nothing of ``metadata.yaml``, written here from the counts and times of the
-messages written (rosbag2 ``version: 8``: the QoS enums as numbers, which every reader from
-Humble on accepts). ``type_description_hash`` is left empty, as rosbag2 leaves it for types
-whose description it does not know (computing REP 2011 hashes would need the IDL).
+What that ``Writer`` cannot express is done the plain way. It registers channels without
+metadata, while rosbag2 keeps each topic's ``offered_qos_profiles`` (a YAML string) in its
+channel's metadata, and that is what ``ros2 bag play`` offers late subscribers
+(``/robot_description`` transient-local). So the MCAP file is written by the recorder's
+writer, foxglove-sdk (profile ``ros2``, channels with metadata; ~1 µs a message against
+~12 µs for ``mcap.writer.Writer.add_message``, which ``mcap_ros2.writer`` calls: 2.4 s of a
+full circle's 205,000 messages). And it knows nothing of ``metadata.yaml``: that is written
+here from the counts and times of the messages written (rosbag2 ``version: 8``: QoS enums as
+numbers, which every reader from Humble on accepts). ``type_description_hash`` is left
+empty, as rosbag2 leaves it for types it has no description of (a REP 2011 hash needs the
+type's IDL description).
 """
 
 from __future__ import annotations

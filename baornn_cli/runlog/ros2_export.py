@@ -2,8 +2,8 @@
 
 A second writer beside the recorder: it reads the log (steps through
 :func:`baornn_cli.runlog.reader.read_run`, so fields added to ``baornn.Step`` arrive as
-columns; ``/tf``, the scene and the attachments through
-:func:`baornn_cli.runlog.ros2_source.read_foxglove_side`) and writes, with
+columns; ``/tf``, the scene and the attachments in the same pass through
+:class:`baornn_cli.runlog.ros2_source.FoxgloveReader`) and writes, with
 :class:`baornn_cli.runlog.ros2_bag.BagWriter`, the standard ROS 2 types:
 
 - ``/joint_states`` (``sensor_msgs/JointState``): every step, or the steps that start a period
@@ -39,7 +39,7 @@ from baornn_cli import __version__
 from baornn_cli.errors import ConfigError, OutputExistsError, RunLogError
 from baornn_cli.runlog.reader import read_run
 from baornn_cli.runlog.ros2_bag import BagWriter
-from baornn_cli.runlog.ros2_source import IDENTITY, FoxgloveSide, Transform, read_foxglove_side
+from baornn_cli.runlog.ros2_source import IDENTITY, FoxgloveReader, FoxgloveSide, Transform
 
 __all__ = ["METRIC_FIELDS", "ExportResult", "export_ros2", "step_rows", "tf_frame"]
 
@@ -128,10 +128,11 @@ def export_ros2(
     if rate_hz is not None and not (math.isfinite(rate_hz) and rate_hz > 0):
         raise ConfigError(f"--rate: {rate_hz} is out of range (allowed: finite > 0 [Hz])")
     log_path, out = Path(log_path), Path(out)
-    log = read_run(log_path)
+    fox = FoxgloveReader()
+    log = read_run(log_path, also=fox)  # one pass for the steps and the Foxglove side
     if not log.meta.get("joint_names"):
         raise RunLogError(f"{log_path}: baornn.run: no joint_names (not a baornn run log)")
-    side = read_foxglove_side(log_path)
+    side = fox.side
     _prepare_dir(out, overwrite)
     tmp = out.with_name(out.name + ".partial")
     shutil.rmtree(tmp, ignore_errors=True)

@@ -1,24 +1,23 @@
 """What the ROS 2 export reads of a run log's Foxglove side: ``/tf``, the scene, attachments.
 
-One front-to-back pass through :func:`baornn_cli.runlog.reader.records` (so a torn log yields
-what it holds up to the tear); ``foxglove.FrameTransforms`` and ``foxglove.SceneUpdate`` are
-decoded with the ``mcap_protobuf`` decoder of each channel's schema and returned as plain
-tuples and numpy arrays, transforms as logged (parent, child, translation, quaternion).
+:class:`FoxgloveReader` takes the records of the pass that
+:func:`baornn_cli.runlog.reader.read_run` makes (so a torn log yields what it holds up to the
+tear). ``foxglove.FrameTransforms`` and ``foxglove.SceneUpdate`` are decoded with the
+``mcap_protobuf`` decoder of each channel's schema and kept as plain tuples and numpy arrays,
+transforms as logged (parent, child, translation, quaternion).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 import numpy as np
-from mcap.records import Attachment, Channel, Message, Schema
+from mcap.records import Attachment, Channel, McapRecord, Message, Schema
 from mcap_protobuf.decoder import DecoderFactory
 
 from baornn_cli.runlog.frames import SCENE_SCHEMA, TF_SCHEMA
 from baornn_cli.runlog.proto import LIVE_TOPIC
-from baornn_cli.runlog.reader import records
 
 #: One transform as logged: parent, child, (x, y, z, qx, qy, qz, qw) [m, unit quaternion].
 Transform = tuple[str, str, tuple[float, ...]]
@@ -97,49 +96,51 @@ def _shapes(entity: Any) -> list[Shape]:
     return out
 
 
-def read_foxglove_side(path: Path | str) -> FoxgloveSide:
-    """Read ``/tf``, the static scene, the closest-point segments and the attachments.
+class FoxgloveReader:
+    """Collects a :class:`FoxgloveSide` from a run log's records, fed one by one (file order).
 
-    Raises:
-        RunLogError: The file cannot be read as MCAP (see
-            :func:`~baornn_cli.runlog.reader.records`).
+    A callable, so :func:`baornn_cli.runlog.reader.read_run` can feed it in its own pass.
     """
-    side = FoxgloveSide()
-    factory = DecoderFactory()
-    schemas: dict[int, Schema] = {}
-    decoders: dict[int, tuple[str, Any]] = {}  # channel id -> (kind, decode)
-    seen: set[str] = set()
-    for record in records(path):
+
+    def __init__(self) -> None:
+        self.side = FoxgloveSide()
+        self._factory = DecoderFactory()
+        self._schemas: dict[int, Schema] = {}
+        self._decoders: dict[int, tuple[str, Any]] = {}  # channel id -> (kind, decode)
+        self._seen: set[str] = set()
+
+    def __call__(self, record: McapRecord) -> None:
+        """Take one record of the log."""
         if isinstance(record, Message):
-            if record.channel_id not in decoders:
-                continue
-            kind, decode = decoders[record.channel_id]
-            msg = decode(record.data)
-            if kind == "tf":
-                tfs = [(tf.parent_frame_id, tf.child_frame_id, _transform(tf))
-                       for tf in msg.transforms]  # fmt: skip
-                side.tf.append((record.log_time, tfs))
-            elif kind == "live":
-                for ent in msg.entities:
-                    if ent.id == "closest" and ent.lines and len(ent.lines[0].points) >= 2:
-                        a, b = _xyz(ent.lines[0].points[:2])
-                        side.closest.append((record.log_time, a, b, ent.frame_id))
-            else:
-                for ent in msg.entities:
-                    if ent.id not in seen:
-                        seen.add(ent.id)
-                        side.shapes.extend(_shapes(ent))
+            if record.channel_id in self._decoders:
+                kind, decode = self._decoders[record.channel_id]
+                self._message(kind, record.log_time, decode(record.data))
         elif isinstance(record, Schema):
-            schemas[record.id] = record
+            self._schemas[record.id] = record
         elif isinstance(record, Channel):
-            schema = schemas.get(record.schema_id)
+            schema = self._schemas.get(record.schema_id)
             if schema is not None and schema.name in (TF_SCHEMA, SCENE_SCHEMA):
-                decode = factory.decoder_for(record.message_encoding, schema)
+                decode = self._factory.decoder_for(record.message_encoding, schema)
                 kind = "tf" if schema.name == TF_SCHEMA else "scene"
-                decoders[record.id] = ("live" if record.topic == LIVE_TOPIC else kind, decode)
+                self._decoders[record.id] = ("live" if record.topic == LIVE_TOPIC else kind, decode)
         elif isinstance(record, Attachment):
-            side.attachments[record.name] = record.data
-    return side
+            self.side.attachments[record.name] = record.data
+
+    def _message(self, kind: str, ns: int, msg: Any) -> None:
+        side = self.side
+        if kind == "tf":
+            side.tf.append((ns, [(tf.parent_frame_id, tf.child_frame_id, _transform(tf))
+                                 for tf in msg.transforms]))  # fmt: skip
+        elif kind == "live":
+            for ent in msg.entities:
+                if ent.id == "closest" and ent.lines and len(ent.lines[0].points) >= 2:
+                    a, b = _xyz(ent.lines[0].points[:2])
+                    side.closest.append((ns, a, b, ent.frame_id))
+        else:
+            for ent in msg.entities:
+                if ent.id not in self._seen:
+                    self._seen.add(ent.id)
+                    side.shapes.extend(_shapes(ent))
 
 
 def _transform(tf: Any) -> tuple[float, ...]:
