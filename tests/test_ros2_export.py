@@ -403,3 +403,25 @@ def test_cli_bad_input_is_one_line_exit_2(circle, tmp_path: Path) -> None:
     assert proc.returncode == 0 and "wrote" in proc.stderr
     with Reader(bag) as r:
         assert {c.topic: c.msgcount for c in r.connections}["/joint_states"] == 26  # 0.5 s
+
+
+def test_an_orientation_reference_gives_pose_stamped(tmp_path: Path) -> None:
+    """Steps that carry ``x_ref_quat`` (x, y, z, w) give /baornn/reference as PoseStamped with
+    that orientation; without it, PointStamped (the other tests)."""
+    import polars as pl
+
+    from baornn_cli.runlog.ros2_bag import BagWriter
+    from baornn_cli.runlog.ros2_export import _write_reference
+
+    quat = [[0.0, 0.0, np.sin(0.1 * k), np.cos(0.1 * k)] for k in range(3)]
+    steps = pl.DataFrame({"x_ref": [[0.1 * k, 0.2, 0.3] for k in range(3)], "x_ref_quat": quat})
+    bag = tmp_path / "oriented"
+    bag.mkdir()
+    writer = BagWriter(bag, "oriented_0.mcap")
+    _write_reference(writer, steps, np.arange(3), [10, 20, 30], "world")
+    writer.close()
+    msgs = bag_messages(bag)["/baornn/reference"]
+    assert [type(m).__name__ for _, m in msgs] == ["geometry_msgs__msg__PoseStamped"] * 3
+    o = msgs[2][1].pose.orientation
+    assert [o.x, o.y, o.z, o.w] == quat[2] and msgs[2][1].pose.position.x == 0.2
+    assert msgs[1][1].header.stamp.nanosec == 20 and msgs[1][1].header.frame_id == "world"
