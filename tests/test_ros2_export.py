@@ -373,8 +373,9 @@ def test_interrupted_and_torn_runs_export_what_they_hold(interrupted, torn) -> N
 
 
 def test_cli_bad_input_is_one_line_exit_2(circle, tmp_path: Path) -> None:
-    """An existing output without --force, a file that is not a baornn log, --rate <= 0 and an
-    unknown --to: one line, exit 2, nothing written; --force replaces a bag."""
+    """An existing output without --force, a file that is not a baornn log, --rate <= 0, an
+    unknown --to, a directory that is not a bag even with --force: one line, exit 2, nothing
+    written or removed; --force replaces a bag."""
     from test_cli import baornn, one_line_error
 
     log = circle[1]
@@ -399,6 +400,9 @@ def test_cli_bad_input_is_one_line_exit_2(circle, tmp_path: Path) -> None:
         assert "--rate" in line
     assert "--to" in one_line_error(baornn("export", str(log), "-o", str(out), "--to", "ros1"))
     assert not out.exists()
+    keep = write_file(tmp_path / "mine", "notes.txt", "mine")  # not a bag: --force keeps it
+    line = one_line_error(baornn("export", str(log), "-o", str(keep.parent), "--force"))
+    assert "not a rosbag2 bag" in line and keep.read_text() == "mine"
     proc = baornn("export", str(log), "-o", str(bag), "--force", "--rate", "50")
     assert proc.returncode == 0 and "wrote" in proc.stderr
     with Reader(bag) as r:

@@ -37,7 +37,7 @@ import numpy as np
 
 from baornn_cli import __version__
 from baornn_cli.errors import ConfigError, OutputExistsError, RunLogError
-from baornn_cli.runlog.reader import read_run
+from baornn_cli.runlog.reader import RunLog, read_run
 from baornn_cli.runlog.ros2_bag import BagWriter
 from baornn_cli.runlog.ros2_source import IDENTITY, FoxgloveReader, FoxgloveSide, Transform
 
@@ -91,17 +91,15 @@ def step_rows(t: np.ndarray, rate_hz: float | None) -> np.ndarray:
     return np.flatnonzero(keep)
 
 
-def _prepare_dir(out: Path, overwrite: bool) -> None:
-    """Check ``out`` may be written; remove an old bag there with ``overwrite``."""
+def _check_out(out: Path, overwrite: bool) -> None:
+    """Check ``out`` may be written: new, or (``overwrite``) a bag, an empty directory, a file."""
     if not out.exists():
         return
     if not overwrite:
         raise OutputExistsError(f"{out}: exists (allowed: a new path, or --force)")
-    if out.is_dir() and ((out / "metadata.yaml").is_file() or not any(out.iterdir())):
-        shutil.rmtree(out)
-    elif out.is_file():
-        out.unlink()
-    else:
+    if out.is_file() or (out / "metadata.yaml").is_file():
+        return
+    if any(out.iterdir()):
         raise OutputExistsError(
             f"{out}: a directory that is not a rosbag2 bag; not replaced (allowed: a new path, "
             "or a bag directory with --force)"
@@ -133,7 +131,7 @@ def export_ros2(
     if not log.meta.get("joint_names"):
         raise RunLogError(f"{log_path}: baornn.run: no joint_names (not a baornn run log)")
     side = fox.side
-    _prepare_dir(out, overwrite)
+    _check_out(out, overwrite)
     tmp = out.with_name(out.name + ".partial")
     shutil.rmtree(tmp, ignore_errors=True)
     tmp.mkdir(parents=True)
@@ -143,19 +141,24 @@ def export_ros2(
     try:
         _write_topics(bag, log, side, rate_hz)
         bag.close()
-    except BaseException:  # nothing written: no half bag left behind
+    except BaseException:  # nothing written: no half bag left behind, an old one kept
         bag.close()
         shutil.rmtree(tmp, ignore_errors=True)
         raise
+    if out.is_dir():
+        shutil.rmtree(out)
+    elif out.exists():
+        out.unlink()
     tmp.rename(out)
     return ExportResult(out, bag.counts(), log.status, (out / bag.file_name).stat().st_size)
 
 
-def _write_topics(bag: BagWriter, log: Any, side: FoxgloveSide, rate_hz: float | None) -> None:
+def _write_topics(bag: BagWriter, log: RunLog, side: FoxgloveSide, rate_hz: float | None) -> None:
     meta, steps = log.meta, log.steps
     t0_ns, ts = int(meta.get("t0_ns", 0)), float(meta.get("ts", 0.001))
+    ts_ns = ts * 1e9  # a step's log time is t0_ns + round(k * ts_ns), as the recorder writes it
     parent = tf_frame(str(meta.get("parent_frame", "world")))
-    first_ns = t0_ns + round(int(steps["step"][0]) * ts * 1e9) if steps.height else t0_ns
+    first_ns = t0_ns + round(int(steps["step"][0]) * ts_ns) if steps.height else t0_ns
     urdf = _urdf(side.attachments)
     if urdf is not None:
         bag.topic("/robot_description", "std_msgs/String", latched=True)({"data": urdf}, t0_ns)
@@ -169,7 +172,7 @@ def _write_topics(bag: BagWriter, log: Any, side: FoxgloveSide, rate_hz: float |
     q_prev = np.vstack([np.asarray(meta.get("q0", q[0]), dtype=float)[None, :], q[:-1]])
     qdot = (q - q_prev) / ts
     k = steps["step"].to_numpy()
-    stamps = [t0_ns + round(int(k[i]) * ts * 1e9) for i in rows]
+    stamps = [t0_ns + round(int(k[i]) * ts_ns) for i in rows]
     joint_states = bag.topic("/joint_states", "sensor_msgs/JointState")
     for i, ns in zip(rows.tolist(), stamps, strict=True):
         header = {"stamp": _stamp(ns), "frame_id": ""}
@@ -177,7 +180,7 @@ def _write_topics(bag: BagWriter, log: Any, side: FoxgloveSide, rate_hz: float |
                       "velocity": qdot[i].tolist(), "effort": []}, ns)  # fmt: skip
     _write_reference(bag, steps, rows, stamps, parent)
     for name in METRIC_FIELDS:
-        if name in steps.columns and steps[name].null_count() < steps.height:
+        if name in steps.columns and steps[name].null_count() == 0:
             write = bag.topic(f"/baornn/{name}", "std_msgs/Float64")
             values = steps[name].to_numpy()
             for i, ns in zip(rows.tolist(), stamps, strict=True):
