@@ -90,7 +90,7 @@ def test_readme_layout_lists_every_module() -> None:
     for bullet in re.split(r"\n- ", section)[1:]:  # "- `inputs/` ...: `config.py` ..."
         package = re.match(r"`([a-z_]+/)`", bullet)
         prefix = package.group(1) if package else ""
-        listed |= {prefix + name for name in re.findall(r"`([a-z_/]+\.py)`", bullet)}
+        listed |= {prefix + name for name in re.findall(r"`([a-z0-9_/]+\.py)`", bullet)}
     files = {p.relative_to(PACKAGE).as_posix() for p in PACKAGE.rglob("*.py")}
     files = {f for f in files if not f.endswith("__init__.py") and f != "__main__.py"}
     assert sorted(files - listed) == [], "modules missing from the README's layout"
