@@ -41,6 +41,8 @@ _BUILDERS = (
     "robot/model.py",
     "robot/loader.py",
     "robot/end_effector.py",
+    "robot/semantics.py",
+    "robot/srdf.py",
     "inputs/scene.py",
     "inputs/shapes.py",
     "inputs/motion.py",

@@ -18,6 +18,10 @@ def inspect(
     scene: shared_option("scene") = None,  # type: ignore[valid-type]
     ee_link: shared_option("ee_link") = None,  # type: ignore[valid-type]
     package_path: shared_option("package_paths") = None,  # type: ignore[valid-type]
+    srdf: shared_option("srdf") = None,  # type: ignore[valid-type]
+    group: shared_option("group") = None,  # type: ignore[valid-type]
+    state: shared_option("state") = None,  # type: ignore[valid-type]
+    find_srdf: shared_option("find_srdf", none="--find-srdf") = None,  # type: ignore[valid-type]
     q: Annotated[
         str | None,
         typer.Option(
@@ -56,6 +60,10 @@ def inspect(
         check_engine(engine),
         t=t,
         self_collision=self_collision,
+        srdf=srdf,
+        group=group,
+        state=state,
+        find_srdf=find_srdf is not False,
     )
     for line in info["warnings"]:  # also in the JSON, key "warnings"
         warn(line)

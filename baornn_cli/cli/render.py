@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from collections.abc import Mapping
 from typing import TYPE_CHECKING, Any
 
 from rich.markup import escape
@@ -92,6 +93,7 @@ def summary_table(exp: Experiment, result: RunResult, path: Path) -> Table:
             f"{result.steps / max(result.wall_s, 1e-9):,.0f} steps/s",
         ),
         ("robot", f"{robot.name}: {describe_urdf(exp.config.urdf)}"),
+        *([("SRDF", srdf_line(robot.srdf))] if robot.srdf else []),
         ("end effector", f"{robot.ee_link} ({robot.ee_reason})"),
         ("controlled joints", joints + (f" (held: {held})" if held else "")),
         ("start pose", _start_row(exp)),
@@ -150,6 +152,8 @@ def inspection_tables(info: dict[str, Any]) -> list[Table | str]:
     if info["held_joints"]:
         held = ", ".join(f"{h['name']} = {_num(h['value'])}" for h in info["held_joints"])
         out.append(f"held (off the chain, fixed during a run): {escape(held)}")
+    if info["srdf"]:
+        out.append(escape(f"SRDF {srdf_line(info['srdf'])}"))
     x = info["ee_position"]
     xyz = ", ".join(_num(v) for v in x)
     out.append(
@@ -266,3 +270,16 @@ def sweep_table(summary: Any, grid_keys: tuple[str, ...]) -> Any:
             cells.append(stat(r.get(f"{m}_mean"), std, scale, decimals))
         table.add_row(*(Text(c) for c in cells))
     return table
+
+
+def srdf_line(srdf: Mapping[str, str]) -> str:
+    """One line: which SRDF, group and state a robot uses, and why (``Robot.srdf``)."""
+    state = (
+        f"state {srdf['state']} ({srdf['state_reason']})"
+        if srdf["state"]
+        else (f"no state ({srdf['state_reason']})")
+    )
+    return (
+        f"{srdf['file']}: group {srdf['group']} ({srdf['group_reason']}); {state}; "
+        f"{srdf['disabled_pairs']} disabled collision pairs"
+    )

@@ -30,7 +30,7 @@ from typing import ClassVar
 import numpy as np
 
 from baornn_cli.geometry.convex import convex_hull
-from baornn_cli.geometry.self_pairs import adjacent_links
+from baornn_cli.geometry.self_pairs import adjacent_links, disabled_links
 from baornn_cli.inputs.config import ENGINES
 from baornn_cli.inputs.scene import Obstacle, Scene
 from baornn_cli.robot.model import Robot
@@ -138,10 +138,10 @@ class Engine(ABC):
         self._placed: list[tuple[int, np.ndarray, np.ndarray]] = []
 
     def _candidate_self_pairs(self) -> list[tuple[int, int]]:
-        """Non-adjacent collision-link pairs (before the home check), ``a < b``."""
-        adjacent = adjacent_links(self.robot)
+        """Non-adjacent collision-link pairs not disabled by an SRDF (before the home check)."""
+        skip = adjacent_links(self.robot) | disabled_links(self.robot)
         n = self.n_links
-        return [(a, b) for a in range(n) for b in range(a + 1, n) if (a, b) not in adjacent]
+        return [(a, b) for a in range(n) for b in range(a + 1, n) if (a, b) not in skip]
 
     @property
     def moving(self) -> bool:

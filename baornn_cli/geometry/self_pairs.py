@@ -1,7 +1,8 @@
 """Self-collision pairs of a robot and a bound on how far its links move.
 
 A self pair is two collision links that are not adjacent in the kinematic tree
-(:func:`adjacent_links`) and do not touch at home (checked by the engines). The engines
+(:func:`adjacent_links`), not disabled by the robot's SRDF (:func:`disabled_links`), and do
+not touch at home (checked by the engines). The engines
 use :func:`pair_bounds` to skip pairs that cannot be the closest one: when every joint moves
 by ``|dq|`` from a configuration whose pair distances ``D`` are known, each pair's distance is
 at least ``D - B @ |dq|``.
@@ -43,6 +44,17 @@ def adjacent_links(robot: Robot) -> set[tuple[int, int]]:
             if a in members:
                 pairs.update((min(x, y), max(x, y)) for x in own for y in members[a])
                 break
+    return pairs
+
+
+def disabled_links(robot: Robot) -> set[tuple[int, int]]:
+    """Pairs ``(a, b)``, ``a < b``, of collision links whose collisions the SRDF disables."""
+    index = {g.name: i for i, g in enumerate(robot.collision_links)}
+    pairs = set()
+    for x, y in robot.disabled_pairs:
+        if x in index and y in index:
+            a, b = sorted((index[x], index[y]))
+            pairs.add((a, b))
     return pairs
 
 

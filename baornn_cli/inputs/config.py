@@ -90,7 +90,11 @@ class RunConfig:
     Attributes:
         traj: Built-in trajectory name (``"circle"``) or path to a trajectory file.
         urdf: Robot URDF; None = the shipped iiwa14.
-        ee_link: End-effector link; None = the URDF's default.
+        ee_link: End-effector link; None = the SRDF group's, else the URDF's default.
+        srdf: MoveIt SRDF of the robot; None = one found beside the URDF (``find_srdf``).
+        group: SRDF group to control; None = the default group.
+        state: SRDF ``group_state`` to start from; None = ready, home or default.
+        find_srdf: Look for an SRDF beside the URDF when ``srdf`` is None.
         scene: Scene YAML; None = the shipped default scene.
         package_paths: Directories searched for ``package://`` meshes.
         controller: A controller of :mod:`baornn_cli.control.registry`: a built-in or
@@ -118,6 +122,10 @@ class RunConfig:
     traj: str
     urdf: Path | None = None
     ee_link: str | None = None
+    srdf: Path | None = None
+    group: str | None = None
+    state: str | None = None
+    find_srdf: bool = True
     scene: Path | None = None
     package_paths: tuple[Path, ...] = ()
     controller: str = "baornn"

@@ -11,6 +11,7 @@ into constants.
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -20,17 +21,19 @@ import numpy as np
 from baornn_cli.cache import cached
 from baornn_cli.errors import ModelError
 from baornn_cli.inputs.resources import default_urdf
-from baornn_cli.robot.end_effector import default_ee, prismatic_tail
+from baornn_cli.robot.end_effector import EeChoice, default_ee, prismatic_tail
 from baornn_cli.robot.kinematics import KinematicChain
 from baornn_cli.robot.link_geometry import link_geometry, resolve_mesh
 from baornn_cli.robot.model import Joint, Robot
+from baornn_cli.robot.semantics import Semantics, resolve
+from baornn_cli.robot.srdf import find_srdf, read_srdf
 from baornn_cli.robot.urdf import JointSpec, UrdfSpec, read_urdf
 
 __all__ = ["compile_robot", "default_start", "load_robot"]
 
 
-def _held(j: JointSpec) -> float:
-    return float(np.clip(0.0, j.lower, j.upper))
+def _held(j: JointSpec, values: dict[str, float]) -> float:
+    return float(np.clip(values.get(j.name, 0.0), j.lower, j.upper))
 
 
 def default_start(lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
@@ -89,20 +92,53 @@ def _reach(spec: UrdfSpec, frames: Sequence[int], home_0: float) -> float:
     return total
 
 
+def _left_out(choice: EeChoice) -> str | None:
+    if not choice.left_out:
+        return None
+    s = "s" if len(choice.left_out) > 1 else ""
+    return (
+        f"the default end effector leaves out the "
+        f"{'finger' if choice.rule == 'palm' else 'gripper'} joint{s} "
+        f"{', '.join(choice.left_out)} (held; --ee-link or an SRDF group chooses otherwise)"
+    )
+
+
 def compile_robot(
-    spec: UrdfSpec, ee_link: str | None = None, package_paths: Sequence[Path] = ()
+    spec: UrdfSpec,
+    ee_link: str | None = None,
+    package_paths: Sequence[Path] = (),
+    *,
+    semantics: Semantics | None = None,
+    srdf_note: str = "",
 ) -> Robot:
-    """Build a :class:`Robot` from a parsed URDF (see :func:`load_robot`)."""
+    """Build a :class:`Robot` from a parsed URDF (see :func:`load_robot`).
+
+    Args:
+        spec: The parsed URDF.
+        ee_link: End-effector link; None: the SRDF group's, else :func:`default_ee`.
+        package_paths: Extra directories searched for ``package://`` meshes.
+        semantics: The SRDF group to control (:func:`~baornn_cli.robot.semantics.resolve`):
+            its joints upstream of the end effector are controlled, every other actuated
+            joint is held (at its state value, else 0 clipped into its limits), its state
+            is the start pose and its disabled pairs leave the self pairs.
+        srdf_note: How the SRDF was found (given, or found beside the URDF), for messages.
+    """
     path, names = spec.path, spec.links
     index = {n: i for i, n in enumerate(names)}
-    if ee_link is None:
-        ee, ee_reason = default_ee(spec)
+    warnings: list[str] = []
+    rule = "given"
+    if ee_link is None and semantics is not None:
+        ee, ee_reason, rule = index[semantics.ee_link], semantics.ee_reason, "srdf"
+    elif ee_link is None:
+        choice = default_ee(spec)
+        ee, ee_reason, rule = choice.frame, choice.reason, choice.rule
+        warnings += [w for w in [_left_out(choice)] if w]
     elif ee_link in index:
         ee, ee_reason = index[ee_link], "given (--ee-link, run-file key ee_link)"
     else:
-        raise ModelError(
-            f"{path}: ee link '{ee_link}' is not a link of the URDF (links: {', '.join(names)})"
-        )
+        close = difflib.get_close_matches(ee_link, names, n=3)
+        hint = f"did you mean {', '.join(close)}?" if close else f"links: {', '.join(names)}"
+        raise ModelError(f"{path}: ee link '{ee_link}' is not a link of the URDF ({hint})")
     parents = np.array([-1] + [index[j.parent] for j in spec.parent_joint[1:] if j], np.int64)
     path_frames: list[int] = []
     f = ee
@@ -110,6 +146,18 @@ def compile_robot(
         path_frames.append(f)
         f = int(parents[f])
     chain_frames = [f for f in reversed(path_frames) if spec.parent_joint[f].type != "fixed"]  # type: ignore[union-attr]
+    values: dict[str, float] = {}
+    if semantics is not None:
+        group = set(semantics.joints)
+        off = [n for n in semantics.joints if index[_child(spec, n)] not in path_frames]
+        chain_frames = [f for f in chain_frames if spec.parent_joint[f].name in group]  # type: ignore[union-attr]
+        if off:
+            warnings.append(
+                f"group {semantics.group}: joint{'s' * (len(off) > 1)} {', '.join(off)} "
+                f"do{'es' * (len(off) == 1)} not move the end effector {names[ee]}: held"
+            )
+        values = dict(semantics.values)
+        warnings += list(semantics.warnings)
     if not chain_frames:
         raise ModelError(
             f"{path}: no actuated joints between root '{names[0]}' and ee link '{names[ee]}'"
@@ -125,9 +173,9 @@ def compile_robot(
     held: list[tuple[str, float]] = []
     for i, pj in enumerate(spec.parent_joint):
         if pj is not None and i not in chain_frames:
-            constant[i] = _local_constant(pj, _held(pj))
+            constant[i] = _local_constant(pj, _held(pj, values))
             if pj.type != "fixed":
-                held.append((pj.name, _held(pj)))
+                held.append((pj.name, _held(pj, values)))
     chain = KinematicChain(
         parents=parents,
         constant=constant,
@@ -140,6 +188,8 @@ def compile_robot(
     lower = np.array([j.lower for j in joints])
     upper = np.array([j.upper for j in joints])
     home = default_start(lower, upper)
+    for k, j in enumerate(joints):
+        home[k] = values.get(j.name, home[k])
     P_home = chain.fk(home)
     shoulder = P_home[chain_frames[0], :3, 3].copy()
     reach = _reach(spec, path_frames[: path_frames.index(chain_frames[0]) + 1], home[0])
@@ -159,7 +209,7 @@ def compile_robot(
         ee_frame=ee,
         ee_reason=ee_reason,
         held=tuple(held),
-        warnings=tuple(w for w in [prismatic_tail(spec, path_frames, ee)] if w),
+        warnings=tuple(warnings + [w for w in [prismatic_tail(spec, path_frames, ee)] if w]),
         lower=lower,
         upper=upper,
         velocity=np.array([j.velocity for j in joints]),
@@ -167,31 +217,76 @@ def compile_robot(
         shoulder=shoulder,
         reach=reach,
         chain=chain,
+        ee_rule=rule,
+        srdf=srdf_description(semantics, srdf_note),
+        disabled_pairs=frozenset() if semantics is None else semantics.disabled,
     )
 
 
+def _child(spec: UrdfSpec, joint: str) -> str:
+    return next(j.child for j in spec.parent_joint if j is not None and j.name == joint)
+
+
+def srdf_description(semantics: Semantics | None, note: str) -> dict[str, str] | None:
+    """What the robot took from its SRDF, for inspect and the run summary (None: no SRDF)."""
+    if semantics is None:
+        return None
+    return {
+        "file": note,
+        "group": semantics.group,
+        "group_reason": semantics.group_reason,
+        "state": semantics.state,
+        "state_reason": semantics.state_reason
+        or "no ready, home or default state: the rule without an SRDF",
+        "disabled_pairs": str(len(semantics.disabled)),
+    }
+
+
 def load_robot(
-    urdf: Path | None = None, ee_link: str | None = None, package_paths: Sequence[Path] = ()
+    urdf: Path | None = None,
+    ee_link: str | None = None,
+    package_paths: Sequence[Path] = (),
+    *,
+    srdf: Path | None = None,
+    group: str | None = None,
+    state: str | None = None,
+    discover_srdf: bool = True,
 ) -> Robot:
-    """Load a robot from a URDF file.
+    """Load a robot from a URDF file, and its SRDF if it has one.
 
     Args:
         urdf: The URDF file; None loads the shipped KUKA LBR iiwa 14 R820.
-        ee_link: End-effector link name; None picks the link after the last revolute
-            (or continuous) joint of the longest chain (most actuated joints from the
-            root; ties: the deepest link), followed down unbranched fixed joints (a hand,
-            its tool frame); a robot without revolute joints gets the tip of its longest
-            actuated chain. The controlled joints are those between the root and it.
+        ee_link: End-effector link name; None takes the SRDF group's end effector, else
+            the default of :mod:`baornn_cli.robot.end_effector` (the link after the last
+            revolute joint of the longest chain, unless a hand's palm or a gripper's jaw
+            joint ends the arm earlier, then down fixed joints to a tool frame). Without an
+            SRDF the controlled joints are the actuated ones between the root and it.
         package_paths: Extra directories searched for ``package://NAME/...`` meshes.
+        srdf: MoveIt SRDF file; None looks beside the URDF
+            (:func:`~baornn_cli.robot.srdf.find_srdf`) when ``discover_srdf``.
+        group: SRDF group to control; None: the default of
+            :func:`~baornn_cli.robot.semantics.resolve`.
+        state: SRDF ``group_state`` to start from; None: the first of ready, home, default.
+        discover_srdf: Look for an SRDF beside the URDF when ``srdf`` is None.
 
     The compiled robot is kept in the load cache (:mod:`baornn_cli.cache`), keyed by the
-    arguments and validated by the URDF's and meshes' sizes and modification times.
+    arguments and validated by the URDF's, SRDF's and meshes' sizes and modification times.
 
     Raises:
-        ModelError: The URDF or one of its meshes cannot be used; one line naming
-            the file and the reason.
+        ModelError: The URDF, SRDF or one of its meshes cannot be used, or ``group`` or
+            ``state`` without an SRDF; one line naming the file and the reason.
     """
     path = Path(urdf) if urdf is not None else default_urdf()
+    note = "" if srdf is None else f"given: {srdf}"
+    if srdf is None and discover_srdf and urdf is not None:
+        srdf = find_srdf(path)
+        note = "" if srdf is None else f"found beside the URDF: {srdf}"
+    if srdf is None and (group is not None or state is not None):
+        what = "--group" if group is not None else "--state"
+        raise ModelError(
+            f"{path}: {what} needs an SRDF (--srdf FILE; none found beside the URDF as "
+            f"../srdf/{path.stem}.srdf or {path.stem}.srdf)"
+        )
 
     def build() -> tuple[Robot, list[Path]]:
         spec = read_urdf(path)
@@ -201,7 +296,14 @@ def load_robot(
             for g in specs
             if g.kind == "mesh"
         ]
-        return compile_robot(spec, ee_link, package_paths), [path, *meshes]
+        semantics = None if srdf is None else resolve(spec, read_srdf(srdf), group, state)
+        robot = compile_robot(spec, ee_link, package_paths, semantics=semantics, srdf_note=note)
+        return robot, [path, *meshes, *([] if srdf is None else [srdf])]
 
-    args = (str(path.resolve()), ee_link, tuple(str(Path(p).resolve()) for p in package_paths))
+    args = (
+        str(path.resolve()),
+        ee_link,
+        tuple(str(Path(p).resolve()) for p in package_paths),
+        *(() if srdf is None else (str(srdf.resolve()), group, state, note)),
+    )
     return dataclasses.replace(cached("robot", args, build), urdf_path=path)

@@ -7,6 +7,7 @@ chosen by :mod:`baornn_cli.robot.end_effector`.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -67,6 +68,13 @@ class Robot:
         shoulder: World position of the first actuated joint at home [m], shape (3,).
         reach: Upper bound on ``||x_ee - shoulder||`` over all configurations [m].
         chain: The compiled kinematics.
+        ee_rule: Which rule chose ``ee_link``: ``given``, ``srdf``, or a default rule of
+            :func:`~baornn_cli.robot.end_effector.default_ee` (``last-revolute``, ``palm``,
+            ``tool``, ``tip``).
+        srdf: What was taken from an SRDF (file, group, state and why; the number of
+            disabled pairs), or None without one.
+        disabled_pairs: Link-name pairs (sorted per pair) whose collisions the SRDF
+            disables: never self pairs (nor arm-arm pairs).
     """
 
     name: str
@@ -87,6 +95,9 @@ class Robot:
     shoulder: np.ndarray
     reach: float
     chain: KinematicChain
+    ee_rule: str = "given"
+    srdf: Mapping[str, str] | None = None
+    disabled_pairs: frozenset[tuple[str, str]] = frozenset()
 
     @property
     def n_joints(self) -> int:

@@ -32,6 +32,11 @@ def inspect_model(
     engine: str = "coal",
     t: float = 0.0,
     self_collision: bool = False,
+    *,
+    srdf: Path | None = None,
+    group: str | None = None,
+    state: str | None = None,
+    find_srdf: bool = True,
 ) -> dict[str, Any]:
     """Describe a robot and scene at configuration ``q`` (JSON-able dict; keys in the README).
 
@@ -45,8 +50,20 @@ def inspect_model(
         engine: Geometry engine that computes the distances (``coal`` or ``fcl``).
         t: Time [s] of the obstacle poses (moving obstacles; static ones do not care).
         self_collision: Also list the self-collision pairs and their distances.
+        srdf: MoveIt SRDF (None: one found beside the URDF when ``find_srdf``).
+        group: SRDF group to control (None: the default group).
+        state: SRDF ``group_state`` for the start pose (None: ready, home or default).
+        find_srdf: Look for an SRDF beside the URDF.
     """
-    robot = load_robot(urdf, ee_link, package_paths)
+    robot = load_robot(
+        urdf,
+        ee_link,
+        package_paths,
+        srdf=srdf,
+        group=group,
+        state=state,
+        discover_srdf=find_srdf,
+    )
     world_scene = load_scene(scene)
     eng = make_engine(engine, robot, world_scene, self_collision=self_collision)
     eng.set_time(t)
@@ -95,6 +112,9 @@ def inspect_model(
         },
         "ee_link": robot.ee_link,
         "ee_reason": robot.ee_reason,
+        "ee_rule": robot.ee_rule,
+        "srdf": None if robot.srdf is None else dict(robot.srdf),
+        "disabled_pairs": sorted(list(p) for p in robot.disabled_pairs),
         "controlled_joints": [j.name for j in robot.joints],
         "held_joints": [{"name": n, "value": v} for n, v in robot.held],
         "start_pose": robot.home.tolist(),

@@ -135,7 +135,15 @@ def prepare(config: RunConfig) -> Experiment:
     """
     check_controller(config)  # names the key or flag that set a bad controller or gain
     warnings: list[str] = []  # checks that do not stop the run append one line each
-    robot = load_robot(config.urdf, config.ee_link, config.package_paths)
+    robot = load_robot(
+        config.urdf,
+        config.ee_link,
+        config.package_paths,
+        srdf=config.srdf,
+        group=config.group,
+        state=config.state,
+        discover_srdf=config.find_srdf,
+    )
     scene = load_scene(config.scene)
     engine = make_engine(config.engine, robot, scene, self_collision=config.self_collision)
     trajectory = load_trajectory(config.traj)
