@@ -94,7 +94,7 @@ def _down_fixed(spec: UrdfSpec, children: list[list[int]], frame: int) -> tuple[
 
 
 def _subtree_joints(spec: UrdfSpec, children: list[list[int]], frame: int) -> tuple[int, list[str]]:
-    """Longest count of non-mimic actuated joints below ``frame`` (its own joint included), and all."""
+    """Most non-mimic actuated joints on a path below ``frame`` (its own included), and all."""
     j = spec.parent_joint[frame]
     own = j is not None and j.type != "fixed"
     names = [j.name] if own and j is not None else []

@@ -188,8 +188,8 @@ def compile_robot(
     lower = np.array([j.lower for j in joints])
     upper = np.array([j.upper for j in joints])
     home = default_start(lower, upper)
-    for k, j in enumerate(joints):
-        home[k] = values.get(j.name, home[k])
+    home = np.array([values.get(jt.name, h) for jt, h in zip(joints, home, strict=True)])
+
     P_home = chain.fk(home)
     shoulder = P_home[chain_frames[0], :3, 3].copy()
     reach = _reach(spec, path_frames[: path_frames.index(chain_frames[0]) + 1], home[0])

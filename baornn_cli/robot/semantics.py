@@ -58,7 +58,8 @@ def _unknown(srdf: Srdf, what: str, name: str, known: Iterable[str], where: str 
     known = list(known)
     close = difflib.get_close_matches(name, known, n=3)
     hint = f"did you mean {', '.join(close)}?" if close else f"{what}s: {', '.join(known)}"
-    return ModelError(f"{srdf.path}: {where}{what} '{name}' is not in the URDF ({hint})")
+    file = "SRDF" if what in ("group", "group_state") else "URDF"
+    return ModelError(f"{srdf.path}: {where}{what} '{name}' is not in the {file} ({hint})")
 
 
 def _path(spec: UrdfSpec, link: str) -> list[int]:
@@ -193,10 +194,7 @@ def resolve(spec: UrdfSpec, srdf: Srdf, group: str | None, state: str | None) ->
     else:
         found = srdf.group(group)
         if found is None:
-            raise ModelError(
-                f"{srdf.path}: no group '{group}' (groups: "
-                f"{', '.join(x.name for x in srdf.groups) or 'none'})"
-            )
+            raise _unknown(srdf, "group", group, [x.name for x in srdf.groups])
         g, group_reason = found, "given (--group, run-file key group)"
     joints = _actuated(spec, _group_joints(srdf, spec, g))
     if not joints:
