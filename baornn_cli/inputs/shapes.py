@@ -85,6 +85,12 @@ def quaternion_matrix(q: np.ndarray) -> np.ndarray:
     )
 
 
+def _plain(mesh: Any) -> tuple[np.ndarray, np.ndarray]:
+    """A trimesh's vertices and faces as plain arrays: its ``TrackedArray`` would make the
+    scene cache's pickle import trimesh (~2-4 s) to load a scene of primitives."""
+    return np.array(mesh.vertices, dtype=float), np.array(mesh.faces, dtype=np.int64)
+
+
 def shape(
     src: Path, at: str, kind: str, spec: Any, scale: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, Path | None, tuple[float, ...]]:
@@ -112,7 +118,7 @@ def shape(
             raise SceneError(f"{where(src, f'{at}.size')}: must be > 0, got {spec['size']!r}")
         box = trimesh.creation.box(extents=size * scale)
         dims = tuple(float(v) for v in size * scale)
-        return box.vertices, box.faces, box.vertices.copy(), 0.0, None, dims
+        return *_plain(box), np.array(box.vertices), 0.0, None, dims
     radius = positive(src, f"{at}.radius", spec["radius"])
     if kind == "sphere":
         if np.ptp(scale) > 0:
@@ -121,21 +127,21 @@ def shape(
             )
         r = radius * scale[0]
         ball = trimesh.creation.icosphere(subdivisions=3, radius=r)
-        return ball.vertices, ball.faces, np.zeros((1, 3)), r, None, (float(r),)
+        return *_plain(ball), np.zeros((1, 3)), r, None, (float(r),)
     if scale[0] != scale[1]:
         raise SceneError(f"{where(src, at)}: a {kind} needs scale x == y, got {scale.tolist()}")
     r, length = radius * scale[0], positive(src, f"{at}.length", spec["length"]) * scale[2]
     if kind == "capsule":
         cap = trimesh.creation.capsule(height=length, radius=r, count=[32, 32])
         core = np.array([[0.0, 0.0, -length / 2], [0.0, 0.0, length / 2]])
-        return cap.vertices, cap.faces, core, r, None, (float(r), float(length))
+        return *_plain(cap), core, r, None, (float(r), float(length))
     cyl = trimesh.creation.cylinder(radius=r, height=length, sections=64)
     t = (np.arange(CYLINDER_SIDES) + 0.5) * 2 * np.pi / CYLINDER_SIDES
     ring = np.c_[np.cos(t), np.sin(t)] * (r / math.cos(math.pi / CYLINDER_SIDES))
     core = np.vstack(
         [np.c_[ring, np.full(len(t), -length / 2)], np.c_[ring, np.full(len(t), length / 2)]]
     )
-    return cyl.vertices, cyl.faces, core, 0.0, None, (float(r), float(length))
+    return *_plain(cyl), core, 0.0, None, (float(r), float(length))
 
 
 def read_mesh(
