@@ -1,4 +1,4 @@
-"""Control-loop benchmark: BAORNN step time on five worlds along the paper's circle.
+"""Control-loop benchmark: BAORNN step time on six worlds along the paper's circle.
 
     .venv/bin/python scripts/bench.py [--steps N] [--fcl-steps N] [--repeats R] [--json]
 
@@ -11,7 +11,12 @@ accepted, then steady tracking), defaults otherwise, on five worlds:
 - ``11-link arm``: ``tests/data/mypkg/urdf/snake11.urdf`` and ``tests/data/snake_scene.yaml``;
 - ``moving ball``: the iiwa14 and ``meshes/scenes/moving_ball.yaml`` (a ball crossing the
   circle's plane: obstacle poses set every step);
-- ``self-collision``: the default world with ``self_collision: true`` (21 self pairs).
+- ``self-collision``: the default world with ``self_collision: true`` (21 self pairs);
+- ``many links``: PAL's TIAGo (``tests/data/robots/tiago``: 61 collision links, torso, arm
+  and a five-finger hand held by the palm rule) on a 4 cm circle around its palm with a 3 cm
+  ball beside it (``tests/data/tiago_circle.yaml``, ``tiago_scene.yaml``), from a bent-arm
+  start pose; its mean is also given relative to the default world's (``vs default``: the
+  median over repeats of the two means' ratio, each repeat running both worlds in turn).
 
 Variants, run interleaved in one process (one run of each per repeat and world):
 
@@ -68,6 +73,12 @@ WORLDS: dict[str, dict[str, object]] = {
     },
     "moving ball": {"scene": str(ROOT / "meshes" / "scenes" / "moving_ball.yaml")},
     "self-collision": {"self_collision": True},
+    "many links": {
+        "urdf": str(DATA / "robots" / "tiago" / "urdf" / "tiago.urdf"),
+        "scene": str(DATA / "tiago_scene.yaml"),
+        "traj": str(DATA / "tiago_circle.yaml"),
+        "q0": [0.15, 1.0, 0.3, -1.0, 1.6, 0.5, 0.5, 0.0],
+    },
 }
 VARIANTS = ("coal", "coal+rec", "fcl+rec", "straightforward")
 
@@ -243,6 +254,12 @@ def measure(
         w: {v: stats(runs, by_variant["straightforward"]) for v, runs in by_variant.items()}
         for w, by_variant in times.items()
     }
+    if "default" in times:
+        for w, by_variant in times.items():
+            for v, runs in by_variant.items():
+                base = times["default"][v]
+                ratios = [a.mean() / b.mean() for a, b in zip(runs, base, strict=True)]
+                summary[w][v]["mean_vs_default"] = float(np.median(ratios))
     return summary, dq
 
 
@@ -289,12 +306,13 @@ def main() -> None:
         print(f"\n{world} (final q, straightforward vs coal: max |dq| = {dq[world]:.1e} rad)")
         print(
             f"  {'variant':<16}{'steps':>7}{'mean µs':>10}{'median µs':>11}{'p99 µs':>9}"
-            f"{'steps/s':>9}{'ratio':>8}"
+            f"{'steps/s':>9}{'ratio':>8}{'vs default':>12}"
         )
         for name, s in variants.items():
             print(
                 f"  {name:<16}{s['steps']:>7.0f}{s['mean_us']:>10.1f}{s['median_us']:>11.1f}"
                 f"{s['p99_us']:>9.1f}{s['steps_per_s']:>9.0f}{s['ratio_to_straightforward']:>7.2f}x"
+                + (f"{s['mean_vs_default']:>11.2f}x" if "mean_vs_default" in s else "")
             )
     print("\nwhere the time goes (default world, coal, at the start pose; timeit, µs per call)")
     for label, us in parts.items():

@@ -144,10 +144,13 @@ def inspection_tables(info: dict[str, Any]) -> list[Table | str]:
             _num(q0),
             _num(qj),
         )
-    joints.caption = escape(
-        "units: rad, rad/s (prismatic: m, m/s); start: the default start pose "
-        "(0 inside the limits, else mid-range)"
+    state = (info["srdf"] or {}).get("state")
+    start = (
+        f"the SRDF state {state}"
+        if state
+        else "the default start pose (0 inside the limits, else mid-range)"
     )
+    joints.caption = escape(f"units: rad, rad/s (prismatic: m, m/s); start: {start}")
     out.append(joints)
     if info["held_joints"]:
         held = ", ".join(f"{h['name']} = {_num(h['value'])}" for h in info["held_joints"])

@@ -86,8 +86,11 @@ def quaternion_matrix(q: np.ndarray) -> np.ndarray:
 
 
 def _plain(mesh: Any) -> tuple[np.ndarray, np.ndarray]:
-    """A trimesh's vertices and faces as plain arrays: its ``TrackedArray`` would make the
-    scene cache's pickle import trimesh (~2-4 s) to load a scene of primitives."""
+    """A trimesh's vertices and faces as plain arrays.
+
+    Its ``TrackedArray`` would make the scene cache's pickle import trimesh (~2-4 s) to
+    load a scene of primitives.
+    """
     return np.array(mesh.vertices, dtype=float), np.array(mesh.faces, dtype=np.int64)
 
 

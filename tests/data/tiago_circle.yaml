@@ -6,4 +6,4 @@ center: [0.8055, 0.0942, 0.7886]
 axis_a: [0.0, 1.0, 0.0]
 axis_b: [0.0, 0.0, 1.0]
 radius: 0.04
-duration: 20.0
+duration: 50.0
