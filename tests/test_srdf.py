@@ -72,6 +72,9 @@ def test_no_srdf_ignores_it() -> None:
     assert robot.srdf is None and robot.ee_rule == "last-revolute"
     assert not robot.disabled_pairs
     assert robot.home[3] != pytest.approx(_state("default")["panda_joint4"])
+    proc = baornn("inspect", "--urdf", str(URDF), "--scene", str(EMPTY), "--no-srdf", "--json")
+    info = json.loads(proc.stdout)
+    assert info["srdf"] is None and info["ee_rule"] == "last-revolute"
 
 
 def test_disabled_pairs_leave_the_self_pairs() -> None:

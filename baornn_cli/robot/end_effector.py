@@ -1,6 +1,6 @@
 """Which link is the end effector: the default rules, and a warning for a finger.
 
-The default (:func:`default_ee`) is the link after the last revolute (or continuous) joint
+The default (:func:`choose_ee`) is the link after the last revolute (or continuous) joint
 of the longest chain, with two exceptions that keep a tool's joints out of the arm:
 
 - **palm**: the chain stops at the first link, after its first actuated joint, where it
@@ -129,8 +129,14 @@ def _is_tool(spec: UrdfSpec, frame: int) -> bool:
     return j.type == "revolute" and any(w in text for w in TOOL_WORDS)
 
 
-def default_ee(spec: UrdfSpec) -> EeChoice:
-    """Return the default end-effector frame and why it was chosen.
+def default_ee(spec: UrdfSpec) -> tuple[int, str]:
+    """Return the default end-effector frame and why it was chosen (:func:`choose_ee`)."""
+    choice = choose_ee(spec)
+    return choice.frame, choice.reason
+
+
+def choose_ee(spec: UrdfSpec) -> EeChoice:
+    """Return the default end-effector frame, the rule that chose it and why.
 
     The link after the last revolute or continuous joint of the longest chain (most
     actuated joints from the root; ties go to the deepest result, then to the first in

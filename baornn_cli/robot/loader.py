@@ -21,7 +21,7 @@ import numpy as np
 from baornn_cli.cache import cached
 from baornn_cli.errors import ModelError
 from baornn_cli.inputs.resources import default_urdf
-from baornn_cli.robot.end_effector import EeChoice, default_ee, prismatic_tail
+from baornn_cli.robot.end_effector import EeChoice, choose_ee, prismatic_tail
 from baornn_cli.robot.kinematics import KinematicChain
 from baornn_cli.robot.link_geometry import link_geometry, resolve_mesh
 from baornn_cli.robot.model import Joint, Robot
@@ -115,7 +115,7 @@ def compile_robot(
 
     Args:
         spec: The parsed URDF.
-        ee_link: End-effector link; None: the SRDF group's, else :func:`default_ee`.
+        ee_link: End-effector link; None: the SRDF group's, else :func:`choose_ee`.
         package_paths: Extra directories searched for ``package://`` meshes.
         semantics: The SRDF group to control (:func:`~baornn_cli.robot.semantics.resolve`):
             its joints upstream of the end effector are controlled, every other actuated
@@ -130,7 +130,7 @@ def compile_robot(
     if ee_link is None and semantics is not None:
         ee, ee_reason, rule = index[semantics.ee_link], semantics.ee_reason, "srdf"
     elif ee_link is None:
-        choice = default_ee(spec)
+        choice = choose_ee(spec)
         ee, ee_reason, rule = choice.frame, choice.reason, choice.rule
         warnings += [w for w in [_left_out(choice)] if w]
     elif ee_link in index:
@@ -189,7 +189,6 @@ def compile_robot(
     upper = np.array([j.upper for j in joints])
     home = default_start(lower, upper)
     home = np.array([values.get(jt.name, h) for jt, h in zip(joints, home, strict=True)])
-
     P_home = chain.fk(home)
     shoulder = P_home[chain_frames[0], :3, 3].copy()
     reach = _reach(spec, path_frames[: path_frames.index(chain_frames[0]) + 1], home[0])

@@ -69,7 +69,7 @@ class Robot:
         reach: Upper bound on ``||x_ee - shoulder||`` over all configurations [m].
         chain: The compiled kinematics.
         ee_rule: Which rule chose ``ee_link``: ``given``, ``srdf``, or a default rule of
-            :func:`~baornn_cli.robot.end_effector.default_ee` (``last-revolute``, ``palm``,
+            :func:`~baornn_cli.robot.end_effector.choose_ee` (``last-revolute``, ``palm``,
             ``tool``, ``tip``).
         srdf: What was taken from an SRDF (file, group, state and why; the number of
             disabled pairs), or None without one.

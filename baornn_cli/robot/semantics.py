@@ -39,7 +39,8 @@ class Semantics:
         state_reason: Why that state (given, or the first of :data:`STATE_NAMES`).
         values: Joint name -> start value of ``state`` [rad] or [m].
         disabled: Disabled link pairs whose links both exist, sorted names per pair.
-        warnings: One line each (no file prefix), e.g. a disabled pair naming a missing link.
+        warnings: One line each (naming the SRDF, not the URDF that users prefix), e.g. a
+            disabled pair naming a missing link.
     """
 
     group: str
@@ -222,8 +223,9 @@ def resolve(spec: UrdfSpec, srdf: Srdf, group: str | None, state: str | None) ->
         shown = ", ".join(f"{a}|{b}" for a, b in missing[:5])
         more = f" and {len(missing) - 5} more" if len(missing) > 5 else ""
         warnings.append(
-            f"{srdf.path}: {len(missing)} disable_collisions pair{'s' * (len(missing) > 1)} "
-            f"name{'s' * (len(missing) == 1)} a link the URDF lacks ({shown}{more}): ignored "
+            f"SRDF {srdf.path.name}: {len(missing)} disable_collisions "
+            f"pair{'s' * (len(missing) > 1)} name{'s' * (len(missing) == 1)} a link the URDF "
+            f"lacks ({shown}{more}): ignored "
             "(the SRDF may be older or newer than the URDF)"
         )
     return Semantics(
