@@ -38,7 +38,11 @@ Variants, run interleaved in one process (one run of each per repeat and world):
 Per-step time = wall time from one step to the next: the loop, controller and recorder (a
 :class:`TimingSink` stamps each step; the straightforward loop stamps each iteration).
 Reported per variant: mean, median and p99 per run, the median of each over the repeats,
-steps/s = 1e6 / mean, and the mean relative to the straightforward loop's in the same world.
+steps/s = 1e6 / mean, and the mean relative to the straightforward loop's in the same world;
+also the process CPU time per step (``cpu µs``: time the process was not running, preempted by
+other work on a shared machine, left out; the recorder's compression thread counted in) and,
+with the default world run, each world's mean and CPU time per step relative to the default
+world's in the same repeat (median over repeats).
 The breakdown ("where the time goes", default world, coal) is measured apart with ``timeit``
 (best of 5).
 """
@@ -53,6 +57,7 @@ import tempfile
 import time
 import timeit
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -237,29 +242,37 @@ def measure(
 ) -> tuple[dict[str, dict[str, dict[str, float]]], dict[str, float]]:
     """Interleaved runs of every variant and world: statistics and final-q differences [rad]."""
     times: dict[str, dict[str, list[np.ndarray]]] = {w: {v: [] for v in VARIANTS} for w in worlds}
+    cpu: dict[str, dict[str, list[float]]] = {w: {v: [] for v in VARIANTS} for w in worlds}
     dq: dict[str, float] = {}
     exps = {w: (experiment(w, "coal", steps), experiment(w, "fcl", fcl_steps)) for w in worlds}
     for _ in range(repeats):
         for world, (coal, fcl) in exps.items():
-            runs = {
-                "coal": run_simulate(coal, None),
-                "coal+rec": run_simulate(coal, tmp / "coal.mcap"),
-                "fcl+rec": run_simulate(fcl, tmp / "fcl.mcap"),
-                "straightforward": run_straightforward(coal),
+            calls: dict[str, Callable[[], tuple[np.ndarray, np.ndarray]]] = {
+                "coal": partial(run_simulate, coal, None),
+                "coal+rec": partial(run_simulate, coal, tmp / "coal.mcap"),
+                "fcl+rec": partial(run_simulate, fcl, tmp / "fcl.mcap"),
+                "straightforward": partial(run_straightforward, coal),
             }
-            for name, (us, _) in runs.items():
-                times[world][name].append(us)
+            runs = {}
+            for name, call in calls.items():
+                c0 = time.process_time()
+                runs[name] = call()
+                cpu[world][name].append((time.process_time() - c0) * 1e6 / len(runs[name][0]))
+                times[world][name].append(runs[name][0])
             dq[world] = float(np.abs(runs["coal"][1] - runs["straightforward"][1]).max())
     summary = {
         w: {v: stats(runs, by_variant["straightforward"]) for v, runs in by_variant.items()}
         for w, by_variant in times.items()
     }
-    if "default" in times:
-        for w, by_variant in times.items():
-            for v, runs in by_variant.items():
+    for w, by_variant in times.items():
+        for v, runs in by_variant.items():
+            summary[w][v]["cpu_us"] = float(np.median(cpu[w][v]))
+            if "default" in times:
                 base = times["default"][v]
                 ratios = [a.mean() / b.mean() for a, b in zip(runs, base, strict=True)]
                 summary[w][v]["mean_vs_default"] = float(np.median(ratios))
+                cpu_ratios = np.array(cpu[w][v]) / np.array(cpu["default"][v])
+                summary[w][v]["cpu_vs_default"] = float(np.median(cpu_ratios))
     return summary, dq
 
 
@@ -306,13 +319,18 @@ def main() -> None:
         print(f"\n{world} (final q, straightforward vs coal: max |dq| = {dq[world]:.1e} rad)")
         print(
             f"  {'variant':<16}{'steps':>7}{'mean µs':>10}{'median µs':>11}{'p99 µs':>9}"
-            f"{'steps/s':>9}{'ratio':>8}{'vs default':>12}"
+            f"{'steps/s':>9}{'ratio':>8}{'cpu µs':>8}{'vs default':>12}{'cpu vs':>8}"
         )
         for name, s in variants.items():
             print(
                 f"  {name:<16}{s['steps']:>7.0f}{s['mean_us']:>10.1f}{s['median_us']:>11.1f}"
                 f"{s['p99_us']:>9.1f}{s['steps_per_s']:>9.0f}{s['ratio_to_straightforward']:>7.2f}x"
-                + (f"{s['mean_vs_default']:>11.2f}x" if "mean_vs_default" in s else "")
+                + f"{s['cpu_us']:>8.1f}"
+                + (
+                    f"{s['mean_vs_default']:>11.2f}x{s['cpu_vs_default']:>7.2f}x"
+                    if "mean_vs_default" in s
+                    else ""
+                )
             )
     print("\nwhere the time goes (default world, coal, at the start pose; timeit, µs per call)")
     for label, us in parts.items():

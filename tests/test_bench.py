@@ -33,4 +33,5 @@ def test_bench_runs_every_world_and_variant() -> None:
             assert s["steps"] == (40 if name == "fcl+rec" else 200 + (name == "straightforward"))
             assert all(math.isfinite(s[k]) and s[k] > 0 for k in ("mean_us", "median_us", "p99_us"))
         assert result["final_q_diff_straightforward_vs_coal_rad"][world] < 1e-9, world
-        assert all(math.isfinite(s["mean_vs_default"]) for s in variants.values()), world
+        for s in variants.values():
+            assert math.isfinite(s["mean_vs_default"]) and s["cpu_us"] > 0, world
