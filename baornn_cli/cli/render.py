@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -92,6 +93,7 @@ def summary_table(exp: Experiment, result: RunResult, path: Path) -> Table:
             f"{result.steps / max(result.wall_s, 1e-9):,.0f} steps/s",
         ),
         ("robot", f"{robot.name}: {describe_urdf(exp.config.urdf)}"),
+        *([("SRDF", srdf_line(robot.srdf))] if robot.srdf else []),
         ("end effector", f"{robot.ee_link} ({robot.ee_reason})"),
         ("controlled joints", joints + (f" (held: {held})" if held else "")),
         ("start pose", _start_row(exp)),
@@ -142,14 +144,19 @@ def inspection_tables(info: dict[str, Any]) -> list[Table | str]:
             _num(q0),
             _num(qj),
         )
-    joints.caption = escape(
-        "units: rad, rad/s (prismatic: m, m/s); start: the default start pose "
-        "(0 inside the limits, else mid-range)"
+    state = (info["srdf"] or {}).get("state")
+    start = (
+        f"the SRDF state {state}"
+        if state
+        else "the default start pose (0 inside the limits, else mid-range)"
     )
+    joints.caption = escape(f"units: rad, rad/s (prismatic: m, m/s); start: {start}")
     out.append(joints)
     if info["held_joints"]:
         held = ", ".join(f"{h['name']} = {_num(h['value'])}" for h in info["held_joints"])
         out.append(f"held (off the chain, fixed during a run): {escape(held)}")
+    if info["srdf"]:
+        out.append(escape(f"SRDF {srdf_line(info['srdf'])}"))
     x = info["ee_position"]
     xyz = ", ".join(_num(v) for v in x)
     out.append(
@@ -266,3 +273,16 @@ def sweep_table(summary: Any, grid_keys: tuple[str, ...]) -> Any:
             cells.append(stat(r.get(f"{m}_mean"), std, scale, decimals))
         table.add_row(*(Text(c) for c in cells))
     return table
+
+
+def srdf_line(srdf: Mapping[str, str]) -> str:
+    """One line: which SRDF, group and state a robot uses, and why (``Robot.srdf``)."""
+    state = (
+        f"state {srdf['state']} ({srdf['state_reason']})"
+        if srdf["state"]
+        else (f"no state ({srdf['state_reason']})")
+    )
+    return (
+        f"{srdf['file']}: group {srdf['group']} ({srdf['group_reason']}); {state}; "
+        f"{srdf['disabled_pairs']} disabled collision pairs"
+    )
