@@ -197,7 +197,7 @@ def test_point_outside_the_sampled_workspace_is_a_warning(tmp_path: Path) -> Non
     exp = panda_experiment(traj=str(path), duration=4.0)
     assert np.linalg.norm([1.0, 0, 0]) < exp.robot.reach  # inside the necessary condition
     (line,) = exp.warnings
-    assert line.startswith(f"{path}: points: point [")
+    assert line.startswith(f"{path}: path point [")
     ws = workspace(exp.robot)
     assert ws is not None
     t = float(line.split("at t = ")[1].split(" s")[0])
@@ -227,7 +227,7 @@ def test_point_in_an_unvisited_region_is_a_warning() -> None:
     tr = waypoints([0.0, 1.0], [[0.5, 0.5, 0.5], [-0.5, -0.5, -0.5]], name="hole")
     line = check_workspace(tr, ws)
     assert line is not None
-    assert line.startswith("hole: points: point [-0.000, -0.000, -0.000] at t = 0.500 s")
+    assert line.startswith("hole: path point [-0.000, -0.000, -0.000] at t = 0.500 s")
     assert "no sampled end-effector position came within about 2.00 m" in line
     assert check_workspace(tr, ws, until=0.4) is None
 

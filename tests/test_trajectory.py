@@ -346,7 +346,7 @@ def test_check_reach_names_the_first_offending_time_and_point() -> None:
     with pytest.raises(TrajectoryError) as info:
         check_reach(tr, SHOULDER, 0.9, "my.yaml")
     msg = str(info.value)
-    assert msg.startswith("my.yaml: points: point [") and "\n" not in msg
+    assert msg.startswith("my.yaml: path point [") and "\n" not in msg
     t_msg = float(msg.split("at t = ")[1].split(" s")[0])
     assert t_msg == pytest.approx(t_first, abs=2e-3)
     assert "(allowed: ≤ 0.900 m" in msg
@@ -366,6 +366,18 @@ def test_check_reach_passes_inside_and_uses_the_source_name_by_default() -> None
     """A reachable path passes; an unreachable one without a source label names its origin."""
     check_reach(load_trajectory("circle"), SHOULDER, REACH)
     tr = rectangle(PAPER_CORNERS, 50.0)
-    first = r"^rectangle: corners: point \[0\.200, 0\.600, 0\.800\] at t = 0\.000 s"
+    first = r"^rectangle: path point \[0\.200, 0\.600, 0\.800\] at t = 0\.000 s"
     with pytest.raises(TrajectoryError, match=first):
         check_reach(tr, SHOULDER, 0.5)
+
+
+def test_reach_error_names_the_path_point_not_the_circle_center() -> None:
+    """A circle whose start (centre + radius along axis_a, t = 0) is out of reach: the message
+    names that point of the path and its time, not the ``center`` field (the centre is in
+    reach: 1.0 m from a shoulder at the origin, the start point 1.1 m, the reach 1.05 m)."""
+    tr = circle(np.array([1.0, 0, 0.35]), np.array([1.0, 0, 0]), np.array([0, 0, 1.0]), 0.1, 10)
+    with pytest.raises(TrajectoryError) as info:
+        check_reach(tr, np.array([0.0, 0, 0.35]), 1.05, "c.yaml")
+    msg = str(info.value)
+    assert msg.startswith("c.yaml: path point [1.100, 0.000, 0.350] at t = 0.000 s is 1.100 m")
+    assert "center" not in msg

@@ -37,7 +37,8 @@ def check_reach(
         source: Label for the message; default the trajectory's file or name.
 
     Raises:
-        TrajectoryError: Naming the first offending time and point.
+        TrajectoryError: Naming the first offending point of the path and its time (not a
+            field of the file: a circle's offending point is not its ``center``).
 
     """
     t = np.union1d(np.linspace(0.0, traj.duration, 20001), traj.knots)
@@ -48,11 +49,10 @@ def check_reach(
         return
     i = int(bad[0])
     label = source if source is not None else traj.label
-    field = {"rectangle": "corners", "circle": "center"}.get(traj.kind, "points")
     sh = ", ".join(f"{v:.3f}" for v in shoulder)
     pt = ", ".join(f"{v:.3f}" for v in x[i])
     raise TrajectoryError(
-        f"{label}: {field}: point [{pt}] at t = {t[i]:.3f} s is {d[i]:.3f} m from the "
+        f"{label}: path point [{pt}] at t = {t[i]:.3f} s is {d[i]:.3f} m from the "
         f"shoulder [{sh}] (allowed: ≤ {reach:.3f} m, the arm's reach)"
     )
 
@@ -91,7 +91,6 @@ def check_workspace(
         return None
     i = int(bad[0])
     label = source if source is not None else traj.label
-    field = {"rectangle": "corners", "circle": "center"}.get(traj.kind, "points")
     sh = ", ".join(f"{v:.3f}" for v in workspace.shoulder)
     pt = ", ".join(f"{v:.3f}" for v in x[i])
     sampled = (
@@ -109,6 +108,6 @@ def check_workspace(
             f"{2 * workspace.voxel:.2f} m ({sampled})"
         )
     return (
-        f"{label}: {field}: point [{pt}] at t = {t[i]:.3f} s {where}: the arm probably "
+        f"{label}: path point [{pt}] at t = {t[i]:.3f} s {where}: the arm probably "
         "cannot reach it and the error will grow there"
     )
