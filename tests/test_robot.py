@@ -295,8 +295,13 @@ def test_package_path_and_file_uri(tmp_path: Path) -> None:
     )
     (tmp_path / "elsewhere").mkdir()
     path = write_file(tmp_path / "elsewhere", "r.urdf", urdf(body))
-    with pytest.raises(ModelError, match="mesh file not found"):
+    with pytest.raises(ModelError, match="mesh file not found") as info:
         load_robot(path)
+    # the hint names the option and the directory to give it: the one holding mypkg/
+    assert str(info.value).endswith(
+        "give --package-path DIR (run-file key package_paths), DIR being the directory "
+        "that holds the package folder 'mypkg/'"
+    )
     robot = load_robot(path, package_paths=[tmp_path / "pkgs"])
     assert len(robot.collision_links[0].points) == 12
     np.testing.assert_allclose(robot.collision_links[0].points[8:].max(axis=0), [2, 2, 2])

@@ -79,7 +79,8 @@ def resolve_mesh(filename: str, urdf: Path, package_paths: Sequence[Path]) -> Pa
     """Return the existing file a URDF mesh ``filename`` refers to.
 
     Raises:
-        ModelError: If no candidate exists; names the resolved path(s) searched.
+        ModelError: If no candidate exists; names the resolved path(s) searched and, for a
+            ``package://`` URI, suggests ``--package-path``.
     """
     candidates = mesh_candidates(filename, urdf, package_paths)
     for c in candidates:
@@ -89,7 +90,14 @@ def resolve_mesh(filename: str, urdf: Path, package_paths: Sequence[Path]) -> Pa
         where = str(candidates[0])
     else:
         where = f"searched {', '.join(str(c) for c in candidates)}"
-    raise ModelError(f"{urdf}: mesh file not found: '{filename}' ({where})")
+    hint = ""
+    if filename.startswith("package://"):
+        package = filename[len("package://") :].partition("/")[0]
+        hint = (
+            f"; give --package-path DIR (run-file key package_paths), DIR being the directory "
+            f"that holds the package folder '{package}/'"
+        )
+    raise ModelError(f"{urdf}: mesh file not found: '{filename}' ({where}){hint}")
 
 
 def _load_mesh(path: Path, urdf: Path) -> trimesh.Trimesh:
