@@ -99,6 +99,17 @@ def test_existing_output_needs_force(short_run: Path):
     assert short_run.read_bytes() == before
 
 
+def test_existing_output_is_refused_before_the_model_loads(short_run: Path, tmp_path: Path):
+    """An existing --out is refused first: with a URDF that cannot load, the one line (and
+    nothing else: no progress line, no warning) is the --out refusal, not the model error."""
+    bad = write_file(tmp_path, "broken.urdf", "<robot name='x'><link")
+    proc = baornn("run", "--traj", "circle", "--duration", "0.05", "--urdf", str(bad),
+                  "--out", str(short_run))  # fmt: skip
+    assert proc.returncode == 2
+    assert proc.stderr.strip().splitlines() == [one_line_error(proc)]
+    assert "exists already" in proc.stderr and "sim" not in proc.stderr
+
+
 def test_report_json_and_plot(short_run: Path, tmp_path: Path):
     """`report --format json` parses and names the run; `plot` writes a PNG."""
     proc = baornn("report", str(short_run), "--format", "json")

@@ -85,6 +85,14 @@ def check_writable(path: Path, where: str = "--out") -> None:
         raise InputError(f"{where}: cannot write in {path.parent} ({why})") from None
 
 
+def refuse_existing(path: Path, force: bool) -> None:
+    """Raise OutputExistsError (exit 2) if ``path`` exists and not ``force``."""
+    from baornn_cli.errors import OutputExistsError
+
+    if path.exists() and not force:
+        raise OutputExistsError(f"{path}: exists already (allowed: a new path, or --force)")
+
+
 def run(
     ctx: typer.Context,
     config: Path | None,
@@ -108,8 +116,11 @@ def run(
         if getattr(ctx.get_parameter_source(param_name(opt)), "name", None) in _GIVEN
     }
     cfg = load_run_config(config, overrides)
+    if cfg.out is not None:  # before the model loads: a refused --out costs nothing
+        refuse_existing(cfg.out, force)
     exp = prepare(cfg)  # first checks the controller and gains, naming the flag or file key
     path = cfg.out if cfg.out is not None else default_output(exp)
+    refuse_existing(path, force)  # the default name is known only now; before any progress
     for line in exp.warnings:
         warn(line)
     check_writable(path, cfg.origin("out") if cfg.out is not None else "default output")
