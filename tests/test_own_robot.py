@@ -385,3 +385,20 @@ def test_inspect_tables_of_the_default_iiwa() -> None:
     text = text_of(inspection_tables(info)[0])
     assert text == "robot iiwa14: the shipped KUKA LBR iiwa 14 (meshes/iiwa14/iiwa14.urdf)"
     assert os.path.basename(info["scene"]["path"]) == "default.yaml"
+
+
+def test_inspect_tables_fold_long_names_at_80_columns() -> None:
+    """At 80 columns a UR5's joint names (``shoulder_pan_joint``) are folded onto two lines,
+    not cut with an ellipsis: every character is printed, in order, in the name column."""
+    from baornn_cli.sim.inspection import inspect_model
+
+    info = inspect_model(DATA / "ur5_like.urdf", DATA / "empty_scene.yaml", ee_link="tool0")
+    console = Console(file=io.StringIO(), width=80, record=True)
+    for renderable in inspection_tables(info):
+        console.print(renderable)
+    text = console.export_text()
+    assert "…" not in text
+    rows = [line.split("│")[1].strip() for line in text.splitlines() if line.startswith("│")]
+    names = "".join(rows)  # the name column's pieces, row after row
+    for joint in ("shoulder_pan_joint", "shoulder_lift_joint", "wrist_3_joint"):
+        assert joint in names

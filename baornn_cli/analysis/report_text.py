@@ -134,9 +134,9 @@ def render_text(
     console = Console(file=buf, width=max(100, 36 + 22 * len(heads)), color_system=None)
     for title, rows in sections:
         t = Table(title=title, title_justify="left")
-        t.add_column("metric")
+        t.add_column("metric", overflow="fold")
         for h in heads:
-            t.add_column(escape(h), justify="right")
+            t.add_column(escape(h), justify="right", overflow="fold")
         for label, cells in rows:
             t.add_row(escape(label), *map(escape, cells))
         console.print(t)

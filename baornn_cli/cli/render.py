@@ -70,8 +70,8 @@ def summary_table(exp: Experiment, result: RunResult, path: Path) -> Table:
         f" · d_min {p.dmin:g} m · seed {exp.config.seed}",
         show_header=False,
     )
-    table.add_column(style="bold")
-    table.add_column()
+    table.add_column(style="bold", overflow="fold")
+    table.add_column(overflow="fold")
     link = robot.collision_links[s.min_distance_link].name if s.min_distance_link >= 0 else "—"
     t_end = float(exp.times[max(result.steps - 1, 0)]) if len(exp.times) else 0.0
     tol = f"{s.settle_tol * 1e3:g} mm"
@@ -131,7 +131,7 @@ def inspection_tables(info: dict[str, Any]) -> list[Table | str]:
     ]
     joints = Table(title=f"controlled joints ({len(info['joints'])}), root to end effector")
     for col in ("name", "type", "lower", "upper", "velocity", "start", "q"):
-        joints.add_column(col, justify="right" if col != "name" else "left")
+        joints.add_column(col, justify="right" if col != "name" else "left", overflow="fold")
     for j, q0, qj in zip(info["joints"], info["start_pose"], info["q"], strict=True):
         joints.add_row(
             j["name"],
@@ -168,7 +168,7 @@ def inspection_tables(info: dict[str, Any]) -> list[Table | str]:
     )
     links = Table(title=f"collision links ({len(info['links'])})")
     for col in ("link", "vertices", "hull vertices", "distance [m]"):
-        links.add_column(escape(col), justify="right" if col != "link" else "left")
+        links.add_column(escape(col), justify="right" if col != "link" else "left", overflow="fold")
     for name in info["links"]:
         counts = info["link_counts"][name]
         links.add_row(
@@ -185,7 +185,7 @@ def inspection_tables(info: dict[str, Any]) -> list[Table | str]:
         obstacles = Table(title=f"obstacles ({len(info['obstacles'])}), world bounding boxes{at}")
         for col in ("name", "kind", "centre [m]", "size [m]"):
             obstacles.add_column(
-                escape(col), justify="left" if col in ("name", "kind") else "right"
+                escape(col), justify="left" if col in ("name", "kind") else "right", overflow="fold"
             )
         for o in info["obstacles"]:
             box = info["obstacle_extents"][o["name"]]
@@ -208,7 +208,9 @@ def _self_table(info: dict[str, Any]) -> Table | str:
     rows = sorted(pairs, key=lambda p: distances.get(f"{p[0]}|{p[1]}", math.inf))
     table = Table(title=f"self-collision pairs ({len(pairs)})", caption="closest first")
     for col in ("link A", "link B", "distance [m]"):
-        table.add_column(escape(col), justify="right" if col.startswith("distance") else "left")
+        table.add_column(
+            escape(col), justify="right" if col.startswith("distance") else "left", overflow="fold"
+        )
     for a, b in rows:
         table.add_row(a, b, _num(distances.get(f"{a}|{b}")))
     return table
@@ -243,10 +245,10 @@ def sweep_table(summary: Any, grid_keys: tuple[str, ...]) -> Any:
         title="sweep summary (mean ± std over complete seeds)", box=None, header_style="bold"
     )
     for k in keys:
-        table.add_column(Text(k))
-    table.add_column(Text("complete"), justify="right")
+        table.add_column(Text(k), overflow="fold")
+    table.add_column(Text("complete"), justify="right", overflow="fold")
     for _, header, *_ in _SWEEP_METRICS:
-        table.add_column(Text(header), justify="right")
+        table.add_column(Text(header), justify="right", overflow="fold")
 
     def stat(mean: Any, std: Any, scale: float, decimals: int) -> str:
         if mean is None or not math.isfinite(mean):
