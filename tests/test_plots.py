@@ -205,7 +205,9 @@ def test_prismatic_joint_on_its_own_axis_in_mm(mixed_run: Path) -> None:
     np.testing.assert_allclose(j2.get_ydata(), q[:, 1] * 1e3)
     assert not any(line.get_label().startswith("j2") for line in c_ax.get_lines())
     legend = _legend(c_ax)
-    assert "j2 [mm]" in legend and "limits [mm]" in legend and "limits [rad]" in legend
+    assert "j2 [mm]" in legend
+    assert any(x.startswith("limits [mm]") for x in legend)
+    assert any(x.startswith("limits [rad]") for x in legend)
     old = dataclasses.replace(log, meta={k: v for k, v in log.meta.items() if k != "joint_types"})
     assert plots.figure_runs([old], ["old"]).axes[3].get_ylabel() == "joint position [rad or m]"
 
@@ -385,3 +387,71 @@ def test_existing_output_needs_force(runs: tuple[list[Path], dict], tmp_path: Pa
     proc = _cli(str(paths[0]), "-o", str(out), "--force", "--size", "3.5,2.6", "--dpi", "100")
     assert proc.returncode == 0, proc.stderr
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@dataclasses.dataclass
+class _Log:
+    """A stand-in run log: the step columns the panels read, and metadata."""
+
+    steps: Any
+    meta: dict
+    result: Any = None
+    status: str = "complete"
+
+
+def _ur5_like_log(settled_mm: float, seed: int) -> _Log:
+    """Six joints within ±1.6 rad and limits at ±2π (a UR5's); an error falling from 400 mm
+    to noise of ``settled_mm`` RMS after t = 2 s."""
+    import polars as pl
+
+    rng = np.random.default_rng(seed)
+    t = np.arange(4001) * 1e-3
+    q = np.stack([1.6 * np.sin(t / 4 + j) * (j + 1) / 6 for j in range(6)], axis=1)
+    e = np.where(t < 2, 400 * np.exp(-3 * t), np.abs(rng.normal(0, settled_mm, t.size)))
+    names = ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint"]
+    names += ["wrist_1_joint", "wrist_2_joint", "wrist_3_joint"]
+    meta = {"joint_names": names, "joint_types": ["revolute"] * 6,
+            "joint_lower": [-2 * np.pi] * 6, "joint_upper": [2 * np.pi] * 6}  # fmt: skip
+    x = np.zeros((t.size, 3))
+    steps = pl.DataFrame({"t": t, "q": q.tolist(), "error": e / 1e3,
+                          "x_ref": x.tolist(), "x_ee": x.tolist()})  # fmt: skip
+    return _Log(steps, meta)
+
+
+def test_joint_panel_keeps_to_the_data_and_far_limits_are_named() -> None:
+    """Joints within ±1.6 rad and limits at ±2π: the y range is the data's with 5 % margins
+    (the limits are far: more than half the data's range away), the legend says the limits
+    are off the axis, and the common ``_joint`` suffix goes to the legend title."""
+    from matplotlib.figure import Figure
+
+    log = _ur5_like_log(1.0, 0)
+    ax = Figure().add_subplot()
+    st = plots.figure_style((7.16, 4.0), 300.0)
+    _, title, _, labels = plots.timeplots._panel_c(ax, log, st)
+    q = np.array(log.steps["q"].to_list())
+    span = q.max() - q.min()
+    lo, hi = ax.get_ylim()
+    assert lo == pytest.approx(q.min() - 0.05 * span) and hi == pytest.approx(q.max() + 0.05 * span)
+    assert title == "joint" and labels[0] == "shoulder_pan" and labels[5] == "wrist_3"
+    assert "joint limits (off the axis)" in ax.get_legend_handles_labels()[1]
+    # a limit near the data (within half its range) is kept on the axis
+    assert plots.timeplots.joint_ylim(q, [-2.0, 2 * np.pi], 1.0)[0] < -2.0
+
+
+def test_error_panel_tells_settled_errors_apart_on_a_log_axis() -> None:
+    """Two runs settling at 1.1 mm and 0.23 mm RMS: panel (d) is a log axis whose floor is
+    0.01 mm and whose range spans both, so the two settled bands are a decade of the axis
+    apart from each other in height (on the old symlog axis both lay in its bottom sliver)."""
+    from matplotlib.figure import Figure
+
+    logs = [_ur5_like_log(1.1, 1), _ur5_like_log(0.23, 2)]
+    ax = Figure().add_subplot()
+    plots.timeplots._panel_d(ax, logs, plots.figure_style((7.16, 4.0), 300.0))
+    assert ax.get_yscale() == "log"
+    lo, hi = ax.get_ylim()
+    assert lo == pytest.approx(0.01) and hi == pytest.approx(1.5 * 400)
+    to_axes = ax.transLimits.transform  # data -> axes fraction (log applied first)
+    y = [ax.transScale.transform([[0, v]])[0, 1] for v in (0.23, 1.1)]
+    h = [to_axes([[0, v]])[0, 1] for v in y]
+    assert h[1] - h[0] > 0.1  # 0.23 vs 1.1 mm: more than a tenth of the panel apart
+    assert 0.25 < h[0] < h[1] < 0.6  # and well above the floor and below the approach

@@ -85,7 +85,7 @@ def _figure(
     from matplotlib.layout_engine import ConstrainedLayoutEngine
     from matplotlib.lines import Line2D
 
-    pad = 1.0 / 72 * (2 if st.compact else 3)
+    pad = 1.0 / 72 * (4 if st.compact else 3)  # tick labels at the edges stay clear of it
     layout = ConstrainedLayoutEngine(w_pad=pad, h_pad=pad, wspace=0.03, hspace=0.02)
     fig = Figure(figsize=st.size, dpi=st.dpi, layout=layout)
     canvas = FigureCanvasAgg(fig)
@@ -128,7 +128,13 @@ def _figure(
         fig.draw_without_rendering()  # lay out, then place the panel legends
         _place_legend(axes[2], [axes[2]], renderer)
         rank = {text: k for k, text in enumerate(joint_order)}
-        _place_legend(axes[3], c_axes, renderer, joint_title, lambda x: rank.get(x, len(rank)))
+        most = 1.25 if len(c_axes) == 1 else None  # a twin axis has its labels on the right
+        limits = [hl for a in c_axes for hl in zip(*a.get_legend_handles_labels(), strict=True)
+                  if hl[1] not in rank]  # fmt: skip
+        fallback = (joints[0] + [h for h, _ in limits], joints[1] + [t for _, t in limits])
+        _place_legend(axes[3], c_axes, renderer, joint_title, lambda x: rank.get(x, len(rank)),
+                      most, fallback)  # fmt: skip
+        fig.draw_without_rendering()  # a legend outside: the layout makes room for it
         _place_legend(axes[4], [axes[4]], renderer)
         _place_legend(axes[5], [axes[5]], renderer)
     return fig

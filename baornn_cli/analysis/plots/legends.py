@@ -94,6 +94,8 @@ def _data_top(axes: Sequence[Any], x0: float, x1: float) -> float:
 
 
 _LEGEND_LOCS = ("upper right", "upper left", "upper center")
+OUTSIDE_WIDTH = 0.6
+"""A legend goes beside its panel only if at most this fraction of the panel's width."""
 
 
 def _place_legend(
@@ -102,19 +104,26 @@ def _place_legend(
     renderer: Any,
     title: str | None = None,
     order: Callable[[str], int] | None = None,
+    most: float | None = None,
+    fallback: Legend | None = None,
+    entries: Legend | None = None,
 ) -> None:
     """Give ``ax`` a legend of the labelled lines of ``axes`` that covers no data.
 
     Uses as many columns as fit the axes width, tries the upper corners and the top centre
     and raises the top of the y range of every axes in ``axes`` just enough for the data
     to stay below the legend (choosing the location that needs the least). ``order``
-    sorts the entries by label.
+    sorts the entries by label. If that would stretch the y range more than ``most`` times,
+    the legend goes outside, right of the axes, in one column (the layout makes room), if
+    it is at most :data:`OUTSIDE_WIDTH` of the panel's width; else the legend shows
+    ``fallback`` (fewer entries) instead, if given. ``entries``: the legend's handles and
+    labels (default: the labelled lines of ``axes``).
     """
     from matplotlib.legend_handler import HandlerTuple
 
-    handles: list[Any] = []
-    labels: list[str] = []
-    for a in axes:
+    handles: list[Any] = [] if entries is None else list(entries[0])
+    labels: list[str] = [] if entries is None else list(entries[1])
+    for a in axes if entries is None else ():
         h, lab = a.get_legend_handles_labels()
         handles += h
         labels += lab
@@ -141,6 +150,16 @@ def _place_legend(
                 best = (need, n, loc)
     assert best is not None
     need, ncols, loc = best
+    if most is not None and need > most:
+        leg = ax.legend(handles, labels, ncols=1, loc="upper left", bbox_to_anchor=(1.02, 1.0),
+                        title=title, borderaxespad=0.0,
+                        handler_map={tuple: HandlerTuple(ndivide=None, pad=0)})  # fmt: skip
+        if leg.get_window_extent(renderer).width <= OUTSIDE_WIDTH * box.width:
+            return
+        leg.remove()  # too wide to sit beside the panel: inside, above the data
+        if fallback is not None:
+            _place_legend(ax, axes, renderer, entries=fallback)
+            return
     make(ncols).set_loc(loc)
     if need > 1.0:
         for a in axes:

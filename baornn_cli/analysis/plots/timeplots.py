@@ -65,19 +65,49 @@ def joint_types(meta: Mapping[str, Any], m: int) -> list[str] | None:
 
 
 def _joint_names(meta: Mapping[str, Any], m: int) -> tuple[list[str], str | None]:
-    """Return (legend names, legend title): ``joint_1..7`` -> (``1..7``, ``joint``)."""
+    """Return (legend names, legend title): ``joint_1..7`` -> (``1..7``, ``joint``).
+
+    A common prefix or suffix that ends (starts) at a separator is moved to the title:
+    ``shoulder_pan_joint, ..., wrist_3_joint`` -> (``shoulder_pan, ..., wrist_3``, ``joint``).
+    """
     names = list(meta.get("joint_names") or [])
     names = [str(n) for n in names[:m]] + [f"q{j + 1}" for j in range(len(names), m)]
-    same = takewhile(lambda chars: len(set(chars)) == 1, zip(*names, strict=False))
-    prefix = "".join(chars[0] for chars in same)
-    if (
-        m > 1
-        and len(prefix) > 1
-        and not prefix[-1].isalnum()
-        and all(len(n) > len(prefix) for n in names)
-    ):
+
+    def common(words: list[str]) -> str:
+        same = takewhile(lambda chars: len(set(chars)) == 1, zip(*words, strict=False))
+        part = "".join(chars[0] for chars in same)
+        ok = m > 1 and len(part) > 1 and not part[-1].isalnum()
+        return part if ok and all(len(n) > len(part) for n in words) else ""
+
+    if prefix := common(names):
         return [n[len(prefix) :] for n in names], prefix[:-1]
+    if suffix := common([n[::-1] for n in names])[::-1]:
+        return [n[: -len(suffix)] for n in names], suffix[1:]
     return names, None
+
+
+NEAR_LIMIT = 0.5
+"""Panel (c) shows a joint limit when it lies within this fraction of the joints' range of
+the data (at least 1 rad or 100 mm): far limits would squash the traces (a UR5's ±2π)."""
+
+
+def joint_ylim(values: np.ndarray, limits: Sequence[float], unit: float) -> tuple[float, float]:
+    """Return panel (c)'s y range: the data's range and the limits near it, 5 % margins.
+
+    Args:
+        values: The joint positions drawn on the axis (any shape).
+        limits: The finite joint limits of the joints on the axis.
+        unit: The least "near" distance (1 rad, or 100 mm for prismatic joints).
+    """
+    v = values[np.isfinite(values)]
+    if v.size == 0:
+        return -1.0, 1.0
+    lo, hi = float(v.min()), float(v.max())
+    near = max(NEAR_LIMIT * (hi - lo), unit)
+    shown = [lim for lim in limits if lo - near <= lim <= hi + near]
+    lo, hi = min([lo, *shown]), max([hi, *shown])
+    pad = 0.05 * max(hi - lo, 1e-3 * unit)
+    return lo - pad, hi + pad
 
 
 def _panel_c(
@@ -121,11 +151,17 @@ def _panel_c(
             for lim in (limits[0][j], limits[1][j])
             if np.isfinite(lim)
         }
-        for v in sorted(values):
+        drawn = q[:, [j for j in range(m) if prism[j] == is_prism]] * scale
+        lo, hi = joint_ylim(drawn, sorted(values), 100.0 if is_prism else 1.0)
+        target.set_ylim(lo, hi)
+        inside = [v for v in sorted(values) if lo <= v <= hi]
+        for v in inside:
             target.axhline(v, color=_LIMIT_COLOR, ls=ls if both else "--", lw=0.8 * st.lw)
         if values:
             unit = f" [{LENGTH_UNIT}]" if is_prism else " [rad]"
             text = "limits" + unit if both else "joint limits"
+            if len(inside) < len(values):
+                text += " (far ones off the axis)" if inside else " (off the axis)"
             extra.append((Line2D([], [], color=_LIMIT_COLOR, ls=ls if both else "--"), text))
     for h, text in extra:
         ax.plot([], [], color=h.get_color(), ls=h.get_linestyle(), lw=0.8 * st.lw, label=text)
@@ -150,52 +186,78 @@ def _panel_c(
         ends = sorted({0, m // 2, m - 1})
         group = (
             [tuple(Line2D([], [], color=shades[j], lw=1.5 * st.lw) for j in ends)],
-            [f"joints {names[0]}→{names[-1]}" if m > 1 else names[0]],
+            ["joints, base→tip" if m > 1 else names[0]],
         )
     return list(dict.fromkeys(axes)), legend_title, group, labels
 
 
+ERROR_FLOOR_MM = 0.01
+"""Lowest error shown in panel (d) [mm]: smaller errors are drawn on the floor, labelled "≤"."""
+
+
 def _panel_d(ax: Any, logs: Sequence[RunLogLike], st: FigStyle) -> None:
-    """Draw error components (single run) or the error norm of every run, in mm."""
+    """Draw error components (single run) or the error norm of every run, in mm.
+
+    A log axis down to the settled errors (at least :data:`ERROR_FLOOR_MM`), so that the
+    approach (hundreds of mm) and settled errors a few tenths of a millimetre apart are both
+    readable; a single run's components are drawn as magnitudes.
+    """
+    drawn: list[np.ndarray] = []
+
+    def draw(t: np.ndarray, e: np.ndarray, **kw: Any) -> None:
+        drawn.append(e)
+        _line(ax, t, np.maximum(e, ERROR_FLOOR_MM), **kw)
+
     for k, log in enumerate(logs):
         t = _arr(log, "t")
         if len(logs) == 1 and st.compact:
-            _line(ax, t, _arr(log, "error") * _MM, color="k")  # the norm only: no legend
+            draw(t, _arr(log, "error") * _MM, color="k")  # the norm only: no legend
         elif len(logs) == 1:
-            e = (_arr(log, "x_ref") - _arr(log, "x_ee")) * _MM
+            e = np.abs(_arr(log, "x_ref") - _arr(log, "x_ee")) * _MM
             for i, (axis, c) in enumerate(zip("xyz", _XYZ_COLORS, strict=True)):
-                _line(ax, t, e[:, i], color=c, lw=0.7 * st.lw, alpha=0.85, label=f"$e_{axis}$")
-            _line(ax, t, _arr(log, "error") * _MM, color="k", label=r"$\|e\|$")
+                draw(t, e[:, i], color=c, lw=0.7 * st.lw, alpha=0.85, label=f"$|e_{axis}|$")
+            draw(t, _arr(log, "error") * _MM, color="k", label=r"$\|e\|$")
         else:
-            _line(ax, t, _arr(log, "error") * _MM, color=_RUN_COLORS[k % len(_RUN_COLORS)])
-    ax.set_yscale("symlog", linthresh=1.0)
-    _decade_ticks(ax, 2 if st.compact else 4)
-    ax.axhline(0.0, color="0.5", lw=0.5 * st.lw)
+            draw(t, _arr(log, "error") * _MM, color=_RUN_COLORS[k % len(_RUN_COLORS)])
+    _log_error_axis(ax, np.concatenate([e.ravel() for e in drawn]), st)
     ylabel = f"error [{LENGTH_UNIT}]"
-    ax.set(ylabel=ylabel if st.compact else ylabel + ", symlog", title=_title(st, 4))
+    ax.set(ylabel=ylabel if st.compact else ylabel + ", log", title=_title(st, 4))
     _time_axis(ax, _arr(logs[0], "t"), st)
 
 
-def _decade_ticks(ax: Any, per_side: int) -> None:
-    """Label 0 and at most ``per_side`` decades on each side of a symlog y axis (≥ 1)."""
-    from matplotlib.ticker import Locator, NullLocator
+def error_ylim(values: np.ndarray) -> tuple[float, float]:
+    """Return panel (d)'s y range [mm]: whole decades around ``values``, floor included.
 
-    class Decades(Locator):
-        def __call__(self) -> Sequence[float]:
-            if self.axis is None:
-                return []
-            return self.tick_values(*self.axis.get_view_interval())
+    The bottom is the decade below the smallest error, but not below :data:`ERROR_FLOOR_MM`;
+    the top 1.5 times the largest (at least a decade above the bottom).
+    """
+    v = values[np.isfinite(values)]
+    pos = v[v > 0]
+    if pos.size == 0:
+        return ERROR_FLOOR_MM, 1.0
+    lo = max(ERROR_FLOOR_MM, 10.0 ** math.floor(math.log10(float(pos.min()))))
+    return lo, max(1.5 * float(pos.max()), 10 * lo)
 
-        def tick_values(self, vmin: float, vmax: float) -> Sequence[float]:
-            ticks = [0.0] if vmin <= 0 <= vmax else []
-            for sign, v in ((1.0, vmax), (-1.0, -vmin)):
-                if v >= 1:
-                    exps = list(range(math.floor(math.log10(v)), -1, -1))
-                    ticks += [sign * 10.0**e for e in exps[:: -(-len(exps) // per_side)]]
-            return sorted(ticks)
 
-    ax.yaxis.set_major_locator(Decades())
-    ax.yaxis.set_minor_locator(NullLocator())
+def _log_error_axis(ax: Any, values: np.ndarray, st: FigStyle) -> None:
+    """Log y axis over :func:`error_ylim` with decade ticks; "≤" on the floor if clipped."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    lo, hi = error_ylim(values)
+    ax.set_yscale("log")
+    ax.set_ylim(lo, hi)
+    clipped = bool((values[np.isfinite(values)] < lo).any())
+    decades = math.ceil(math.log10(hi / lo))
+    step = max(1, -(-decades // (3 if st.compact else 6)))
+    ax.yaxis.set_major_locator(LogLocator(base=10.0**step))
+    ax.yaxis.set_minor_locator(LogLocator(subs=(1.0,)) if step > 1 else LogLocator(subs="auto"))
+    ax.yaxis.set_minor_formatter(NullFormatter())
+
+    def label(v: float, _pos: Any) -> str:
+        text = f"{v:g}" if 1e-3 <= v < 1e4 else f"$10^{{{round(math.log10(v))}}}$"
+        return ("≤" + text) if clipped and math.isclose(v, lo) else text
+
+    ax.yaxis.set_major_formatter(FuncFormatter(label))
 
 
 _OBSTACLE_COLORS = ("tab:cyan", "tab:olive", "tab:brown", "tab:pink", "navy", "tab:gray")
