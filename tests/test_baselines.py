@@ -15,6 +15,7 @@ from baornn_cli.control.registry import (
     GAIN_NAMES,
     build_controller,
     check_gains,
+    resolve,
 )
 from baornn_cli.control.velocity import witness
 from baornn_cli.errors import ConfigError
@@ -140,3 +141,31 @@ def test_unknown_controller_is_a_config_error(
     """An unknown controller name is a ConfigError listing the allowed names."""
     with pytest.raises(ConfigError, match="allowed: baornn, jmpi, jmpi-nullspace, qp"):
         build_controller("pid", default_rectangle, default_rectangle.objective(), {})
+
+
+@pytest.mark.parametrize("controller", ["qp", "jmpi", "jmpi-nullspace"])
+def test_a_baseline_row_has_no_lambda_c1_c2_or_theorem1_count(controller: str) -> None:
+    """A baseline ignores --lambda, --c1, --c2: its report parameters are null there (the
+    recorded config still holds them), and BAORNN's Theorem 1 count (objective increases)
+    is null for it; a BAORNN run keeps all of them, and d_min, Ts and seed stay for all."""
+    import polars as pl
+
+    from baornn_cli.analysis.per_run import objective_increases
+    from baornn_cli.runlog.runparams import run_params
+
+    cfg = {"controller": controller, "lambda": 0.005, "c1": 0.002, "c2": 2.0, "dmin": 0.02,
+           "ts": 0.001, "seed": 3, "traj": "circle"}  # fmt: skip
+    p = run_params({"config": cfg})
+    assert p["Lambda"] is None and p["c1"] is None and p["c2"] is None
+    assert (p["d_min"], p["Ts"], p["seed"]) == (0.02, 0.001, 3)
+    assert resolve(controller).unused == {"Lambda", "c1", "c2"}
+    steps = pl.DataFrame({"error": [0.1, 0.2, 0.05], "min_distance": [0.1, 0.1, 0.1]})
+
+    class Log:
+        meta = {"config": cfg}
+
+    Log.steps = steps  # type: ignore[attr-defined]
+    assert objective_increases(Log()) is None  # type: ignore[arg-type]
+    Log.meta = {"config": {**cfg, "controller": "baornn"}}
+    assert run_params(Log.meta)["Lambda"] == 0.005 and resolve("baornn").unused == set()
+    assert objective_increases(Log()) == 1  # type: ignore[arg-type]  # 0.1 + 0.05 -> 0.2 + 0.05

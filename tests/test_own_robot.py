@@ -402,3 +402,10 @@ def test_inspect_tables_fold_long_names_at_80_columns() -> None:
     names = "".join(rows)  # the name column's pieces, row after row
     for joint in ("shoulder_pan_joint", "shoulder_lift_joint", "wrist_3_joint"):
         assert joint in names
+
+
+def test_summary_header_names_lambda_only_for_a_controller_that_reads_it() -> None:
+    """The run summary's title shows Lambda for BAORNN, not for qp (which ignores it)."""
+    assert "· Lambda 0.005 ·" in run_summary(panda_experiment(duration=0.0))
+    qp = run_summary(panda_experiment(duration=0.0, controller="qp"))
+    assert "· qp · d_min 0.02 m ·" in qp and "Lambda" not in qp.split("robot")[0]

@@ -22,10 +22,16 @@ JSON_KEYS: dict[str, tuple[Any, str, str, str]] = {
     "run": (pl.String, "", "run", "run name: the MCAP file name without extension"),
     "trajectory": (pl.String, "", "run", "trajectory of the run (config `traj`)"),
     "controller": (pl.String, "", "run", "controller name (config `controller`)"),
-    "Lambda": (pl.Float64, "", "run", "obstacle-penalty weight Lambda (config `lambda`)"),
+    "Lambda": (
+        pl.Float64,
+        "",
+        "run",
+        "obstacle-penalty weight Lambda (config `lambda`); null for a controller that "
+        "ignores it (the baselines)",
+    ),
     "d_min": (pl.Float64, "m", "run", "distance constraint d_min (config `dmin`)"),
-    "c1": (pl.Float64, "", "run", "antenna gain c1"),
-    "c2": (pl.Float64, "", "run", "step-size ratio c2"),
+    "c1": (pl.Float64, "", "run", "antenna gain c1; null for a controller that ignores it"),
+    "c2": (pl.Float64, "", "run", "step-size ratio c2; null for a controller that ignores it"),
     "Ts": (pl.Float64, "s", "run", "control period"),
     "seed": (pl.Int64, "", "run", "random seed"),
     "status": (
@@ -44,7 +50,8 @@ JSON_KEYS: dict[str, tuple[Any, str, str, str]] = {
         "steps whose g = error + Lambda / min_distance^beta, recomputed from the log "
         "(not the controller's `objective` field), exceeds the previous step's by more "
         "than 1e-9 × max(1, abs(g)) (0 for a fixed reference: Theorem 1; a moving reference "
-        "raises g); null without Lambda in the metadata",
+        "raises g); null without Lambda in the metadata and for controllers other "
+        "than BAORNN (the count is its Theorem 1)",
     ),
     "compute_us_median": (pl.Float64, "µs", "run", "median wall time of a control step"),
     "compute_us_p99": (pl.Float64, "µs", "run", "99th percentile of the control-step wall time"),

@@ -65,8 +65,11 @@ def summary_table(exp: Experiment, result: RunResult, path: Path) -> Table:
     s = result.stats
     p = exp.config.params
     robot = exp.robot
+    from baornn_cli.control.registry import resolve
+
+    lam = "" if "Lambda" in resolve(exp.config.controller).unused else f" · Lambda {p.Lambda:g}"
     table = Table(
-        title=f"{exp.trajectory.name} · {exp.config.controller} · Lambda {p.Lambda:g}"
+        title=f"{exp.trajectory.name} · {exp.config.controller}{lam}"
         f" · d_min {p.dmin:g} m · seed {exp.config.seed}",
         show_header=False,
     )

@@ -24,6 +24,7 @@ from baornn_cli.control.jmpi import Jmpi, JmpiGains, JmpiNullspace, NullspaceGai
 from baornn_cli.control.objective import Objective
 from baornn_cli.control.plugins import installed, is_spec, load_entry_point, load_spec
 from baornn_cli.control.qp import Qp, QpGains
+from baornn_cli.control.uses import USES, unused_params
 from baornn_cli.errors import ConfigError
 
 if TYPE_CHECKING:
@@ -40,12 +41,20 @@ class ControllerEntry:
         summary: One line for ``baornn run --help``.
         gains: Its gains dataclass (the names ``--gain`` accepts), or None: no gains.
         build: Builds the controller for one run.
+        uses: The BAORNN parameters it reads (:mod:`~baornn_cli.control.uses`); None:
+            undeclared, taken as all.
     """
 
     name: str
     summary: str
     gains: type | None
     build: Callable[[Setup], Controller]
+    uses: frozenset[str] | None = None
+
+    @property
+    def unused(self) -> frozenset[str]:
+        """The report parameters (``Lambda``, ``c1``, ``c2``) this controller ignores."""
+        return unused_params(self.name, self.uses)
 
     @property
     def gain_names(self) -> tuple[str, ...]:
@@ -62,25 +71,32 @@ def _baornn(s: Setup) -> Controller:
 
 CONTROLLERS: dict[str, ControllerEntry] = {
     "baornn": ControllerEntry(
-        "baornn", "the paper's beetle-antennae search; options --c1, --c2, ...", None, _baornn
+        "baornn",
+        "the paper's beetle-antennae search; options --c1, --c2, ...",
+        None,
+        _baornn,
+        USES["baornn"],
     ),
     "jmpi": ControllerEntry(
         "jmpi",
         "Jacobian pseudoinverse tracking, no avoidance",
         JmpiGains,
         lambda s: Jmpi(s.objective, s.gains, s.ts),
+        USES["jmpi"],
     ),
     "jmpi-nullspace": ControllerEntry(
         "jmpi-nullspace",
         "pseudoinverse with obstacle avoidance in the null space",
         NullspaceGains,
         lambda s: JmpiNullspace(s.objective, s.gains, s.ts),
+        USES["jmpi-nullspace"],
     ),
     "qp": ControllerEntry(
         "qp",
         "velocity QP with distance constraints",
         QpGains,
         lambda s: Qp(s.objective, s.gains, s.ts),
+        USES["qp"],
     ),
 }
 """The built-in controllers by name; ``baornn`` (the paper's method) is the default."""
@@ -118,7 +134,9 @@ def resolve(spec: str, where: str = "controller") -> ControllerEntry:
         raise ConfigError(f"{where}: {spec}: its gains attribute must be a dataclass or None")
     doc = (cls.__doc__ or "").strip().splitlines()
     build: Callable[[Setup], Controller] = cls.from_setup  # type: ignore[attr-defined]
-    return ControllerEntry(spec, doc[0] if doc else cls.__name__, gains, build)
+    uses = getattr(cls, "uses", None)
+    uses = None if uses is None else frozenset(str(u) for u in uses)
+    return ControllerEntry(spec, doc[0] if doc else cls.__name__, gains, build, uses)
 
 
 def check_gains(

@@ -57,7 +57,8 @@ def run_params(meta: Mapping[str, Any]) -> dict[str, Any]:
     """Return the parameters of PARAM_COLUMNS from run metadata (None where absent).
 
     Looks in ``config``, then ``config["params"]``, then the metadata itself (the
-    metadata first for the trajectory, whose name it holds).
+    metadata first for the trajectory, whose name it holds). Parameters the run's controller
+    does not read are None (:mod:`baornn_cli.control.uses`: a ``qp`` run has no Lambda).
     """
     cfg = run_config(meta)
     params = cfg.get("params", {})
@@ -72,6 +73,10 @@ def run_params(meta: Mapping[str, Any]) -> dict[str, Any]:
     out["seed"] = None if out["seed"] is None else int(out["seed"])
     for col in ("trajectory", "controller"):
         out[col] = None if out[col] is None else str(out[col])
+    from baornn_cli.control.uses import unused_params  # a table, no controller code
+
+    for col in unused_params(out["controller"]):
+        out[col] = None  # a baseline's run does not have BAORNN's Lambda, c1, c2
     return out
 
 
