@@ -60,6 +60,31 @@ def test_expansion_is_the_grid_product_times_seeds(tmp_path: Path) -> None:
     assert names[0] == "circle-baornn-lambda0.0005-dmin0.01-seed0"
 
 
+def test_a_grid_key_the_controller_ignores_runs_its_cell_once_with_a_warning(
+    tmp_path: Path,
+) -> None:
+    """lambda x [baornn, qp] x 2 seeds: BAORNN runs every lambda, qp (which does not read
+    lambda) only the first, once per seed; one warning names the key and the controller."""
+    from baornn_cli.sweep.spec import ignored_warnings
+
+    spec = parse_sweep(
+        {"out": "o", "base": {"traj": "circle"}, "seeds": 2,
+         "grid": {"lambda": [0.0005, 0.005], "controller": ["baornn", "qp"]}},
+        tmp_path / "s.yaml",
+    )  # fmt: skip
+    runs = [(p.values["controller"], p.values["lambda"], p.values["seed"]) for p in expand(spec)]
+    assert sorted(runs) == sorted(
+        [("baornn", lam, s) for lam in (0.0005, 0.005) for s in (0, 1)]
+        + [("qp", 0.0005, 0), ("qp", 0.0005, 1)]
+    )
+    (line,) = ignored_warnings(spec)
+    assert line.startswith(f"{spec.path}: grid.lambda: controller qp does not read lambda")
+    assert "once, with lambda = 0.0005" in line
+    one = parse_sweep({"out": "o", "base": {"traj": "circle"}, "grid": {"lambda": [0.1]}},
+                      tmp_path / "t.yaml")  # fmt: skip
+    assert ignored_warnings(one) == []
+
+
 def test_run_names_are_stable_and_name_extra_grid_keys() -> None:
     """A name depends only on the values: traj, controller, Lambda, d_min, other grid keys, seed."""
     values = {

@@ -123,9 +123,11 @@ def sweep(
 
     from baornn_cli.sweep.plot import plot_tradeoff
     from baornn_cli.sweep.pool import run_points
-    from baornn_cli.sweep.spec import expand, load_sweep
+    from baornn_cli.sweep.spec import expand, ignored_warnings, load_sweep
 
     spec = load_sweep(sweep_file, engine)  # a bad sweep file fails here, before any progress bar
+    for line in ignored_warnings(spec):
+        warn(line)
     with _sweep_progress(not quiet) as progress:
         result = run_points(spec, expand(spec), workers, scheduler, progress, resume=not rerun)
     if plot:

@@ -28,7 +28,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from baornn_cli.control.registry import check_controller, short_name
+from baornn_cli.control.registry import check_controller, resolve, short_name
+from baornn_cli.control.uses import RUN_KEYS as PARAM_KEYS
 from baornn_cli.errors import ConfigError
 from baornn_cli.inputs.config import RUN_KEYS, RunConfig
 from baornn_cli.inputs.userfiles import as_mapping, read_yaml
@@ -205,6 +206,36 @@ def run_name(values: Mapping[str, Any], grid_keys: Sequence[str]) -> str:
     return _UNSAFE.sub("_", "-".join(parts))
 
 
+def ignored_keys(controller: Any, grid_keys: Sequence[str]) -> list[str]:
+    """Return the grid keys ``controller`` does not read (``lambda`` for ``qp``), in order.
+
+    An unknown or unloadable controller ignores nothing (its points fail on their own).
+    """
+    try:
+        unused = resolve(str(controller)).unused
+    except ConfigError:
+        return []
+    keys = {PARAM_KEYS[p] for p in unused}
+    return [k for k in grid_keys if k in keys]
+
+
+def ignored_warnings(spec: SweepSpec) -> list[str]:
+    """Return one warning per (controller, grid key with several values it does not read).
+
+    :func:`expand` runs such cells once, with the key's first value.
+    """
+    controllers = spec.grid.get("controller", (spec.base.get("controller", "baornn"),))
+    lines = []
+    for c in dict.fromkeys(str(c) for c in controllers):
+        for key in ignored_keys(c, [k for k in spec.grid if len(spec.grid[k]) > 1]):
+            lines.append(
+                f"{spec.path}: grid.{key}: controller {c} does not read {key} (a BAORNN "
+                f"parameter): its cells run once, with {key} = {spec.grid[key][0]}, not once "
+                f"per value"
+            )
+    return lines
+
+
 def expand(spec: SweepSpec) -> list[SweepPoint]:
     """Return every run of the sweep: the grid's cartesian product × seeds, in a fixed order.
 
@@ -212,7 +243,9 @@ def expand(spec: SweepSpec) -> list[SweepPoint]:
 
     A grid cell whose values make an invalid run config (e.g. ``lambda: -1``) does not
     stop the sweep: its points carry ``config=None`` and the error, and are recorded as
-    failed runs. An invalid ``base`` fails every point alike.
+    failed runs. An invalid ``base`` fails every point alike. A cell that differs from an
+    earlier one only in grid keys its controller does not read (``lambda`` for ``qp``:
+    :func:`ignored_keys`) is not run again: only the key's first value runs.
 
     Raises:
         ConfigError: Two runs get the same name (e.g. two trajectory files with one stem).
@@ -223,8 +256,12 @@ def expand(spec: SweepSpec) -> list[SweepPoint]:
     seen: dict[str, int] = {}
     src = str(spec.path)
     for cell in itertools.product(*(spec.grid[k] for k in keys)):
+        by_key = dict(zip(keys, cell, strict=True))
+        controller = by_key.get("controller", spec.base.get("controller", "baornn"))
+        if any(by_key[k] != spec.grid[k][0] for k in ignored_keys(controller, keys)):
+            continue  # the same run as the cell with the first value
         for seed in spec.seeds:
-            values = {**dict(zip(keys, cell, strict=True)), "seed": seed}
+            values = {**by_key, "seed": seed}
             data = {**spec.base, **values}
             name = run_name({**defaults, **data}, keys)
             if name in seen:
