@@ -205,9 +205,10 @@ def test_summary_and_report_agree_on_an_interrupted_run(tmp_path: Path) -> None:
     s, m = result.stats, tracking_metrics(log)
     assert s.converged and m["t_converge_s"] == pytest.approx(s.settle_time, abs=1e-12)
     assert m["settled_error_rms_m"] == pytest.approx(s.steady_rms, rel=1e-9)
-    assert m["settled_error_max_m"] == pytest.approx(s.steady_max, rel=1e-12)
     t = exp.times[: result.steps]
     e = log.steps["error"].to_numpy()
+    p99 = np.quantile(e[t >= s.settle_time], 0.99)
+    assert m["settled_error_p99_m"] == pytest.approx(p99, rel=1e-12) and p99 <= s.steady_max
     late = e[t >= t[-1] / 2]
     assert m["late_error_rms_m"] == pytest.approx(float(np.sqrt(np.mean(late**2))), rel=1e-12)
     assert m["late_error_max_m"] == pytest.approx(float(late.max()), rel=1e-12)

@@ -409,3 +409,10 @@ def test_summary_header_names_lambda_only_for_a_controller_that_reads_it() -> No
     assert "· Lambda 0.005 ·" in run_summary(panda_experiment(duration=0.0))
     qp = run_summary(panda_experiment(duration=0.0, controller="qp"))
     assert "· qp · d_min 0.02 m ·" in qp and "Lambda" not in qp.split("robot")[0]
+
+
+def test_summary_has_no_max_error_after_convergence() -> None:
+    """The summary gives the RMS after convergence, not the max (≤ the 3 mm band by
+    definition: it would read the same for every run)."""
+    text = run_summary(panda_experiment(duration=5.0))
+    assert "RMS error after convergence" in text and "max error after convergence" not in text

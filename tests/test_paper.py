@@ -29,7 +29,7 @@ def _row(run: str, traj: str, lam: float, dmin: float, constraint: bool, **kw: A
         "min_distance_m": 0.03,
         "t_converge_s": 4.0,
         "settled_error_rms_m": 3e-4,
-        "settled_error_max_m": 2e-3,
+        "settled_error_p99_m": 2e-3,
         "steps_below_dmin": 0,
         "joint_limit_margin": 0.1,
         "joint_limit_joint": "joint_2",

@@ -132,7 +132,12 @@ def test_tracking_metrics_match_numpy() -> None:
     assert m["settled_error_rms_m"] == pytest.approx(np.sqrt(np.mean(tail**2)), rel=1e-12)
     assert m["settled_error_mean_m"] == pytest.approx(tail.mean(), rel=1e-12)
     assert m["settled_error_median_m"] == pytest.approx(np.median(tail), rel=1e-12)
-    assert m["settled_error_max_m"] == pytest.approx(tail.max(), rel=1e-12)
+    # the 99th percentile by hand (linear between order statistics), not the max, which sits
+    # at the band's edge where the error enters it and is the same for every run
+    srt, r = np.sort(tail), 0.99 * (tail.size - 1)
+    p99 = srt[int(r)] + (r - int(r)) * (srt[int(r) + 1] - srt[int(r)])
+    assert m["settled_error_p99_m"] == pytest.approx(p99, rel=1e-12)
+    assert "settled_error_max_m" not in m and p99 < tail.max()
     assert m["settled_error_rms_y_m"] == pytest.approx(np.sqrt(np.mean(ctail[:, 1] ** 2)))
     late = e[t >= t[-1] / 2]
     assert m["late_error_rms_m"] == pytest.approx(np.sqrt(np.mean(late**2)), rel=1e-12)
@@ -304,7 +309,7 @@ def test_render_formats() -> None:
     csv = pl.read_csv(render_tables(table, links, "csv", TOL).encode())
     assert csv.height == 2 and csv.columns == list(JSON_KEYS)
     doc = json.loads(render_tables(table, links, "json", TOL))
-    assert doc["schema"] == "baornn.report/1" and len(doc["runs"]) == 2
+    assert doc["schema"] == "baornn.report/2" and len(doc["runs"]) == 2
     run = doc["runs"][0]
     assert set(run) == {*JSON_KEYS, "link_min_distance", "obstacle_min_distance"}
     assert [x["link"] for x in run["link_min_distance"]] == LINKS

@@ -105,7 +105,7 @@ def _tracked(r: dict[str, Any]) -> tuple[bool, str]:
         return False, "does not converge (the last step is outside the 3 mm band)"
     return ok, (
         f"converges (3 mm band) at t = {tc:.2f} s, then RMS {mm(rms)}, "
-        f"max {mm(r['settled_error_max_m'])}"
+        f"p99 {mm(r['settled_error_p99_m'])}"
     )
 
 
@@ -300,7 +300,7 @@ def check_claims(table: pl.DataFrame, obstacles: pl.DataFrame) -> list[Claim]:
     Args:
         table: One row per run (:func:`beyond_table`); needs ``run``, ``status``, ``steps``,
             ``Lambda``, ``d_min``, ``t_converge_s``, ``settled_error_rms_m``,
-            ``settled_error_max_m``, ``min_distance_m``, ``steps_below_dmin``,
+            ``settled_error_p99_m``, ``min_distance_m``, ``steps_below_dmin``,
             ``error_max_late_m``, ``time_blocked_s``, ``self_collision``, ``dself_min``,
             ``self_min_distance_m``, ``self_min_logged_m``, ``self_pair``, ``t_self_min_s``,
             ``error_at_self_min_m``; optional ``self_at_fold_m``, ``error_at_fold_m`` (the

@@ -235,7 +235,7 @@ def beyond_table(mcaps: Sequence[Path]) -> BeyondData:
               "self_min_distance_m": pl.Float64, "t_self_min_s": pl.Float64,
               "self_pair": pl.String}  # fmt: skip
     cols = ["run", "status", "steps", "trajectory", "Lambda", "d_min", "t_converge_s",
-            "settled_error_rms_m", "settled_error_max_m", "min_distance_m", "steps_below_dmin",
+            "settled_error_rms_m", "settled_error_p99_m", "min_distance_m", "steps_below_dmin",
             "compute_us_median"]  # fmt: skip
     t_fold = next((e["t_self_min_s"] for e in extra if e["run"] == "fold-free"), None)
     for e in extra:

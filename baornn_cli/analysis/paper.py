@@ -125,7 +125,7 @@ def _converges(t: pl.DataFrame) -> Claim:
         else:
             ev.append(
                 f"{r['run']}: converges (3 mm band) at t = {tc:.2f} s; after that RMS "
-                f"{_mm(rms)}, max {_mm(r['settled_error_max_m'])}"
+                f"{_mm(rms)}, p99 {_mm(r['settled_error_p99_m'])}"
             )
     return Claim(
         f"The error converges from home and stays small (here: within {CONVERGE_WITHIN_S:g} s, "
@@ -183,7 +183,7 @@ def check_claims(table: pl.DataFrame) -> list[Claim]:
         table: ``report.report_table`` rows plus a boolean ``dmin_constraint`` column;
             needs ``run``, ``trajectory``, ``Lambda``, ``d_min``, ``collision_steps``,
             ``collision_episodes``, ``min_distance_m``, ``t_converge_s``,
-            ``settled_error_rms_m``, ``settled_error_max_m``, ``steps_below_dmin``,
+            ``settled_error_rms_m``, ``settled_error_p99_m``, ``steps_below_dmin``,
             ``joint_limit_margin``, ``joint_limit_joint``.
     """
     return [

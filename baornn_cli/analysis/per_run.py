@@ -100,7 +100,10 @@ def tracking_metrics(log: RunLogLike, settle_tol: float = DEFAULT_SETTLE_TOL) ->
     out["t_converge_s"] = None if k is None else float(t[k])
     out["settled_steps"] = 0 if k is None else int(e.size - k)
     sl = slice(k if k is not None else e.size, None)
-    out.update(_error_stats(e[sl], comp[sl], "settled_"))
+    settled = _error_stats(e[sl], comp[sl], "settled_")
+    del settled["settled_error_max_m"]  # <= settle_tol by definition: it cannot tell runs apart
+    out.update(settled)
+    out["settled_error_p99_m"] = float(np.quantile(e[sl], 0.99)) if e[sl].size else None
     # The second half of the run: the settled statistics start where the error has just
     # entered the band (so their max is about settle_tol); these do not depend on it.
     late = t >= t[-1] / 2 if t.size else np.zeros(0, dtype=bool)

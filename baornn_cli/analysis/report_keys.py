@@ -14,8 +14,9 @@ import polars as pl
 
 __all__ = ["JSON_KEYS", "JSON_SCHEMA", "json_keys_markdown"]
 
-JSON_SCHEMA = "baornn.report/1"
-"""Value of the JSON report's ``schema`` key; bumped on any incompatible change."""
+JSON_SCHEMA = "baornn.report/2"
+"""Value of the JSON report's ``schema`` key; bumped on any incompatible change (2:
+``settled_error_max_m`` became ``settled_error_p99_m``)."""
 
 # key: (polars dtype, unit, section, description). Order = CSV column order.
 JSON_KEYS: dict[str, tuple[Any, str, str, str]] = {
@@ -75,7 +76,13 @@ JSON_KEYS: dict[str, tuple[Any, str, str, str]] = {
     "settled_error_rms_m": (pl.Float64, "m", "tracking", "RMS error over the settled steps"),
     "settled_error_mean_m": (pl.Float64, "m", "tracking", "mean error over the settled steps"),
     "settled_error_median_m": (pl.Float64, "m", "tracking", "median error, settled steps"),
-    "settled_error_max_m": (pl.Float64, "m", "tracking", "max error over the settled steps"),
+    "settled_error_p99_m": (
+        pl.Float64,
+        "m",
+        "tracking",
+        "99th percentile (linear) of the error over the settled steps (not their max: "
+        "that is about settle_tol by definition, where the error enters the band)",
+    ),
     "settled_error_rms_x_m": (pl.Float64, "m", "tracking", "per-axis RMS (x), settled steps"),
     "settled_error_rms_y_m": (pl.Float64, "m", "tracking", "per-axis RMS (y), settled steps"),
     "settled_error_rms_z_m": (pl.Float64, "m", "tracking", "per-axis RMS (z), settled steps"),

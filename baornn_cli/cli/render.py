@@ -81,10 +81,9 @@ def summary_table(exp: Experiment, result: RunResult, path: Path) -> Table:
     if s.converged:
         converged = f"at t = {s.settle_time:.3f} s"
         steady_rms = f"{_fmt_mm(s.steady_rms)} over t = {s.settle_time:.3f}–{t_end:.3f} s"
-        steady_max = _fmt_mm(s.steady_max)
     else:
         converged = f"did not converge (final error {_fmt_mm(s.last_error)})"
-        steady_rms = steady_max = f"none: no converged part (error above {tol} at the end)"
+        steady_rms = f"none: no converged part (error above {tol} at the end)"
     held = ", ".join(f"{name} at {v:g}" for name, v in robot.held)
     joints = f"{robot.n_joints}: {', '.join(j.name for j in robot.joints)}"
     obstacles = ", ".join(o.name for o in exp.scene.obstacles) or "no obstacles"
@@ -102,7 +101,6 @@ def summary_table(exp: Experiment, result: RunResult, path: Path) -> Table:
         ("path", _path_row(exp)),
         (f"converged ({tol})", converged),
         ("RMS error after convergence", steady_rms),
-        ("max error after convergence", steady_max),
         (
             "minimum distance",
             f"{_fmt_mm(s.min_distance)} at t = {s.min_distance_time:.3f} s ({link})"
