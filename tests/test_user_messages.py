@@ -173,3 +173,15 @@ def test_help_is_complete_and_not_cut_off() -> None:
         assert f"[default: {RUN_DEFAULTS[key]}]" in run["--" + key], run["--" + key]
     undocumented = [k for k, v in run.items() if "default" not in v and "required" not in v]
     assert undocumented == ["--config", "--force", "--quiet", "--help"], undocumented
+
+
+@pytest.mark.parametrize(("lam", "side"), [(5.0, "far above"), (1e-7, "far below")])
+def test_lambda_far_from_the_tracking_scale_warns(lam: float, side: str) -> None:
+    """--lambda 5 (0.005 typed in thousandths) or 1e-7: the run goes ahead with a warning
+    naming --lambda, the allowed range and the penalty at 0.1 m (Lambda / 0.1 for beta = 1);
+    the paper's 0.002 does not warn, nor does 5 for qp, which does not read Lambda."""
+    (warning,) = short_experiment(**{"lambda": lam}, duration=0.0).warnings
+    assert warning.startswith(f"command line: --lambda: Lambda = {lam:g} is outside 1e-05 to 1:")
+    assert f"at d = 0.1 m is {lam / 0.1:.3g} m, {side} the tracking error" in warning
+    assert short_experiment(**{"lambda": 0.002}, duration=0.0).warnings == ()
+    assert short_experiment(**{"lambda": lam, "controller": "qp"}, duration=0.0).warnings == ()

@@ -49,6 +49,14 @@ TS_DESIGN_RANGE: tuple[float, float] = (1e-5, 0.05)
 """Control periods Ts [s] the controllers are meant for; a run outside is warned about.
 BAORNN's gains are tuned for Ts = 1 ms (c1 ∝ Ts); 1 s is usually 1 ms typed as 1."""
 
+PENALTY_DESIGN_RANGE: tuple[float, float] = (1e-4, 10.0)
+"""The penalty Lambda / d^beta [m] at d = :data:`PENALTY_REF_D` a run is meant for: the
+tracking term it is weighed against runs from a settled millimetre to a path's metre, and
+a Lambda whose penalty lies outside this range (a decade beyond either end) is warned about
+(``--lambda 5``, 0.005 typed in thousandths: the penalty swamps tracking)."""
+PENALTY_REF_D = 0.1
+"""Clearance [m] at which :data:`PENALTY_DESIGN_RANGE` is checked (a typical one)."""
+
 DMIN_PLAUSIBLE = 1.0
 """Largest d_min [m] that is not taken for a unit slip (also capped by the arm's reach)."""
 

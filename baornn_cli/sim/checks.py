@@ -13,7 +13,13 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from baornn_cli.errors import ConfigError, InfeasibleError
-from baornn_cli.inputs.config import DMIN_PLAUSIBLE, TS_DESIGN_RANGE, RunConfig
+from baornn_cli.inputs.config import (
+    DMIN_PLAUSIBLE,
+    PENALTY_DESIGN_RANGE,
+    PENALTY_REF_D,
+    TS_DESIGN_RANGE,
+    RunConfig,
+)
 from baornn_cli.inputs.trajectory import Trajectory
 from baornn_cli.robot.model import Robot
 
@@ -172,6 +178,9 @@ def unit_warnings(config: RunConfig, robot: Robot, trajectory: Trajectory) -> li
             "the controllers are designed for (BAORNN's gain c1 ∝ Ts is tuned for Ts = 1 ms); "
             "Ts is in seconds: 1 ms = 0.001"
         )
+    lam = lambda_warning(config)
+    if lam is not None:
+        out.append(lam)
     if config.duration is not None and config.duration > trajectory.duration:
         end = ", ".join(f"{v:.3f}" for v in trajectory.sample(trajectory.duration))
         out.append(
@@ -181,3 +190,27 @@ def unit_warnings(config: RunConfig, robot: Robot, trajectory: Trajectory) -> li
             f"{config.duration - trajectory.duration:g} s"
         )
     return out
+
+
+def lambda_warning(config: RunConfig) -> str | None:
+    """Why the run's Lambda looks unmeant, or None (Lambda = 0 and controllers without it: None).
+
+    The penalty ``Lambda / d^beta`` at ``d = PENALTY_REF_D`` is compared with
+    :data:`~baornn_cli.inputs.config.PENALTY_DESIGN_RANGE` [m], the scale of the tracking term.
+    """
+    from baornn_cli.control.uses import unused_params
+
+    p = config.params
+    if p.Lambda == 0 or "Lambda" in unused_params(config.controller):
+        return None
+    penalty = p.Lambda / PENALTY_REF_D**p.beta
+    lo, hi = PENALTY_DESIGN_RANGE
+    if lo <= penalty <= hi:
+        return None
+    lam_lo, lam_hi = (v * PENALTY_REF_D**p.beta for v in PENALTY_DESIGN_RANGE)
+    return (
+        f"{config.origin('lambda')}: Lambda = {p.Lambda:g} is outside {lam_lo:.3g} to "
+        f"{lam_hi:.3g}: its penalty Lambda/d^beta at d = {PENALTY_REF_D:g} m is {penalty:.3g} m, "
+        f"{'far above' if penalty > hi else 'far below'} the tracking error it is weighed "
+        "against (mm to m); the paper's values are 0.002 and 0.005"
+    )
