@@ -262,6 +262,26 @@ def test_tradeoff_plot_is_written(tmp_path: Path) -> None:
     assert os.path.getsize(out) > 20_000
 
 
+def test_tradeoff_warns_of_unconverged_runs_and_minima_at_the_start(tmp_path: Path) -> None:
+    """Most runs never converged (no settled error): a warning says the x axis is then the
+    whole-run median; most minima at t = 0: a warning says they are the start pose's. A
+    sweep where every run converged and its minimum came later warns of nothing."""
+    from baornn_cli.sweep.plot import tradeoff_warnings
+
+    good = _synthetic_results(tmp_path).with_columns(t_min_distance_s=pl.lit(12.5))
+    assert tradeoff_warnings(good) == []
+    bad = good.with_columns(
+        settled_error_rms_m=pl.when(pl.col("seed") > 0).then(None).otherwise(pl.col("settled_error_rms_m")),
+        error_median_m=pl.lit(0.13),
+        t_min_distance_s=pl.lit(0.0),
+    )  # fmt: skip
+    never, start = tradeoff_warnings(bad)
+    assert never.startswith("3 of 5 complete runs never converged: the trade-off's x axis is")
+    assert start.startswith("the minimum distance of 5 of 5 complete runs is at t = 0")
+    out = plot_tradeoff(bad, tmp_path / "bad.png")
+    assert out.is_file()
+
+
 def test_shipped_sweeps_expand() -> None:
     """sweeps/lambda.yaml is the full-length Lambda sweep over both paper paths with 5 seeds;
     sweeps/tiny.yaml is a few short runs."""

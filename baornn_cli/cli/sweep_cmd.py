@@ -121,7 +121,7 @@ def sweep(
     """
     import polars as pl
 
-    from baornn_cli.sweep.plot import plot_tradeoff
+    from baornn_cli.sweep.plot import plot_tradeoff, tradeoff_warnings
     from baornn_cli.sweep.pool import run_points
     from baornn_cli.sweep.spec import expand, ignored_warnings, load_sweep
 
@@ -131,6 +131,8 @@ def sweep(
     with _sweep_progress(not quiet) as progress:
         result = run_points(spec, expand(spec), workers, scheduler, progress, resume=not rerun)
     if plot:
+        for line in tradeoff_warnings(result.results):
+            warn(f"--plot: {line}")
         try:
             plot_tradeoff(result.results, result.spec.out / "tradeoff.png")
         except ValueError as exc:  # nothing complete to plot

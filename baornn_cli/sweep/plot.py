@@ -35,6 +35,43 @@ _LABELS = {
 }
 
 
+def tradeoff_warnings(results: pl.DataFrame) -> list[str]:
+    """Return what the trade-off figure of ``results`` cannot show well, one line each.
+
+    - Most complete runs never converged: the x axis falls back to the whole-run median
+      error (:data:`FALLBACK_ERROR`), mostly the approach from the start pose.
+    - The minimum distance of most runs is at t = 0 (``t_min_distance_s``): the start pose's
+      clearance, the same for every Lambda (the figure draws those runs hollow).
+    """
+    ok = results.filter(pl.col("status") == "complete")
+    n = ok.height
+    out = []
+    if n and DEFAULT_ERROR in ok.columns:
+        never = ok[DEFAULT_ERROR].null_count()
+        if 2 * never > n:
+            out.append(
+                f"{never} of {n} complete runs never converged: the trade-off's x axis is the "
+                "median error over the whole run, mostly the approach from the start pose "
+                "(run longer, or widen --settle-tol)"
+            )
+    at_start = _at_start(ok)
+    if n and 2 * int(at_start.sum()) > n:
+        out.append(
+            f"the minimum distance of {int(at_start.sum())} of {n} complete runs is at t = 0, "
+            "the start pose's clearance (the same for every Lambda; drawn hollow): it says "
+            "nothing about Lambda"
+        )
+    return out
+
+
+def _at_start(runs: pl.DataFrame) -> np.ndarray:
+    """Whether each run's minimum distance is at its first step (t = 0)."""
+    if "t_min_distance_s" not in runs.columns:
+        return np.zeros(runs.height, dtype=bool)
+    t = runs["t_min_distance_s"].cast(pl.Float64).to_numpy()
+    return np.asarray(np.nan_to_num(t, nan=1.0) <= 0.0)
+
+
 def _interval(x: np.ndarray) -> tuple[float, float]:
     """Mean and 95 % half-width (t-based; 0 for a single value)."""
     x = x[np.isfinite(x)]
@@ -68,11 +105,14 @@ def plot_tradeoff(
 
     Raises:
         ValueError: No complete run with both metrics.
+
+    Runs whose minimum distance is at t = 0 are drawn hollow (:func:`tradeoff_warnings`).
     """
     from matplotlib.figure import Figure
 
     ok = results.filter(pl.col("status") == "complete")
-    if error == DEFAULT_ERROR and ok[error].null_count() > 0:
+    never = ok[DEFAULT_ERROR].null_count() if DEFAULT_ERROR in ok.columns else 0
+    if error == DEFAULT_ERROR and never > 0:
         error = FALLBACK_ERROR  # some run has no settled part: plot every run on one metric
     ok = ok.filter(pl.col(error).is_not_null() & pl.col(clearance).is_not_null())
     if ok.height == 0:
@@ -92,7 +132,9 @@ def plot_tradeoff(
                 continue
             x = g[error].to_numpy().astype(float) * 1e3
             y = g[clearance].to_numpy().astype(float) * 1e3
-            ax.scatter(x, y, s=14, color=color, alpha=0.45, linewidths=0)
+            start = _at_start(g)
+            ax.scatter(x[~start], y[~start], s=14, color=color, alpha=0.45, linewidths=0)
+            ax.scatter(x[start], y[start], s=18, facecolors="none", edgecolors=[color], lw=0.8)
             (mx, hx), (my, hy) = _interval(x), _interval(y)
             ax.errorbar(
                 mx,
@@ -111,6 +153,12 @@ def plot_tradeoff(
         if len(means) > 1:
             ax.plot(*zip(*means, strict=True), color="0.5", lw=0.8, ls="--", zorder=0)
         _decorate(ax, sub, error, clearance, traj)
+        if error == FALLBACK_ERROR and never:
+            ax.set_xlabel(f"{ax.get_xlabel()}\n({never} of {ok.height} runs never converged)")
+        if _at_start(sub).any():
+            ax.scatter([], [], s=18, facecolors="none", edgecolors="0.3", lw=0.8,
+                       label="hollow: minimum at t = 0 (start pose)")  # fmt: skip
+            ax.legend(fontsize=8, loc="best")
     fig.suptitle(
         "Clearance vs tracking error over Λ\ndots: runs (seeds); large markers: mean ± 95 % CI (t)",
         fontsize=11,
