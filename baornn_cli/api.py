@@ -166,6 +166,9 @@ def read_steps(path: Path | str) -> pl.DataFrame:
     ``List(Float64)`` columns. A torn log (a killed run, a full disk) gives every step
     before the tear.
 
+    The table is a polars DataFrame (polars is baornn's one table library); its
+    ``.to_pandas()`` needs pandas and pyarrow, the extra ``baornn[pandas]``.
+
     Raises:
         RunLogError: Not a baornn run log (or not readable).
 

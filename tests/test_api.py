@@ -212,3 +212,16 @@ def test_summary_and_report_agree_on_an_interrupted_run(tmp_path: Path) -> None:
     late = e[t >= t[-1] / 2]
     assert m["late_error_rms_m"] == pytest.approx(float(np.sqrt(np.mean(late**2))), rel=1e-12)
     assert m["late_error_max_m"] == pytest.approx(float(late.max()), rel=1e-12)
+
+
+def test_pandas_is_an_optional_extra_named_where_read_steps_is_documented() -> None:
+    """read_steps gives a polars DataFrame; .to_pandas() needs pandas and pyarrow, which the
+    extra ``baornn[pandas]`` installs; the docstring and the README say so."""
+    import tomllib
+
+    root = Path(__file__).resolve().parents[1]
+    extras = tomllib.loads((root / "pyproject.toml").read_text())["project"]
+    extra = [r.split(">")[0] for r in extras["optional-dependencies"]["pandas"]]
+    assert extra == ["pandas", "pyarrow"]
+    assert "baornn[pandas]" in (baornn_cli.read_steps.__doc__ or "")
+    assert "pip install 'baornn[pandas]'" in (root / "README.md").read_text()
