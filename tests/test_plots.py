@@ -200,7 +200,7 @@ def test_prismatic_joint_on_its_own_axis_in_mm(mixed_run: Path) -> None:
     assert c_ax.get_title() == "(c) joint positions"
     assert c_ax.get_ylabel().endswith("[rad]") and "prismatic" not in c_ax.get_ylabel()
     assert twin.get_ylabel() == "prismatic [mm]"
-    q = plots._arr(log, "q")
+    q = np.array(log.steps["q"].to_list())  # the reader's rows, not the plotting code's
     (j2,) = [line for line in twin.get_lines() if line.get_label().startswith("j2")]
     np.testing.assert_allclose(j2.get_ydata(), q[:, 1] * 1e3)
     assert not any(line.get_label().startswith("j2") for line in c_ax.get_lines())
@@ -218,20 +218,20 @@ def test_one_length_unit_mm(runs: tuple[list[Path], dict]) -> None:
     other units are s and rad."""
     import re
 
-    paths, _ = runs
+    paths, a = runs
     for fig in (_figure(paths[:1]), _figure(paths[:2], size=PAPER_COLUMN)):
         labels = [ax.get_xlabel() for ax in fig.axes] + [ax.get_ylabel() for ax in fig.axes]
         labels += [ax.get_zlabel() for ax in fig.axes if hasattr(ax, "get_zlabel")]
         units = {u for text in labels for u in re.findall(r"\[([^\]]*)\]", text)}
         assert units == {"mm", "s", "rad"}, units
-    log = read_run(paths[0])
+    # expected: the arrays the synthetic run's messages were built from, in mm
     fig = _figure(paths[:1])
     (dist,) = [line for line in fig.axes[5].get_lines() if line.get_label() == "min distance"]
-    np.testing.assert_allclose(dist.get_ydata(), plots._arr(log, "min_distance") * 1e3)
+    np.testing.assert_allclose(dist.get_ydata(), a["ld"].min(axis=1) * 1e3)
     z = max(fig.axes[2].get_lines(), key=lambda line: line.get_label() == "z")
-    np.testing.assert_allclose(z.get_ydata(), plots._arr(log, "x_ee")[:, 2] * 1e3)
+    np.testing.assert_allclose(z.get_ydata(), a["x_ee"][:, 2] * 1e3)
     e = max(fig.axes[4].get_lines(), key=lambda line: line.get_label() == r"$\|e\|$")
-    np.testing.assert_allclose(e.get_ydata(), plots._arr(log, "error") * 1e3)
+    np.testing.assert_allclose(e.get_ydata(), np.maximum(a["error"] * 1e3, 0.01))  # log floor
 
 
 def test_limit_lines_are_black_or_grey_runs_are_coloured(runs: tuple[list[Path], dict]) -> None:

@@ -83,7 +83,9 @@ def test_fk_matches_yourdfpy(path: Path) -> None:
             np.testing.assert_allclose(
                 poses[i], ref.get_transform(name, robot.frame_names[0]), atol=1e-9
             )
-        np.testing.assert_allclose(x_ee, poses[robot.ee_frame, :3, 3], atol=0)
+        # the end effector from yourdfpy too (not from the poses of the same fk call)
+        ee = ref.get_transform(robot.ee_link, robot.frame_names[0])[:3, 3]
+        np.testing.assert_allclose(x_ee, ee, atol=1e-9)
 
 
 def test_rpy_is_fixed_axis_xyz(tmp_path: Path) -> None:

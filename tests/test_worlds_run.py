@@ -134,7 +134,9 @@ def test_an_infeasible_resting_state_takes_a_worse_feasible_candidate() -> None:
     for _ in range(50):
         out = ctrl.step(q, x_ref, np.zeros(3))
         if out.accepted:
-            moves.append((obj.state(q).feasible, out.objective > obj.value(obj.state(q), x_ref)))
+            # "worse" from the test's own objective at the new q, not the controller's value
+            worse = obj.value(obj.state(out.q), x_ref) > obj.value(obj.state(q), x_ref)
+            moves.append((obj.state(q).feasible, worse))
         q = out.q
     assert obj.state(q).feasible and q[0] <= 0.5
     assert moves[0] == (False, True)  # left the infeasible state by a worse step
