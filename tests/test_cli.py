@@ -236,10 +236,7 @@ def test_signal_mid_run_gives_valid_interrupted_log(tmp_path: Path, sig: int):
         stderr=subprocess.PIPE,
         text=True,
     )
-    deadline = time.monotonic() + 60
-    while (not out.exists() or out.stat().st_size < 20_000) and time.monotonic() < deadline:
-        time.sleep(0.05)
-    time.sleep(0.3)
+    _wait_for_steps_on_disk(out, proc)  # the handlers are installed before the log opens
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
@@ -252,10 +249,23 @@ def test_signal_mid_run_gives_valid_interrupted_log(tmp_path: Path, sig: int):
     assert summary is not None and summary.statistics.message_count > 0
 
 
-def test_sigkill_then_repair(tmp_path: Path):
-    """A SIGKILLed run's torn log reads (truncated) and `repair` indexes what it holds.
+def _wait_for_steps_on_disk(out: Path, proc: subprocess.Popen, flushes: int = 1) -> None:
+    """Return once ``flushes`` writes of steps have reached ``out`` (its size grew that many
+    times after the first step was readable); fail if the run ends or 60 s pass first."""
+    deadline, seen, size = time.monotonic() + 60, 0, -1
+    while seen < flushes:
+        assert proc.poll() is None and time.monotonic() < deadline, "no steps on disk"
+        now = out.stat().st_size if out.exists() else -1
+        if now != size and now > 0 and (seen or read_run(out).steps.height > 0):
+            seen, size = seen + 1, now
+        time.sleep(0.01)
 
-    That a kill loses at most about 1 s of steps is measured in test_recording."""
+
+def test_sigkill_then_repair(tmp_path: Path):
+    """A SIGKILLed run's torn log reads (truncated) and `repair` indexes exactly its steps;
+    the last flush before the kill was at most about 1 s earlier (the file's own time), so
+    at most about a second of steps is lost. (test_recording measures it on the writer's
+    clock.)"""
     out = tmp_path / "killed.mcap"
     proc = subprocess.Popen(
         # 500,001 steps (~20 s): still running when it is killed.
@@ -263,18 +273,19 @@ def test_sigkill_then_repair(tmp_path: Path):
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
-    deadline = time.monotonic() + 60
-    while not out.exists() and time.monotonic() < deadline:
-        time.sleep(0.02)
-    time.sleep(2.5)
+    _wait_for_steps_on_disk(out, proc, flushes=3)  # a few flushes: the periodic one runs
+    t_kill = time.time()
     proc.kill()
     proc.wait(timeout=30)
+    since_flush = t_kill - out.stat().st_mtime
+    assert since_flush <= 1.0 + 0.5, since_flush  # the flush interval, plus scheduling slack
+    torn = read_run(out)
     fixed = tmp_path / "fixed.mcap"
     proc2 = baornn("repair", str(out), "--out", str(fixed))
     assert proc2.returncode == 0, proc2.stderr
     log = read_run(fixed)
-    assert log.status == "truncated"
-    assert len(log.steps) > 0
+    assert log.status == "truncated" and torn.status == "truncated"
+    assert len(log.steps) > 0 and log.steps.equals(torn.steps)  # every torn step, no more
     assert baornn("report", str(out)).returncode == 0  # the torn file reads too
 
 
