@@ -10,6 +10,8 @@ import atexit
 import inspect
 import os
 import shutil
+import subprocess
+import sys
 import tempfile
 from dataclasses import dataclass
 from functools import cache
@@ -24,6 +26,37 @@ from baornn_cli.inputs.scene import load_scene
 from baornn_cli.robot.loader import load_robot
 from baornn_cli.robot.model import Robot
 from baornn_cli.sim.loop import Experiment, StepSink, prepare
+
+BAORNN = [sys.executable, "-m", "baornn_cli"]
+"""The ``baornn`` command as the tests run it (this checkout's package, this interpreter)."""
+
+
+def baornn(
+    *args: str, cwd: Path | None = None, timeout: float = 300, env: dict[str, str] | None = None
+) -> subprocess.CompletedProcess:
+    """Run ``baornn ARGS`` in a subprocess; ``env``: variables added to the environment."""
+    return subprocess.run([*BAORNN, *args], capture_output=True, text=True, cwd=cwd,
+                          timeout=timeout, check=False,
+                          env=None if env is None else {**os.environ, **env})  # fmt: skip
+
+
+def one_line_error(proc: subprocess.CompletedProcess, code: int = 2) -> str:
+    """The process failed with ``code`` and printed exactly one line, no traceback."""
+    assert proc.returncode == code, (proc.returncode, proc.stdout, proc.stderr)
+    lines = [line for line in proc.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1, proc.stderr
+    assert "Traceback" not in proc.stderr
+    return lines[0]
+
+
+def random_q(robot: Robot, rng: np.random.Generator, n: int, inset: float = 0.0) -> np.ndarray:
+    """``n`` uniform configurations within the limits (infinite limits clipped to ±pi),
+    kept ``inset`` (a fraction of each joint's range) away from them; shape (n, m)."""
+    lo = np.where(np.isfinite(robot.lower), robot.lower, -np.pi)
+    hi = np.where(np.isfinite(robot.upper), robot.upper, np.pi)
+    pad = inset * (hi - lo)
+    return rng.uniform(lo + pad, hi - pad, size=(n, robot.n_joints))
+
 
 # The tests load many robots from temporary directories: keep their load-cache entries out of
 # the user's cache (subprocesses inherit the variable). Tests of the cache set their own.

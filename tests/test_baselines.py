@@ -162,10 +162,10 @@ def test_a_baseline_row_has_no_lambda_c1_c2_or_theorem1_count(controller: str) -
     steps = pl.DataFrame({"error": [0.1, 0.2, 0.05], "min_distance": [0.1, 0.1, 0.1]})
 
     class Log:
-        meta = {"config": cfg}
+        def __init__(self, meta: dict) -> None:
+            self.meta, self.steps = meta, steps
 
-    Log.steps = steps  # type: ignore[attr-defined]
-    assert objective_increases(Log()) is None  # type: ignore[arg-type]
-    Log.meta = {"config": {**cfg, "controller": "baornn"}}
-    assert run_params(Log.meta)["Lambda"] == 0.005 and resolve("baornn").unused == set()
-    assert objective_increases(Log()) == 1  # type: ignore[arg-type]  # 0.1 + 0.05 -> 0.2 + 0.05
+    assert objective_increases(Log({"config": cfg})) is None  # type: ignore[arg-type]
+    baornn = {"config": {**cfg, "controller": "baornn"}}
+    assert run_params(baornn)["Lambda"] == 0.005 and resolve("baornn").unused == set()
+    assert objective_increases(Log(baornn)) == 1  # type: ignore[arg-type]  # 0.15 -> 0.25

@@ -5,36 +5,16 @@ from __future__ import annotations
 import json
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import default_world, write_file
+from conftest import BAORNN, baornn, default_world, one_line_error, write_file
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
 from baornn_cli.runlog.reader import read_run
-
-BAORNN = [sys.executable, "-m", "baornn_cli"]
-
-
-def baornn(
-    *args: str, cwd: Path | None = None, timeout: float = 120
-) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [*BAORNN, *args], capture_output=True, text=True, cwd=cwd, timeout=timeout, check=False
-    )
-
-
-def one_line_error(proc: subprocess.CompletedProcess, code: int = 2) -> str:
-    """The process failed with `code` and printed exactly one line, no traceback."""
-    assert proc.returncode == code, (proc.returncode, proc.stdout, proc.stderr)
-    lines = [line for line in proc.stderr.splitlines() if line.strip()]
-    assert len(lines) == 1, proc.stderr
-    assert "Traceback" not in proc.stderr
-    return lines[0]
 
 
 def test_help_lists_commands():

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from test_cli import BAORNN, baornn
+from conftest import BAORNN, baornn
 
 from baornn_cli.errors import LogWriteError
 from baornn_cli.runlog import outfile

@@ -17,7 +17,7 @@ import pytest
 import trimesh
 import yaml
 import yourdfpy
-from conftest import MemorySink, short_experiment, write_file
+from conftest import MemorySink, random_q, short_experiment, write_file
 from scipy.optimize import minimize
 from scipy.spatial import ConvexHull
 from scipy.spatial.transform import Rotation
@@ -141,13 +141,6 @@ def write_scene(directory: Path, name: str, obstacles: dict[str, dict]) -> Scene
     """Write obstacles ``{name: spec}`` as a YAML scene file and load it."""
     text = yaml.safe_dump([{"name": k, **v} for k, v in obstacles.items()])
     return load_scene(write_file(directory, f"{name}.yaml", text))
-
-
-def random_q(robot: Robot, rng: np.random.Generator, n: int) -> np.ndarray:
-    """Uniform configurations within the limits (infinite limits clipped to +-pi)."""
-    lo = np.where(np.isfinite(robot.lower), robot.lower, -np.pi)
-    hi = np.where(np.isfinite(robot.upper), robot.upper, np.pi)
-    return rng.uniform(lo, hi, size=(n, robot.n_joints))
 
 
 def spec_pose(spec: dict) -> tuple[np.ndarray, np.ndarray]:

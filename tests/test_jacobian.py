@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import random_q
 
 from baornn_cli.robot.loader import load_robot
 from baornn_cli.robot.model import Robot
@@ -37,12 +38,6 @@ SLIDER_URDF = """<?xml version="1.0"?>
 """
 
 
-def _random_q(robot: Robot, rng: np.random.Generator) -> np.ndarray:
-    lo = np.where(np.isfinite(robot.lower), robot.lower, -np.pi)
-    hi = np.where(np.isfinite(robot.upper), robot.upper, np.pi)
-    return rng.uniform(lo + 0.05 * (hi - lo), hi - 0.05 * (hi - lo))
-
-
 def _fd_point_jacobian(robot: Robot, q: np.ndarray, frame: int, offset: np.ndarray) -> np.ndarray:
     """d/dq of a point fixed at ``offset`` in frame ``frame``, by central differences."""
     h = 1e-6
@@ -61,7 +56,7 @@ def _fd_point_jacobian(robot: Robot, q: np.ndarray, frame: int, offset: np.ndarr
 def _check_all_frames(robot: Robot, seed: int) -> None:
     rng = np.random.default_rng(seed)
     for _ in range(5):
-        q = _random_q(robot, rng)
+        (q,) = random_q(robot, rng, 1, inset=0.05)
         P, _ = robot.fk(q)
         for frame in range(len(robot.frame_names)):
             offset = rng.normal(scale=0.2, size=3)
@@ -100,7 +95,7 @@ def test_mixed_tree_point_jacobian_matches_finite_differences() -> None:
 def test_jacobian_is_zero_for_joints_that_do_not_move_the_frame() -> None:
     """A frame's Jacobian has zero columns for joints after it in the chain."""
     robot = load_robot()
-    q = _random_q(robot, np.random.default_rng(4))
+    (q,) = random_q(robot, np.random.default_rng(4), 1, inset=0.05)
     P, _ = robot.fk(q)
     frame = robot.frame_names.index("link_3")
     J = robot.point_jacobian(q, frame, P[frame, :3, 3] + 0.1)

@@ -11,12 +11,12 @@ import json
 import math
 import os
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 from conftest import MemorySink
+from conftest import baornn as run_baornn
 from rich.console import Console
 
 from baornn_cli.cli.render import inspection_tables, summary_table
@@ -34,7 +34,6 @@ PANDA = DATA / "panda_like.urdf"
 PANDA_CIRCLE = DATA / "panda_circle.yaml"
 EMPTY = DATA / "empty_scene.yaml"
 ARM = [f"panda_joint{i}" for i in range(1, 8)]
-BAORNN = [sys.executable, "-m", "baornn_cli"]
 
 
 def panda_experiment(**overrides: object) -> Experiment:
@@ -64,10 +63,7 @@ def text_of(renderable: object) -> str:
 
 
 def baornn(*args: str) -> subprocess.CompletedProcess:
-    env = {**os.environ, "COLUMNS": "300"}  # long tmp paths on one line
-    return subprocess.run(
-        [*BAORNN, *args], capture_output=True, text=True, timeout=120, check=False, env=env
-    )
+    return run_baornn(*args, env={"COLUMNS": "300"})  # long tmp paths on one line
 
 
 # ---------------------------------------------------------------- end effector and joints

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import dataclasses
 import subprocess
-import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
+from conftest import baornn, one_line_error
 from matplotlib.colors import to_hex, to_rgb
 from synthetic_run import write_run
 
@@ -327,20 +327,7 @@ def test_bad_size_is_a_one_line_error(text: str) -> None:
 
 
 def _cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "baornn_cli", "plot", *args],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        check=False,
-    )
-
-
-def _one_line(proc: subprocess.CompletedProcess) -> str:
-    assert proc.returncode == 2, (proc.returncode, proc.stderr)
-    lines = [line for line in proc.stderr.splitlines() if line.strip()]
-    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
-    return lines[0]
+    return baornn("plot", *args)
 
 
 def test_cli_bad_size_dpi_and_suffix(runs: tuple[list[Path], dict], tmp_path: Path) -> None:
@@ -348,11 +335,11 @@ def test_cli_bad_size_dpi_and_suffix(runs: tuple[list[Path], dict], tmp_path: Pa
     naming the option and what is allowed, and writes nothing."""
     paths, _ = runs
     out = tmp_path / "f.png"
-    line = _one_line(_cli(str(paths[0]), "-o", str(out), "--size", "2,1"))
+    line = one_line_error(_cli(str(paths[0]), "-o", str(out), "--size", "2,1"))
     assert line.startswith("error: --size: 2,1 is out of range") and "3 ≤ W ≤ 40" in line
-    line = _one_line(_cli(str(paths[0]), "-o", str(out), "--dpi", "5000"))
+    line = one_line_error(_cli(str(paths[0]), "-o", str(out), "--dpi", "5000"))
     assert "--dpi: 5000 is out of range (allowed: 50 to 1200)" in line
-    line = _one_line(_cli(str(paths[0]), "-o", str(tmp_path / "f.jpg")))
+    line = one_line_error(_cli(str(paths[0]), "-o", str(tmp_path / "f.jpg")))
     assert "--out" in line and "'.jpg'" in line and ".png, .pdf, .svg" in line
     assert list(tmp_path.iterdir()) == []
 
@@ -381,7 +368,7 @@ def test_existing_output_needs_force(runs: tuple[list[Path], dict], tmp_path: Pa
     out.write_bytes(b"keep")
     with pytest.raises(OutputExistsError, match="use --force"):
         plots.plot_runs(paths[:1], out)
-    line = _one_line(_cli(str(paths[0]), "-o", str(out)))
+    line = one_line_error(_cli(str(paths[0]), "-o", str(out)))
     assert str(out) in line and "use --force" in line
     assert out.read_bytes() == b"keep"
     proc = _cli(str(paths[0]), "-o", str(out), "--force", "--size", "3.5,2.6", "--dpi", "100")

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import re
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 import yaml
-from conftest import write_file
+from conftest import baornn as run_baornn
+from conftest import one_line_error, write_file
 
 from baornn_cli.control import plugins
 from baornn_cli.control.registry import CONTROLLERS, resolve
@@ -18,7 +18,6 @@ from baornn_cli.runlog.reader import read_run
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = "examples/greedy_baornn.py:GreedyBaornn"
-BAORNN = [sys.executable, "-m", "baornn_cli"]
 
 GOOD = '''
 from dataclasses import dataclass
@@ -45,15 +44,7 @@ class Still:
 
 
 def baornn(*args: str, cwd: Path = ROOT) -> subprocess.CompletedProcess:
-    cmd = [*BAORNN, *args]
-    return subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, timeout=300, check=False)
-
-
-def one_line_error(proc: subprocess.CompletedProcess) -> str:
-    assert proc.returncode == 2, (proc.returncode, proc.stdout, proc.stderr)
-    lines = [line for line in proc.stderr.splitlines() if line.strip()]
-    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
-    return lines[0]
+    return run_baornn(*args, cwd=cwd)  # from the checkout: the README's relative paths
 
 
 def test_readme_command_runs_the_example_and_report_reads_its_log(tmp_path: Path) -> None:

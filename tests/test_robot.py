@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 import trimesh
 import yourdfpy
-from conftest import write_file
+from conftest import random_q, write_file
 
 from baornn_cli.errors import ModelError
 from baornn_cli.inputs.resources import default_urdf
@@ -39,12 +39,6 @@ def dh_flange(q: np.ndarray) -> np.ndarray:
             [[ct, -st * ca, st * sa, 0], [st, ct * ca, -ct * sa, 0], [0, sa, ca, d], [0, 0, 0, 1]]
         )
     return T[:3, 3]
-
-
-def random_q(robot: Robot, rng: np.random.Generator, n: int) -> np.ndarray:
-    lo = np.where(np.isfinite(robot.lower), robot.lower, -np.pi)
-    hi = np.where(np.isfinite(robot.upper), robot.upper, np.pi)
-    return rng.uniform(lo, hi, size=(n, robot.n_joints))
 
 
 @pytest.fixture(scope="module")
@@ -223,38 +217,6 @@ def test_fk_batch_equals_fk_loop(iiwa: Robot, mixed: Robot, n: int) -> None:
             Pk, xk = robot.fk(Q[k])
             np.testing.assert_allclose(P[k], Pk, atol=1e-12)
             np.testing.assert_allclose(X[k], xk, atol=1e-12)
-
-
-def test_jacobians_match_finite_differences(iiwa: Robot, mixed: Robot) -> None:
-    """point_jacobian/ee_jacobian equal central finite differences of fk (revolute + prismatic)."""
-    rng = np.random.default_rng(4)
-    h = 1e-6
-    for robot in (iiwa, mixed):
-        for q in random_q(robot, rng, 5):
-            for frame in range(len(robot.frame_names)):
-                p_local = np.append(rng.normal(size=3) * 0.1, 1.0)
-                poses, _ = robot.fk(q)
-                J = robot.point_jacobian(q, frame, (poses[frame] @ p_local)[:3])
-                J_fd = np.empty_like(J)
-                for k in range(robot.n_joints):
-                    dq = np.zeros(robot.n_joints)
-                    dq[k] = h
-                    up = robot.fk(q + dq)[0][frame] @ p_local
-                    dn = robot.fk(q - dq)[0][frame] @ p_local
-                    J_fd[:, k] = (up - dn)[:3] / (2 * h)
-                np.testing.assert_allclose(J, J_fd, atol=1e-7)
-                np.testing.assert_allclose(
-                    robot.point_jacobian(q, frame, (poses[frame] @ p_local)[:3], poses=poses), J
-                )
-            x = robot.fk(q)[1]
-            J_fd = np.array(
-                [
-                    (robot.fk(q + h * e)[1] - robot.fk(q - h * e)[1]) / (2 * h)
-                    for e in np.eye(robot.n_joints)
-                ]
-            ).T
-            np.testing.assert_allclose(robot.ee_jacobian(q), J_fd, atol=1e-7)
-            assert np.allclose(robot.point_jacobian(q, robot.ee_frame, x), robot.ee_jacobian(q))
 
 
 # ---------------------------------------------------------------- geometry

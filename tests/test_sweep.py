@@ -270,8 +270,9 @@ def test_tradeoff_warns_of_unconverged_runs_and_minima_at_the_start(tmp_path: Pa
 
     good = _synthetic_results(tmp_path).with_columns(t_min_distance_s=pl.lit(12.5))
     assert tradeoff_warnings(good) == []
+    settled = pl.col("settled_error_rms_m")
     bad = good.with_columns(
-        settled_error_rms_m=pl.when(pl.col("seed") > 0).then(None).otherwise(pl.col("settled_error_rms_m")),
+        settled_error_rms_m=pl.when(pl.col("seed") > 0).then(None).otherwise(settled),
         error_median_m=pl.lit(0.13),
         t_min_distance_s=pl.lit(0.0),
     )  # fmt: skip
