@@ -152,3 +152,13 @@ def test_sweep_runs_a_plugin(tmp_path: Path) -> None:
     argv = log.meta["command_line"]
     assert argv[:2] == ["baornn", "run"] and "--run" not in argv
     assert re.search(r"--controller \S+still\.py:Still", " ".join(argv))
+
+
+def test_a_plugin_declares_the_baornn_parameters_it_reads(tmp_path: Path) -> None:
+    """A plugin class with ``uses = ("Lambda",)`` ignores c1 and c2 (a sweep over c1 runs it
+    once); one without ``uses`` is taken to read all three."""
+    from baornn_cli.control.registry import resolve
+
+    write_file(tmp_path, "p.py", GOOD + "\nclass Lam(Still):\n    uses = ('Lambda',)\n")
+    assert resolve(f"{tmp_path / 'p.py'}:Lam").unused == {"c1", "c2"}
+    assert resolve(f"{tmp_path / 'p.py'}:Still").unused == set()
