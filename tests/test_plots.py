@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import dataclasses
 import subprocess
-import sys
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
+from conftest import baornn, one_line_error
 from matplotlib.colors import to_hex, to_rgb
 from synthetic_run import write_run
 
@@ -200,12 +200,14 @@ def test_prismatic_joint_on_its_own_axis_in_mm(mixed_run: Path) -> None:
     assert c_ax.get_title() == "(c) joint positions"
     assert c_ax.get_ylabel().endswith("[rad]") and "prismatic" not in c_ax.get_ylabel()
     assert twin.get_ylabel() == "prismatic [mm]"
-    q = plots._arr(log, "q")
+    q = np.array(log.steps["q"].to_list())  # the reader's rows, not the plotting code's
     (j2,) = [line for line in twin.get_lines() if line.get_label().startswith("j2")]
     np.testing.assert_allclose(j2.get_ydata(), q[:, 1] * 1e3)
     assert not any(line.get_label().startswith("j2") for line in c_ax.get_lines())
     legend = _legend(c_ax)
-    assert "j2 [mm]" in legend and "limits [mm]" in legend and "limits [rad]" in legend
+    assert "j2 [mm]" in legend
+    assert any(x.startswith("limits [mm]") for x in legend)
+    assert any(x.startswith("limits [rad]") for x in legend)
     old = dataclasses.replace(log, meta={k: v for k, v in log.meta.items() if k != "joint_types"})
     assert plots.figure_runs([old], ["old"]).axes[3].get_ylabel() == "joint position [rad or m]"
 
@@ -216,20 +218,20 @@ def test_one_length_unit_mm(runs: tuple[list[Path], dict]) -> None:
     other units are s and rad."""
     import re
 
-    paths, _ = runs
+    paths, a = runs
     for fig in (_figure(paths[:1]), _figure(paths[:2], size=PAPER_COLUMN)):
         labels = [ax.get_xlabel() for ax in fig.axes] + [ax.get_ylabel() for ax in fig.axes]
         labels += [ax.get_zlabel() for ax in fig.axes if hasattr(ax, "get_zlabel")]
         units = {u for text in labels for u in re.findall(r"\[([^\]]*)\]", text)}
         assert units == {"mm", "s", "rad"}, units
-    log = read_run(paths[0])
+    # expected: the arrays the synthetic run's messages were built from, in mm
     fig = _figure(paths[:1])
     (dist,) = [line for line in fig.axes[5].get_lines() if line.get_label() == "min distance"]
-    np.testing.assert_allclose(dist.get_ydata(), plots._arr(log, "min_distance") * 1e3)
+    np.testing.assert_allclose(dist.get_ydata(), a["ld"].min(axis=1) * 1e3)
     z = max(fig.axes[2].get_lines(), key=lambda line: line.get_label() == "z")
-    np.testing.assert_allclose(z.get_ydata(), plots._arr(log, "x_ee")[:, 2] * 1e3)
+    np.testing.assert_allclose(z.get_ydata(), a["x_ee"][:, 2] * 1e3)
     e = max(fig.axes[4].get_lines(), key=lambda line: line.get_label() == r"$\|e\|$")
-    np.testing.assert_allclose(e.get_ydata(), plots._arr(log, "error") * 1e3)
+    np.testing.assert_allclose(e.get_ydata(), np.maximum(a["error"] * 1e3, 0.01))  # log floor
 
 
 def test_limit_lines_are_black_or_grey_runs_are_coloured(runs: tuple[list[Path], dict]) -> None:
@@ -325,20 +327,7 @@ def test_bad_size_is_a_one_line_error(text: str) -> None:
 
 
 def _cli(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "baornn_cli", "plot", *args],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        check=False,
-    )
-
-
-def _one_line(proc: subprocess.CompletedProcess) -> str:
-    assert proc.returncode == 2, (proc.returncode, proc.stderr)
-    lines = [line for line in proc.stderr.splitlines() if line.strip()]
-    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
-    return lines[0]
+    return baornn("plot", *args)
 
 
 def test_cli_bad_size_dpi_and_suffix(runs: tuple[list[Path], dict], tmp_path: Path) -> None:
@@ -346,11 +335,11 @@ def test_cli_bad_size_dpi_and_suffix(runs: tuple[list[Path], dict], tmp_path: Pa
     naming the option and what is allowed, and writes nothing."""
     paths, _ = runs
     out = tmp_path / "f.png"
-    line = _one_line(_cli(str(paths[0]), "-o", str(out), "--size", "2,1"))
+    line = one_line_error(_cli(str(paths[0]), "-o", str(out), "--size", "2,1"))
     assert line.startswith("error: --size: 2,1 is out of range") and "3 ≤ W ≤ 40" in line
-    line = _one_line(_cli(str(paths[0]), "-o", str(out), "--dpi", "5000"))
+    line = one_line_error(_cli(str(paths[0]), "-o", str(out), "--dpi", "5000"))
     assert "--dpi: 5000 is out of range (allowed: 50 to 1200)" in line
-    line = _one_line(_cli(str(paths[0]), "-o", str(tmp_path / "f.jpg")))
+    line = one_line_error(_cli(str(paths[0]), "-o", str(tmp_path / "f.jpg")))
     assert "--out" in line and "'.jpg'" in line and ".png, .pdf, .svg" in line
     assert list(tmp_path.iterdir()) == []
 
@@ -379,9 +368,77 @@ def test_existing_output_needs_force(runs: tuple[list[Path], dict], tmp_path: Pa
     out.write_bytes(b"keep")
     with pytest.raises(OutputExistsError, match="use --force"):
         plots.plot_runs(paths[:1], out)
-    line = _one_line(_cli(str(paths[0]), "-o", str(out)))
+    line = one_line_error(_cli(str(paths[0]), "-o", str(out)))
     assert str(out) in line and "use --force" in line
     assert out.read_bytes() == b"keep"
     proc = _cli(str(paths[0]), "-o", str(out), "--force", "--size", "3.5,2.6", "--dpi", "100")
     assert proc.returncode == 0, proc.stderr
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@dataclasses.dataclass
+class _Log:
+    """A stand-in run log: the step columns the panels read, and metadata."""
+
+    steps: Any
+    meta: dict
+    result: Any = None
+    status: str = "complete"
+
+
+def _ur5_like_log(settled_mm: float, seed: int) -> _Log:
+    """Six joints within ±1.6 rad and limits at ±2π (a UR5's); an error falling from 400 mm
+    to noise of ``settled_mm`` RMS after t = 2 s."""
+    import polars as pl
+
+    rng = np.random.default_rng(seed)
+    t = np.arange(4001) * 1e-3
+    q = np.stack([1.6 * np.sin(t / 4 + j) * (j + 1) / 6 for j in range(6)], axis=1)
+    e = np.where(t < 2, 400 * np.exp(-3 * t), np.abs(rng.normal(0, settled_mm, t.size)))
+    names = ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint"]
+    names += ["wrist_1_joint", "wrist_2_joint", "wrist_3_joint"]
+    meta = {"joint_names": names, "joint_types": ["revolute"] * 6,
+            "joint_lower": [-2 * np.pi] * 6, "joint_upper": [2 * np.pi] * 6}  # fmt: skip
+    x = np.zeros((t.size, 3))
+    steps = pl.DataFrame({"t": t, "q": q.tolist(), "error": e / 1e3,
+                          "x_ref": x.tolist(), "x_ee": x.tolist()})  # fmt: skip
+    return _Log(steps, meta)
+
+
+def test_joint_panel_keeps_to_the_data_and_far_limits_are_named() -> None:
+    """Joints within ±1.6 rad and limits at ±2π: the y range is the data's with 5 % margins
+    (the limits are far: more than half the data's range away), the legend says the limits
+    are off the axis, and the common ``_joint`` suffix goes to the legend title."""
+    from matplotlib.figure import Figure
+
+    log = _ur5_like_log(1.0, 0)
+    ax = Figure().add_subplot()
+    st = plots.figure_style((7.16, 4.0), 300.0)
+    _, title, _, labels = plots.timeplots._panel_c(ax, log, st)
+    q = np.array(log.steps["q"].to_list())
+    span = q.max() - q.min()
+    lo, hi = ax.get_ylim()
+    assert lo == pytest.approx(q.min() - 0.05 * span) and hi == pytest.approx(q.max() + 0.05 * span)
+    assert title == "joint" and labels[0] == "shoulder_pan" and labels[5] == "wrist_3"
+    assert "joint limits (off the axis)" in ax.get_legend_handles_labels()[1]
+    # a limit near the data (within half its range) is kept on the axis
+    assert plots.timeplots.joint_ylim(q, [-2.0, 2 * np.pi], 1.0)[0] < -2.0
+
+
+def test_error_panel_tells_settled_errors_apart_on_a_log_axis() -> None:
+    """Two runs settling at 1.1 mm and 0.23 mm RMS: panel (d) is a log axis whose floor is
+    0.01 mm and whose range spans both, so the two settled bands are a decade of the axis
+    apart from each other in height (on the old symlog axis both lay in its bottom sliver)."""
+    from matplotlib.figure import Figure
+
+    logs = [_ur5_like_log(1.1, 1), _ur5_like_log(0.23, 2)]
+    ax = Figure().add_subplot()
+    plots.timeplots._panel_d(ax, logs, plots.figure_style((7.16, 4.0), 300.0))
+    assert ax.get_yscale() == "log"
+    lo, hi = ax.get_ylim()
+    assert lo == pytest.approx(0.01) and hi == pytest.approx(1.5 * 400)
+    to_axes = ax.transLimits.transform  # data -> axes fraction (log applied first)
+    y = [ax.transScale.transform([[0, v]])[0, 1] for v in (0.23, 1.1)]
+    h = [to_axes([[0, v]])[0, 1] for v in y]
+    assert h[1] - h[0] > 0.1  # 0.23 vs 1.1 mm: more than a tenth of the panel apart
+    assert 0.25 < h[0] < h[1] < 0.6  # and well above the floor and below the approach

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 import trimesh
 import yourdfpy
-from conftest import write_file
+from conftest import random_q, write_file
 
 from baornn_cli.errors import ModelError
 from baornn_cli.inputs.resources import default_urdf
@@ -39,12 +39,6 @@ def dh_flange(q: np.ndarray) -> np.ndarray:
             [[ct, -st * ca, st * sa, 0], [st, ct * ca, -ct * sa, 0], [0, sa, ca, d], [0, 0, 0, 1]]
         )
     return T[:3, 3]
-
-
-def random_q(robot: Robot, rng: np.random.Generator, n: int) -> np.ndarray:
-    lo = np.where(np.isfinite(robot.lower), robot.lower, -np.pi)
-    hi = np.where(np.isfinite(robot.upper), robot.upper, np.pi)
-    return rng.uniform(lo, hi, size=(n, robot.n_joints))
 
 
 @pytest.fixture(scope="module")
@@ -83,7 +77,9 @@ def test_fk_matches_yourdfpy(path: Path) -> None:
             np.testing.assert_allclose(
                 poses[i], ref.get_transform(name, robot.frame_names[0]), atol=1e-9
             )
-        np.testing.assert_allclose(x_ee, poses[robot.ee_frame, :3, 3], atol=0)
+        # the end effector from yourdfpy too (not from the poses of the same fk call)
+        ee = ref.get_transform(robot.ee_link, robot.frame_names[0])[:3, 3]
+        np.testing.assert_allclose(x_ee, ee, atol=1e-9)
 
 
 def test_rpy_is_fixed_axis_xyz(tmp_path: Path) -> None:
@@ -223,38 +219,6 @@ def test_fk_batch_equals_fk_loop(iiwa: Robot, mixed: Robot, n: int) -> None:
             np.testing.assert_allclose(X[k], xk, atol=1e-12)
 
 
-def test_jacobians_match_finite_differences(iiwa: Robot, mixed: Robot) -> None:
-    """point_jacobian/ee_jacobian equal central finite differences of fk (revolute + prismatic)."""
-    rng = np.random.default_rng(4)
-    h = 1e-6
-    for robot in (iiwa, mixed):
-        for q in random_q(robot, rng, 5):
-            for frame in range(len(robot.frame_names)):
-                p_local = np.append(rng.normal(size=3) * 0.1, 1.0)
-                poses, _ = robot.fk(q)
-                J = robot.point_jacobian(q, frame, (poses[frame] @ p_local)[:3])
-                J_fd = np.empty_like(J)
-                for k in range(robot.n_joints):
-                    dq = np.zeros(robot.n_joints)
-                    dq[k] = h
-                    up = robot.fk(q + dq)[0][frame] @ p_local
-                    dn = robot.fk(q - dq)[0][frame] @ p_local
-                    J_fd[:, k] = (up - dn)[:3] / (2 * h)
-                np.testing.assert_allclose(J, J_fd, atol=1e-7)
-                np.testing.assert_allclose(
-                    robot.point_jacobian(q, frame, (poses[frame] @ p_local)[:3], poses=poses), J
-                )
-            x = robot.fk(q)[1]
-            J_fd = np.array(
-                [
-                    (robot.fk(q + h * e)[1] - robot.fk(q - h * e)[1]) / (2 * h)
-                    for e in np.eye(robot.n_joints)
-                ]
-            ).T
-            np.testing.assert_allclose(robot.ee_jacobian(q), J_fd, atol=1e-7)
-            assert np.allclose(robot.point_jacobian(q, robot.ee_frame, x), robot.ee_jacobian(q))
-
-
 # ---------------------------------------------------------------- geometry
 
 
@@ -295,8 +259,13 @@ def test_package_path_and_file_uri(tmp_path: Path) -> None:
     )
     (tmp_path / "elsewhere").mkdir()
     path = write_file(tmp_path / "elsewhere", "r.urdf", urdf(body))
-    with pytest.raises(ModelError, match="mesh file not found"):
+    with pytest.raises(ModelError, match="mesh file not found") as info:
         load_robot(path)
+    # the hint names the option and the directory to give it: the one holding mypkg/
+    assert str(info.value).endswith(
+        "give --package-path DIR (run-file key package_paths), DIR being the directory "
+        "that holds the package folder 'mypkg/'"
+    )
     robot = load_robot(path, package_paths=[tmp_path / "pkgs"])
     assert len(robot.collision_links[0].points) == 12
     np.testing.assert_allclose(robot.collision_links[0].points[8:].max(axis=0), [2, 2, 2])
