@@ -12,8 +12,7 @@ import json
 from pathlib import Path
 
 import pytest
-from conftest import write_file
-from test_cli import baornn
+from conftest import baornn, write_file
 
 from baornn_cli.errors import ModelError
 from baornn_cli.robot.loader import load_robot

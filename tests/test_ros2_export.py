@@ -376,7 +376,7 @@ def test_cli_bad_input_is_one_line_exit_2(circle, tmp_path: Path) -> None:
     """An existing output without --force, a file that is not a baornn log, --rate <= 0, an
     unknown --to, a directory that is not a bag even with --force: one line, exit 2, nothing
     written or removed; --force replaces a bag."""
-    from test_cli import baornn, one_line_error
+    from conftest import baornn, one_line_error
 
     log = circle[1]
     bag = tmp_path / "bag"

@@ -15,8 +15,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import write_file
-from test_cli import baornn, one_line_error
+from conftest import baornn, one_line_error, write_file
 
 from baornn_cli.errors import ModelError
 from baornn_cli.geometry.engines import make_engine

@@ -11,8 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import short_experiment
-from test_cli import baornn, one_line_error
+from conftest import baornn, one_line_error, short_experiment
 
 from baornn_cli.control.registry import GAIN_NAMES
 from baornn_cli.errors import InfeasibleError
