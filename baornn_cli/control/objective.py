@@ -20,11 +20,14 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import partial
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
 from baornn_cli.geometry.engine import Engine
+
+if TYPE_CHECKING:
+    from baornn_cli.control.tasks import Task
 
 
 @dataclass(frozen=True, slots=True)
@@ -66,6 +69,8 @@ class State(NamedTuple):
         feasible: Whether the distance constraints hold.
         self_distance: Minimum distance over the self pairs [m] (+inf with self-collision
             off: no pairs).
+        R_ee: End-effector rotation, nine floats, row-major, when a task tracks an
+            orientation (:class:`~baornn_cli.control.oriented.OrientedObjective`); else None.
     """
 
     q: np.ndarray
@@ -75,6 +80,7 @@ class State(NamedTuple):
     penalty: float
     feasible: bool
     self_distance: float = math.inf
+    R_ee: tuple[float, ...] | None = None
 
 
 #: ``State(*fields)`` without the Python frame of a named tuple's own ``__new__`` (~0.1 µs of
@@ -83,19 +89,32 @@ _new_state = partial(tuple.__new__, State)
 
 
 class Objective:
-    """The objective of one run: an engine and the weights.
+    """The objective of one run: an engine, the weights and the tasks.
+
+    This class is the position-only objective of one end effector (the paper's); a run
+    with an orientation task uses its subclass
+    :class:`~baornn_cli.control.oriented.OrientedObjective` (built by
+    :func:`~baornn_cli.control.oriented.make_objective`).
 
     Attributes:
         engine: The geometry engine.
         params: Weights and constraint.
+        tasks: What the tracking term sums (:class:`~baornn_cli.control.tasks.Task`; empty
+            when built without: one position-only task of the robot's end effector).
+        oriented: Whether a task tracks an orientation (then states carry ``R_ee``).
         lower: Lower joint limits, shape (m,).
         upper: Upper joint limits, shape (m,).
         moving: Whether the engine's obstacles move (a state is then valid for one time).
     """
 
-    def __init__(self, engine: Engine, params: ObjectiveParams) -> None:
+    oriented = False
+
+    def __init__(
+        self, engine: Engine, params: ObjectiveParams, tasks: tuple[Task, ...] = ()
+    ) -> None:
         self.engine = engine
         self.params = params
+        self.tasks = tasks
         self.lower = engine.robot.lower
         self.upper = engine.robot.upper
         self.moving = engine.moving
@@ -121,11 +140,21 @@ class Objective:
         feasible = (not self._constraint or d > self._dmin) and (
             not self._self or d_self > self._dself_min
         )
-        return _new_state((q, x_ee, d, link, penalty, feasible, d_self))
+        return _new_state((q, x_ee, d, link, penalty, feasible, d_self, None))
+
+    @staticmethod
+    def position_error(state: State, x_ref: Sequence[float]) -> float:
+        """Position error ``||x_ref - f(q)||`` [m] (what the log's ``error`` is).
+
+        Args:
+            state: The configuration's state.
+            x_ref: Reference position [m], three floats.
+        """
+        return math.dist(x_ref, state.x_ee)
 
     @staticmethod
     def tracking(state: State, x_ref: Sequence[float]) -> float:
-        """Tracking term ``||x_ref - f(q)||`` [m].
+        """Tracking term ``||x_ref - f(q)||`` [m] (with orientation: plus ``w_o theta``).
 
         Args:
             state: The configuration's state.

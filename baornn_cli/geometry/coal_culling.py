@@ -154,6 +154,7 @@ class CullingMixin:
                     self._ndata.deactivateCollisionPair(k)
             self._nresults = list(self._ndata.distanceResults)[:n_obstacle_pairs]
             self._ee_xyz_near = self._ndata.oMg[self._ee_geom].translation  # live, as _ee_xyz
+            self._ee_rot_near = self._ndata.oMg[self._ee_geom].rotation
             self._near = dict.fromkeys(self._cullable, True)  # pair -> active in _ndata
             A = displacement_bounds(robot)
             self._cull_A = A[sorted({self._pair_link[i] for i in self._cullable})].max(axis=0)

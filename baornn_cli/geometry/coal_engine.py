@@ -120,6 +120,7 @@ class CoalEngine(CullingMixin, Engine):
         # The end effector's position, a live view (each query updates it in place, as the
         # results); read as floats at once.
         self._ee_xyz = self._gdata.oMg[self._ee_geom].translation
+        self._ee_rot = self._gdata.oMg[self._ee_geom].rotation  # live too (oriented tasks)
         self._self_results = list(self._sdata.distanceResults)[n_obstacle_pairs:]
         self._pair_link = pair_link
         self._n_pairs = n_obstacle_pairs
@@ -165,6 +166,19 @@ class CoalEngine(CullingMixin, Engine):
     def ee_position(self, q: np.ndarray) -> np.ndarray:  # noqa: D102
         pin.forwardKinematics(self.model, self._data, q)
         return pin.updateFramePlacement(self.model, self._data, self._ee).translation
+
+    def ee_pose(self, q: np.ndarray) -> tuple[tuple[float, ...], tuple[float, ...]]:  # noqa: D102
+        pin.forwardKinematics(self.model, self._data, q)
+        M = pin.updateFramePlacement(self.model, self._data, self._ee)
+        return tuple(M.translation.tolist()), tuple(M.rotation.ravel().tolist())
+
+    def evaluate_pose(  # noqa: D102
+        self, q: np.ndarray
+    ) -> tuple[tuple[float, ...], tuple[float, ...], float, int, float]:
+        # The rotation of the query's own placement of the end effector (near set or all).
+        R = self._ee_rot_near if self._cull and not self._rest else self._ee_rot
+        x_ee, d, link, d_self = self.evaluate(q)
+        return x_ee, tuple(R.ravel().tolist()), d, link, d_self
 
     def evaluate(self, q: np.ndarray) -> tuple[tuple[float, ...], float, int, float]:  # noqa: D102
         # The hot path (three calls a control step): one C++ call and three reads.

@@ -253,6 +253,31 @@ class Engine(ABC):
         P = self.poses(q) if poses is None else poses
         return r.point_jacobian(q, r.ee_frame, P[r.ee_frame, :3, 3], poses=P)
 
+    def ee_angular_jacobian(self, q: np.ndarray, poses: np.ndarray | None = None) -> np.ndarray:
+        """Angular Jacobian of the end-effector frame (world frame), shape (3, m).
+
+        Args:
+            q: Joint values, shape (m,).
+            poses: :meth:`poses` of ``q`` if already known (saves an FK), shape (F, 4, 4).
+        """
+        P = self.poses(q) if poses is None else poses
+        return self.robot.chain.angular_jacobian(P, self.robot.ee_frame)
+
+    def ee_pose(self, q: np.ndarray) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        """End-effector position [m] (three floats) and rotation (nine floats, row-major)."""
+        T = self.robot.chain.fk(q)[self.robot.ee_frame]
+        return tuple(T[:3, 3].tolist()), tuple(T[:3, :3].ravel().tolist())
+
+    def evaluate_pose(
+        self, q: np.ndarray
+    ) -> tuple[tuple[float, ...], tuple[float, ...], float, int, float]:
+        """:meth:`evaluate` and the end-effector rotation: ``(x_ee, R_ee, d_min, link, d_self)``.
+
+        ``R_ee``: the end-effector frame's world rotation, nine floats, row-major.
+        """
+        x_ee, d, link, d_self = self.evaluate(q)
+        return x_ee, self.ee_pose(q)[1], d, link, d_self
+
     def link_point_jacobian(
         self, q: np.ndarray, link: int, p_world: np.ndarray, poses: np.ndarray | None = None
     ) -> np.ndarray:

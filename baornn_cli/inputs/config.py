@@ -26,6 +26,7 @@ from typing import Any
 
 from baornn_cli.errors import ConfigError
 from baornn_cli.inputs.config_fields import FieldError, validate_fields
+from baornn_cli.inputs.orientation import DEFAULT_ORIENTATION_WEIGHT
 from baornn_cli.inputs.run_options import OPTION_OF_KEY, RUN_OPTIONS, flag_name
 from baornn_cli.inputs.userfiles import as_mapping, read_yaml
 
@@ -109,6 +110,9 @@ class RunConfig:
         engine: Geometry engine, one of :data:`ENGINES`.
         self_collision: Also keep the arm's non-adjacent links apart (link–link pairs).
         dself_min: Minimum link–link distance [m] with ``self_collision``, ≥ 0.
+        ee_offset: Tool point and frame in the end-effector link, ``x, y, z`` [m] and
+            ``roll, pitch, yaw`` [rad]; None = the link frame.
+        orientation_weight: ``w_o`` [m/rad] of a trajectory's orientation, > 0.
         origins: Where each value was set, by run-file key: the message prefix naming it
             (``"command line: --dmin"``, ``"run.yaml: dmin"``); keys left at their
             defaults are absent. Not part of the config's value (ignored by ``==``).
@@ -131,6 +135,8 @@ class RunConfig:
     engine: str = "coal"
     self_collision: bool = False
     dself_min: float = 0.005
+    ee_offset: tuple[float, ...] | None = None
+    orientation_weight: float = DEFAULT_ORIENTATION_WEIGHT
     origins: Mapping[str, str] = field(default_factory=dict, compare=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -152,6 +158,17 @@ class RunConfig:
                     "RunConfig", "q0", f"{self.q0!r} (allowed: a non-empty list of finite numbers)"
                 )
             object.__setattr__(self, "q0", tuple(float(v) for v in q0))
+        if self.ee_offset is not None:
+            off = tuple(self.ee_offset)
+            if len(off) != 6 or not all(
+                not isinstance(v, bool) and isinstance(v, int | float) and math.isfinite(v)
+                for v in off
+            ):
+                raise FieldError(
+                    "RunConfig", "ee_offset",
+                    f"{self.ee_offset!r} (allowed: six finite numbers x y z roll pitch yaw)",
+                )  # fmt: skip
+            object.__setattr__(self, "ee_offset", tuple(float(v) for v in off))
         object.__setattr__(self, "package_paths", tuple(Path(p) for p in self.package_paths))
         if not isinstance(self.params, ControllerParams):
             raise FieldError("RunConfig", "params", "expected ControllerParams")

@@ -46,6 +46,7 @@ RANGES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "seed": (lambda v: v >= 0, "integer ≥ 0"),
     "duration": (lambda v: v is None or v >= 0, "duration ≥ 0 [s], or null for the whole path"),
     "dself_min": (lambda v: v >= 0, "dself_min ≥ 0 [m]"),
+    "orientation_weight": (lambda v: v > 0, "orientation_weight > 0 [m/rad]"),
 }
 """Field -> (predicate, allowed-range text). Ints and bools are checked by type."""
 

@@ -9,6 +9,7 @@ file's directory) when it is given. The rows of
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -80,6 +81,19 @@ def as_q0(value: Any, where: str, base: Path | None) -> tuple[float, ...]:
     if not isinstance(value, list | tuple) or not value:
         raise _E(f"{where}: expected a list of joint values, got {value!r}")
     return tuple(as_number(v, f"{where}[{i}]", _E) for i, v in enumerate(value))
+
+
+def as_ee_offset(value: Any, where: str, base: Path | None) -> tuple[float, ...]:
+    """A tool offset: six numbers ``x, y, z, roll, pitch, yaw``, a list or a string of them."""
+    text = isinstance(value, str)
+    try:
+        values = as_q0(value, where, base)
+    except _E:
+        values = ()
+    if len(values) != 6 or not all(math.isfinite(v) for v in values):
+        shown = value if text else list(value) if isinstance(value, list | tuple) else value
+        raise _E(f"{where}: {shown!r} (allowed: six finite numbers x,y,z [m],roll,pitch,yaw [rad])")
+    return values
 
 
 def as_gains(value: Any, where: str, base: Path | None) -> dict[str, float]:

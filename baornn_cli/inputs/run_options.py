@@ -23,6 +23,7 @@ from baornn_cli.inputs.option_values import (
     STR,
     Parse,
     as_controller,
+    as_ee_offset,
     as_gains,
     as_path,
     as_paths,
@@ -214,6 +215,25 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
         "End-effector link.",
         metavar="LINK",
         none="the tip of the longest actuated chain",
+    ),
+    _opt(
+        "ee_offset",
+        "ee_offset",
+        as_ee_offset,
+        "str",
+        "Tool point and frame in the end-effector link: x,y,z [m],roll,pitch,yaw [rad] "
+        "(the tracked point and, with an orientation, the tracked frame).",
+        metavar="X,Y,Z,R,P,Y",
+        none="the link frame itself",
+    ),
+    _opt(
+        "orientation_weight",
+        "orientation_weight",
+        NUMBER,
+        "float",
+        "Orientation weight w_o > 0 [m/rad] of a trajectory with an orientation "
+        "(g adds w_o times the angle; the default weighs 1° as 1 mm).",
+        metavar="W",
     ),
     _opt(
         "scene",

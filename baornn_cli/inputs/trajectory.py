@@ -22,6 +22,8 @@ import numpy as np
 
 from baornn_cli.errors import TrajectoryError
 from baornn_cli.inputs.curves import Circle, Curve, Polyline, Spline
+from baornn_cli.inputs.orientation import OrientationPath
+from baornn_cli.inputs.orientation_files import OrientationSpec, build_orientation
 from baornn_cli.inputs.resources import builtin_trajectories
 from baornn_cli.inputs.trajectory_files import BOUNDARIES, TRAJECTORY_SUFFIXES, read_trajectory_file
 
@@ -44,6 +46,8 @@ class Trajectory:
         knots: Times [s] where the path has corners or waypoints, shape (K,)
             (empty for a circle); :func:`~baornn_cli.inputs.reach.check_reach` samples them
             exactly.
+        orientation: The end-effector frame's orientation reference, or None for a
+            position-only path (:mod:`baornn_cli.inputs.orientation`).
 
     """
 
@@ -53,6 +57,7 @@ class Trajectory:
     source: Path | None
     curve: Curve = field(repr=False)
     knots: np.ndarray = field(repr=False)
+    orientation: OrientationPath | None = field(default=None, repr=False)
 
     def sample(self, t: np.ndarray | float) -> np.ndarray:
         """Return the reference positions x_r(t).
@@ -104,7 +109,11 @@ def _label(source: Path | None, name: str) -> str:
 
 
 def rectangle(
-    corners: np.ndarray, duration: float, name: str = "rectangle", source: Path | None = None
+    corners: np.ndarray,
+    duration: float,
+    name: str = "rectangle",
+    source: Path | None = None,
+    orientation: OrientationSpec | None = None,
 ) -> Trajectory:
     """Make a closed rectangle traversed once at constant speed from ``corners[0]``.
 
@@ -114,6 +123,7 @@ def rectangle(
         duration: Time for the full perimeter [s], > 0.
         name: Display name.
         source: File the values came from (for error messages).
+        orientation: A constant or axis orientation (:mod:`~baornn_cli.inputs.orientation_files`).
 
     Raises:
         TrajectoryError: If the corners are not a rectangle or duration ≤ 0.
@@ -137,7 +147,8 @@ def rectangle(
         )
     knots = np.concatenate([[0.0], np.cumsum(lengths)])
     curve = Polyline(knots, np.vstack([c, c[:1]]), rate=knots[-1] / duration)
-    return Trajectory(name, "rectangle", float(duration), source, curve, knots / curve.rate)
+    o = build_orientation(orientation, None, "linear", duration)
+    return Trajectory(name, "rectangle", float(duration), source, curve, knots / curve.rate, o)
 
 
 def circle(
@@ -149,6 +160,7 @@ def circle(
     phase: float = 0.0,
     name: str = "circle",
     source: Path | None = None,
+    orientation: OrientationSpec | None = None,
 ) -> Trajectory:
     """Make a circle traversed once: ``x = c + r (cos(phi) a + sin(phi) b)``.
 
@@ -165,6 +177,7 @@ def circle(
         phase: Start angle [rad].
         name: Display name.
         source: File the values came from (for error messages).
+        orientation: A constant or axis orientation (:mod:`~baornn_cli.inputs.orientation_files`).
 
     Raises:
         TrajectoryError: For a radius or duration ≤ 0 or degenerate axes.
@@ -189,7 +202,8 @@ def circle(
     curve = Circle(
         np.asarray(center, dtype=float), a, b, float(radius), 2.0 * np.pi / duration, float(phase)
     )
-    return Trajectory(name, "circle", float(duration), source, curve, np.empty(0))
+    o = build_orientation(orientation, None, "linear", duration)
+    return Trajectory(name, "circle", float(duration), source, curve, np.empty(0), o)
 
 
 def waypoints(
@@ -200,6 +214,7 @@ def waypoints(
     duration: float | None = None,
     name: str = "waypoints",
     source: Path | None = None,
+    orientation: OrientationSpec | None = None,
 ) -> Trajectory:
     """Make a path through ``points`` at ``times``, interpolated.
 
@@ -216,6 +231,9 @@ def waypoints(
         duration: Path length in time [s]; default ``times[-1]``; must be ≥ it and > 0.
         name: Display name.
         source: File the values came from (for error messages).
+        orientation: A constant or axis orientation, or ``("path", quats)`` with one unit
+            quaternion per point, shape (K, 4), interpolated as the points are (slerp for
+            linear, a quaternion spline for cubic).
 
     Raises:
         TrajectoryError: For bad times, too few points or an unknown option.
@@ -265,7 +283,8 @@ def waypoints(
                 f"{where}: points: periodic boundary needs the last point equal to the first"
             )
         curve = Spline.fit(t, p, boundary)
-    return Trajectory(name, "waypoints", T, source, curve, t)
+    o = build_orientation(orientation, t, interpolation, T)
+    return Trajectory(name, "waypoints", T, source, curve, t, o)
 
 
 def _positive(value: float, where: str, key: str) -> None:

@@ -23,7 +23,9 @@ are errors)::
     boundary: natural          # optional, cubic only: natural (default) | clamped | periodic
     duration: 12.0             # optional, ≥ last time; holds the last point after it
 
-A bare CSV file with the header ``t,x,y,z`` is a linear waypoints trajectory.
+A bare CSV file with the header ``t,x,y,z`` is a linear waypoints trajectory. Every form
+also takes an optional ``orientation`` (and waypoints ``orientations``, one per point, or
+CSV columns ``qx,qy,qz,qw`` or ``roll,pitch,yaw``): :mod:`baornn_cli.inputs.orientation_files`.
 This module only parses and checks types; geometry is checked by the builders
 in :mod:`baornn_cli.inputs.trajectory`, which is where trajectories are made.
 """
@@ -38,6 +40,13 @@ from typing import Any
 import numpy as np
 
 from baornn_cli.errors import InputError, TrajectoryError
+from baornn_cli.inputs.orientation_files import (
+    CSV_ORIENTATION,
+    QUAT_TOL,
+    orientation_spec,
+    rpy_quaternion,
+    waypoint_orientations,
+)
 from baornn_cli.inputs.userfiles import (
     as_mapping,
     as_number,
@@ -66,7 +75,11 @@ FILE_KEYS: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {
         ("name", "times", "points", "file", "interpolation", "boundary", "duration"),
     ),
 }
-"""Required and optional keys of each trajectory ``type`` in a trajectory file."""
+"""Required and optional keys of each trajectory ``type`` (and of an obstacle's motion)."""
+
+#: Optional keys every trajectory file adds to :data:`FILE_KEYS` (not motions): the
+#: orientation of the end-effector frame (``orientations``: waypoints only).
+ORIENTATION_KEYS = ("orientation", "orientations")
 
 
 def read_trajectory_file(path: Path) -> tuple[str, dict[str, Any]]:
@@ -88,8 +101,9 @@ def read_trajectory_file(path: Path) -> tuple[str, dict[str, Any]]:
     if not path.is_file():
         raise _E(f"{path}: file not found")
     if path.suffix.lower() == ".csv":
-        times, points = read_csv(path)
-        return "waypoints", {"times": times, "points": points, "name": path.stem}
+        times, points, quats = read_pose_csv(path)
+        out = {"times": times, "points": points, "name": path.stem}
+        return "waypoints", out if quats is None else {**out, "orientation": ("path", quats)}
     data = read_yaml(path, _E)
     if data is None:
         raise _E(f"{path}: empty file (required: type, one of {', '.join(FILE_KEYS)})")
@@ -100,7 +114,8 @@ def read_trajectory_file(path: Path) -> tuple[str, dict[str, Any]]:
     if kind not in FILE_KEYS:
         raise _E(f"{path}: type: unknown value {kind!r} (allowed: {', '.join(FILE_KEYS)})")
     required, optional = FILE_KEYS[kind]
-    check_keys(data, str(path), _E, required, optional)
+    extra = ORIENTATION_KEYS if kind == "waypoints" else ORIENTATION_KEYS[:1]
+    check_keys(data, str(path), _E, required, optional + extra)
 
     def at(key: str) -> str:
         return f"{path}: {key}"
@@ -110,6 +125,10 @@ def read_trajectory_file(path: Path) -> tuple[str, dict[str, Any]]:
         kwargs.update(shape_args(kind, data, at, _E))
     else:
         kwargs.update(_waypoint_args(path, data))
+    if "orientation" in data:
+        if "orientation" in kwargs:
+            raise _E(f"{path}: orientation: not allowed together with per-point orientations")
+        kwargs["orientation"] = orientation_spec(data["orientation"], at("orientation"), _E)
     return kind, kwargs
 
 
@@ -162,13 +181,21 @@ def _waypoint_args(path: Path, data: dict[str, Any]) -> dict[str, Any]:
         csv = csv if csv.is_absolute() else path.parent / csv
         if not csv.is_file():
             raise _E(f"{path}: file: {csv} not found")
-        out["times"], out["points"] = read_csv(csv)
+        out["times"], out["points"], quats = read_pose_csv(csv)
+        if "orientations" in data:
+            raise _E(f"{path}: orientations: not allowed together with file (allowed: CSV columns)")
+        if quats is not None:
+            out["orientation"] = ("path", quats)
     else:
         for key in ("times", "points"):
             if key not in data:
                 raise _E(f"{path}: {key}: missing (required: times and points, or file)")
         out["times"] = as_numbers(data["times"], f"{path}: times", _E)
         out["points"] = as_vectors(data["points"], f"{path}: points", _E)
+        if "orientations" in data:
+            where = f"{path}: orientations"
+            quats = waypoint_orientations(data["orientations"], len(out["points"]), where, _E)
+            out["orientation"] = ("path", quats)
     out.update(waypoint_choices(data, lambda key: f"{path}: {key}", _E))
     if "boundary" in data and data.get("interpolation", "linear") != "cubic":
         raise _E(f"{path}: boundary: only used with interpolation: cubic")
@@ -178,17 +205,33 @@ def _waypoint_args(path: Path, data: dict[str, Any]) -> dict[str, Any]:
 
 
 def read_csv(path: Path) -> tuple[np.ndarray, np.ndarray]:
-    """Read a ``t,x,y,z`` CSV file.
+    """Read a ``t,x,y,z`` CSV file: times [s], shape (K,), and points [m], shape (K, 3).
+
+    See :func:`read_pose_csv`; orientation columns are not allowed here.
+    """
+    times, points, _ = read_pose_csv(path, orientation=False)
+    return times, points
+
+
+def read_pose_csv(
+    path: Path, orientation: bool = True
+) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """Read a ``t,x,y,z`` CSV file, optionally with orientation columns.
 
     The first line must be the header ``t,x,y,z``; each further line one sample
     of finite numbers, times strictly increasing. Blank lines at the very end
     are ignored; anywhere else they are errors.
 
+    With ``orientation``, the header may go on with ``qx,qy,qz,qw`` (a unit quaternion)
+    or ``roll,pitch,yaw`` [rad] (:data:`CSV_ORIENTATION`), on every line.
+
     Args:
         path: The CSV file.
+        orientation: Whether orientation columns are allowed.
 
     Returns:
-        Times [s], shape (K,), and points [m], shape (K,3).
+        Times [s], shape (K,), points [m], shape (K,3), and unit quaternions
+        ``[x, y, z, w]``, shape (K, 4), or None without orientation columns.
 
     Raises:
         TrajectoryError: Naming the file, line number and column.
@@ -203,16 +246,27 @@ def read_csv(path: Path) -> tuple[np.ndarray, np.ndarray]:
     if not lines:
         raise _E(f"{path}: line 1: empty file (required: header t,x,y,z)")
     header = tuple(c.strip().lower() for c in lines[0].split(","))
-    if header != CSV_HEADER:
-        raise _E(f"{path}: line 1: header {lines[0].strip()!r} (allowed: t,x,y,z)")
-    rows = np.empty((len(lines) - 1, 4))
+    allowed = [CSV_HEADER] + [CSV_HEADER + o for o in CSV_ORIENTATION if orientation]
+    if header not in allowed:
+        more = " or ".join(",".join(o) for o in CSV_ORIENTATION)
+        tail = f", optionally followed by {more}" if orientation else ""
+        raise _E(f"{path}: line 1: header {lines[0].strip()!r} (allowed: t,x,y,z){tail}")
+    width = len(header)
+    rows = np.empty((len(lines) - 1, width))
     for n, line in enumerate(lines[1:], start=2):
         cells = line.split(",")
         if not line.strip():
-            raise _E(f"{path}: line {n}: blank line (allowed: t,x,y,z numbers)")
-        if len(cells) != 4:
-            raise _E(f"{path}: line {n}: {len(cells)} cells (allowed: 4 cells t,x,y,z)")
-        for j, (col, cell) in enumerate(zip(CSV_HEADER, cells, strict=True)):
+            raise _E(f"{path}: line {n}: blank line (allowed: {','.join(header)} numbers)")
+        if len(cells) != width:
+            raise _E(
+                f"{path}: line {n}: {len(cells)} cells (allowed: {width} cells {','.join(header)})"
+            )
+        if width > 4 and any(not c.strip() for c in cells[4:]):
+            raise _E(
+                f"{path}: line {n}: {header[4]}: orientation on only some waypoints "
+                "(allowed: on every line, or none)"
+            )
+        for j, (col, cell) in enumerate(zip(header, cells, strict=True)):
             rows[n - 2, j] = _cell(path, n, col, cell)
         if n > 2 and rows[n - 2, 0] <= rows[n - 3, 0]:
             raise _E(
@@ -221,7 +275,20 @@ def read_csv(path: Path) -> tuple[np.ndarray, np.ndarray]:
             )
     if len(rows) == 0:
         raise _E(f"{path}: line 2: no samples after the header (required: at least 1)")
-    return rows[:, 0].copy(), rows[:, 1:].copy()
+    times, points = rows[:, 0].copy(), rows[:, 1:4].copy()
+    if width == 4:
+        return times, points, None
+    if width == 7:
+        return times, points, rpy_quaternion(rows[:, 4:])
+    quats = rows[:, 4:]
+    norms = np.linalg.norm(quats, axis=1)
+    bad = np.flatnonzero(np.abs(norms - 1.0) > QUAT_TOL)
+    if len(bad):
+        raise _E(
+            f"{path}: line {int(bad[0]) + 2}: qx,qy,qz,qw: norm {norms[bad[0]]:.6g} is not 1 "
+            f"(allowed: a unit quaternion, norm within {QUAT_TOL:g} of 1)"
+        )
+    return times, points, quats / norms[:, None]
 
 
 def _cell(path: Path, line: int, col: str, cell: str) -> float:

@@ -214,3 +214,21 @@ class KinematicChain:
             cols[self._pris_idx] = w[self._pris_idx]
         cols *= self.ancestors[frame][:, None]
         return cols.T
+
+    def angular_jacobian(self, poses: np.ndarray, frame: int) -> np.ndarray:
+        """Return the angular Jacobian of ``frame``: its world angular velocity per joint rate.
+
+        Args:
+            poses: Frame poses at the configuration, from :meth:`fk`, shape (F, 4, 4).
+            frame: Index of the frame.
+
+        Returns:
+            d omega / d qdot in the world frame, shape (3, m): the world axis ``w`` of each
+            revolute joint that moves ``frame``, 0 for prismatic joints and the others.
+        """
+        jf = poses[self._joint_frames]
+        w = (jf[:, :3, :3] @ self._axes[:, :, None])[..., 0]
+        if self._pris_idx.size:
+            w[self._pris_idx] = 0.0
+        w *= self.ancestors[frame][:, None]
+        return w.T

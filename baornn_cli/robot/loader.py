@@ -20,6 +20,7 @@ import numpy as np
 from baornn_cli.cache import cached
 from baornn_cli.errors import ModelError
 from baornn_cli.inputs.resources import default_urdf
+from baornn_cli.inputs.shapes import rpy_matrix
 from baornn_cli.robot.end_effector import default_ee, prismatic_tail
 from baornn_cli.robot.kinematics import KinematicChain
 from baornn_cli.robot.link_geometry import link_geometry, resolve_mesh
@@ -89,10 +90,38 @@ def _reach(spec: UrdfSpec, frames: Sequence[int], home_0: float) -> float:
     return total
 
 
+def _tool_frame(spec: UrdfSpec, ee: int, offset: Sequence[float]) -> UrdfSpec:
+    """``spec`` with a fixed frame ``<ee link>_tcp`` at ``offset`` (x y z roll pitch yaw) in it."""
+    name = f"{spec.links[ee]}_tcp"
+    while name in spec.links:
+        name += "_"
+    T = np.eye(4)
+    T[:3, :3] = rpy_matrix(np.asarray(offset[3:], float))
+    T[:3, 3] = offset[:3]
+    joint = JointSpec(name=f"{name}_joint", type="fixed", parent=spec.links[ee], child=name,
+                      origin=T, axis=np.array([1.0, 0.0, 0.0]), lower=0.0, upper=0.0,
+                      velocity=math.inf, mimic="")  # fmt: skip
+    return dataclasses.replace(
+        spec,
+        links=(*spec.links, name),
+        parent_joint=(*spec.parent_joint, joint),
+        collisions=(*spec.collisions, ()),
+    )
+
+
 def compile_robot(
-    spec: UrdfSpec, ee_link: str | None = None, package_paths: Sequence[Path] = ()
+    spec: UrdfSpec,
+    ee_link: str | None = None,
+    package_paths: Sequence[Path] = (),
+    ee_offset: Sequence[float] | None = None,
 ) -> Robot:
     """Build a :class:`Robot` from a parsed URDF (see :func:`load_robot`)."""
+    if ee_offset is not None:
+        ee0 = default_ee(spec)[0] if ee_link is None else spec.links.index(ee_link) if (
+            ee_link in spec.links) else -1  # fmt: skip
+        if ee0 >= 0:
+            spec = _tool_frame(spec, ee0, ee_offset)
+            ee_link = spec.links[-1]
     path, names = spec.path, spec.links
     index = {n: i for i, n in enumerate(names)}
     if ee_link is None:
@@ -171,7 +200,10 @@ def compile_robot(
 
 
 def load_robot(
-    urdf: Path | None = None, ee_link: str | None = None, package_paths: Sequence[Path] = ()
+    urdf: Path | None = None,
+    ee_link: str | None = None,
+    package_paths: Sequence[Path] = (),
+    ee_offset: Sequence[float] | None = None,
 ) -> Robot:
     """Load a robot from a URDF file.
 
@@ -183,6 +215,9 @@ def load_robot(
             its tool frame); a robot without revolute joints gets the tip of its longest
             actuated chain. The controlled joints are those between the root and it.
         package_paths: Extra directories searched for ``package://NAME/...`` meshes.
+        ee_offset: A tool point and frame in the end-effector link, ``x, y, z`` [m] and
+            ``roll, pitch, yaw`` [rad]: it becomes a fixed frame ``<ee link>_tcp`` on that
+            link, and the end effector (``ee_link``, ``ee_frame``). None: the link itself.
 
     The compiled robot is kept in the load cache (:mod:`baornn_cli.cache`), keyed by the
     arguments and validated by the URDF's and meshes' sizes and modification times.
@@ -201,7 +236,9 @@ def load_robot(
             for g in specs
             if g.kind == "mesh"
         ]
-        return compile_robot(spec, ee_link, package_paths), [path, *meshes]
+        return compile_robot(spec, ee_link, package_paths, ee_offset), [path, *meshes]
 
     args = (str(path.resolve()), ee_link, tuple(str(Path(p).resolve()) for p in package_paths))
+    if ee_offset is not None:
+        args += (tuple(float(v) for v in ee_offset),)
     return dataclasses.replace(cached("robot", args, build), urdf_path=path)

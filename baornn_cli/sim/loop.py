@@ -19,7 +19,9 @@ import numpy as np
 
 from baornn_cli.control.base import Controller
 from baornn_cli.control.objective import Objective, ObjectiveParams
+from baornn_cli.control.oriented import make_objective
 from baornn_cli.control.registry import check_controller, make_controller
+from baornn_cli.control.tasks import Task
 from baornn_cli.geometry.engine import Engine, pose_transforms
 from baornn_cli.geometry.engines import make_engine
 from baornn_cli.inputs.config import RunConfig
@@ -111,13 +113,20 @@ class Experiment:
     times: np.ndarray
     warnings: tuple[str, ...] = ()
 
+    @property
+    def tasks(self) -> tuple[Task, ...]:
+        """What the objective tracks: one task, the trajectory of the robot's end effector."""
+        c = self.config
+        offset = c.ee_offset if c.ee_offset is not None else (0.0,) * 6
+        return (Task(self.trajectory, self.robot.ee_link, c.orientation_weight, offset),)
+
     def objective(self) -> Objective:
-        """The objective of this experiment: its engine and weights."""
+        """The objective of this experiment: its engine, weights and tasks."""
         p, c = self.config.params, self.config
         params = ObjectiveParams(
             p.Lambda, p.beta, p.dmin, p.dmin_constraint, c.self_collision, c.dself_min
         )
-        return Objective(self.engine, params)
+        return make_objective(self.engine, params, self.tasks)
 
 
 def prepare(config: RunConfig) -> Experiment:
@@ -135,7 +144,7 @@ def prepare(config: RunConfig) -> Experiment:
     """
     check_controller(config)  # names the key or flag that set a bad controller or gain
     warnings: list[str] = []  # checks that do not stop the run append one line each
-    robot = load_robot(config.urdf, config.ee_link, config.package_paths)
+    robot = load_robot(config.urdf, config.ee_link, config.package_paths, config.ee_offset)
     scene = load_scene(config.scene)
     engine = make_engine(config.engine, robot, scene, self_collision=config.self_collision)
     trajectory = load_trajectory(config.traj)
