@@ -55,6 +55,9 @@ class MemorySink:
     def frame_due(self, t: float) -> bool:
         return False
 
+    def write_orientation(self, ref_quat: object, ee_quat: object, theta: float) -> None:
+        self.orientation = (ref_quat, ee_quat, theta)
+
     def write_step(self, *args: object, **fields: object) -> None:
         # The loop passes the fields positionally, in the order of StepSink.write_step.
         fields = {**dict(zip(STEP_FIELDS, args, strict=False)), **fields}

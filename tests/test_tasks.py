@@ -137,7 +137,7 @@ def test_task_weight_must_be_finite_positive(tmp_path: Path) -> None:
 
 
 def test_oriented_objective_adds_weighted_angle(tmp_path: Path) -> None:
-    """g = ||x_ref - f(q)|| + w_o theta + penalty, theta against the reference set for the step."""
+    """g = sqrt(||x_ref - f(q)||^2 + (w_o theta)^2) + penalty, theta against the step's reference."""
     traj = load_trajectory(
         write_file(tmp_path, "a.yaml", CIRCLE + "orientation: {rpy: [3.14159265358979, 0, 0]}\n")
     )
@@ -154,6 +154,8 @@ def test_oriented_objective_adds_weighted_angle(tmp_path: Path) -> None:
     want = (Rotation.from_euler("xyz", [math.pi, 0, 0]).inv() * Rotation.from_matrix(R)).magnitude()
     x = [0.0, 0.6, 0.5]
     assert obj.orientation_error(s) == pytest.approx(want, abs=1e-9)
-    assert obj.value(s, x) == pytest.approx(pos_only.value(s0, x) + 0.1 * want, abs=1e-12)
+    assert obj.value(s, x) == pytest.approx(
+        math.hypot(pos_only.position_error(s0, x), 0.1 * want) + s0.penalty, abs=1e-12
+    )
     obj.set_orientation(tuple(R.ravel().tolist()))
     assert obj.orientation_error(s) == pytest.approx(0.0, abs=1e-7)

@@ -1,5 +1,11 @@
-"""The objective with an orientation term: ``g = ||x_ref - f(q)|| + w_o theta + Lambda / d^beta``.
+"""The objective with an orientation term: ``g = ||(x_ref - f(q), w_o theta)|| + Lambda / d^beta``.
 
+The tracking term is the Euclidean norm of the weighted 6-D pose error,
+``sqrt(||x_ref - f(q)||^2 + (w_o theta)^2)``, not the sum ``||x_ref - f(q)|| + w_o theta``:
+a sum of two cones has its minimum on a ridge that a random direction rarely descends along
+(measured: the sum did not converge in 20 s on the tool-down circle at any weight from
+0.057 to 1 m/rad; the norm converges in ~10 s; docs/orientation.md, "The weight"). Both
+vanish together and agree within a factor sqrt(2).
 docs/method.md, "Orientation"; the tasks and angles are in :mod:`baornn_cli.control.tasks`.
 The rotation of the end-effector frame comes out of the same engine query as its position
 (:meth:`~baornn_cli.geometry.engine.Engine.evaluate_pose`), so a state costs one read more.
@@ -91,8 +97,8 @@ class OrientedObjective(Objective):
         return axis_angle(state.R_ee, self.axis, self.reference)
 
     def tracking(self, state: State, x_ref: Sequence[float]) -> float:  # type: ignore[override]
-        """Tracking term ``||x_ref - f(q)|| + w_o theta`` [m]."""
-        return math.dist(x_ref, state.x_ee) + self.weight * self.orientation_error(state)
+        """Tracking term ``sqrt(||x_ref - f(q)||^2 + (w_o theta)^2)`` [m]."""
+        return math.hypot(math.dist(x_ref, state.x_ee), self.weight * self.orientation_error(state))
 
     def value(self, state: State, x_ref: Sequence[float]) -> float:
         """Objective ``g``: the tracking term plus the clearance penalty."""

@@ -3,9 +3,10 @@
 A :class:`Task` is an end-effector frame, the trajectory it follows and, when the trajectory
 has one, its orientation reference with the weight ``w_o`` [m/rad] that turns the rotation
 angle into metres. Position-only is the task without orientation. The tracking term of ``g``
-is the sum over the run's tasks of::
+is the sum over the run's tasks of their weighted pose-error norms
+(:class:`~baornn_cli.control.oriented.OrientedObjective` says why a norm, not a sum)::
 
-    ||x_ref - f(q)|| + w_o * theta(R_ref, R(q))
+    sqrt(||x_ref - f(q)||^2 + (w_o * theta(R_ref, R(q)))^2)
 
 ``theta`` is the angle of the rotation between the reference and the actual frame, or for an
 ``axis`` target the angle between the frame's axis and the target direction
@@ -36,7 +37,6 @@ __all__ = [
     "Task",
     "axis_angle",
     "flat_quaternions",
-    "reference_frames",
     "rotation_angle",
 ]
 
@@ -126,26 +126,3 @@ def axis_angle(R: Sequence[float], axis: Sequence[float], toward: Sequence[float
 def flat_quaternions(R: np.ndarray) -> np.ndarray:
     """Unit quaternions ``[x, y, z, w]``, shape (N, 4), of rotations ``R``, (N, 9) or (N, 3, 3)."""
     return Rotation.from_matrix(np.asarray(R, float).reshape(-1, 3, 3)).as_quat()
-
-
-def reference_frames(R_ee: np.ndarray, axis: np.ndarray, toward: np.ndarray) -> np.ndarray:
-    """The ``axis`` target's reference frames: each ``R_ee`` turned the least to meet it.
-
-    ``R_align R_ee`` where ``R_align`` is the shortest rotation taking the frame's axis
-    (``R_ee axis``) to ``toward``: the frame the spin-free target is closest to.
-
-    Args:
-        R_ee: End-effector rotations, shape (N, 3, 3).
-        axis: Unit axis in the end-effector frame, shape (3,).
-        toward: Unit world direction, shape (3,).
-
-    Returns:
-        Rotations, shape (N, 3, 3).
-    """
-    a = np.asarray(R_ee, float) @ np.asarray(axis, float)
-    c = np.cross(a, toward)
-    s = np.linalg.norm(c, axis=1)
-    angle = np.arctan2(s, a @ toward)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        v = np.where(s[:, None] > 1e-12, c / s[:, None] * angle[:, None], 0.0)
-    return (Rotation.from_rotvec(v) * Rotation.from_matrix(R_ee)).as_matrix()

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
+from collections.abc import Sequence
 from typing import ClassVar
 
 import numpy as np
@@ -35,7 +36,15 @@ from baornn_cli.inputs.config import ENGINES
 from baornn_cli.inputs.scene import Obstacle, Scene
 from baornn_cli.robot.model import Robot
 
-__all__ = ["ENGINES", "Engine", "adjacent_links", "obstacle_hull", "part_names", "pose_transforms"]
+__all__ = [
+    "ENGINES",
+    "Engine",
+    "adjacent_links",
+    "obstacle_hull",
+    "part_names",
+    "pose_transforms",
+    "rotation_quaternion",
+]
 
 
 def pose_transforms(poses: np.ndarray) -> np.ndarray:
@@ -47,21 +56,29 @@ def pose_transforms(poses: np.ndarray) -> np.ndarray:
     out = []
     for m in np.asarray(poses, dtype=float)[:, :3].tolist():  # rows 0-2 of each pose
         (m00, m01, m02, x), (m10, m11, m12, y), (m20, m21, m22, z) = m
-        tr = m00 + m11 + m22
-        if tr > 0.0:
-            s = 2.0 * math.sqrt(tr + 1.0)
-            quat = ((m21 - m12) / s, (m02 - m20) / s, (m10 - m01) / s, 0.25 * s)
-        elif m00 > m11 and m00 > m22:
-            s = 2.0 * math.sqrt(1.0 + m00 - m11 - m22)
-            quat = (0.25 * s, (m01 + m10) / s, (m02 + m20) / s, (m21 - m12) / s)
-        elif m11 > m22:
-            s = 2.0 * math.sqrt(1.0 + m11 - m00 - m22)
-            quat = ((m01 + m10) / s, 0.25 * s, (m12 + m21) / s, (m02 - m20) / s)
-        else:
-            s = 2.0 * math.sqrt(1.0 + m22 - m00 - m11)
-            quat = ((m02 + m20) / s, (m12 + m21) / s, 0.25 * s, (m10 - m01) / s)
-        out.append((x, y, z, *quat))
+        out.append((x, y, z, *rotation_quaternion((m00, m01, m02, m10, m11, m12, m20, m21, m22))))
     return np.array(out, dtype=float).reshape(-1, 7)
+
+
+def rotation_quaternion(R: Sequence[float]) -> tuple[float, float, float, float]:
+    """Unit quaternion ``(x, y, z, w)`` of a rotation given as nine floats, row-major.
+
+    Shepperd's method (the largest of its four components first, so no division by a small
+    number); plain floats, ~1 µs (scipy's ``Rotation`` costs ~20 µs for one).
+    """
+    m00, m01, m02, m10, m11, m12, m20, m21, m22 = R
+    tr = m00 + m11 + m22
+    if tr > 0.0:
+        s = 2.0 * math.sqrt(tr + 1.0)
+        return ((m21 - m12) / s, (m02 - m20) / s, (m10 - m01) / s, 0.25 * s)
+    if m00 > m11 and m00 > m22:
+        s = 2.0 * math.sqrt(1.0 + m00 - m11 - m22)
+        return (0.25 * s, (m01 + m10) / s, (m02 + m20) / s, (m21 - m12) / s)
+    if m11 > m22:
+        s = 2.0 * math.sqrt(1.0 + m11 - m00 - m22)
+        return ((m01 + m10) / s, 0.25 * s, (m12 + m21) / s, (m02 - m20) / s)
+    s = 2.0 * math.sqrt(1.0 + m22 - m00 - m11)
+    return ((m02 + m20) / s, (m12 + m21) / s, 0.25 * s, (m10 - m01) / s)
 
 
 def obstacle_hull(o: Obstacle, part: int = 0, pose: np.ndarray | None = None) -> np.ndarray:

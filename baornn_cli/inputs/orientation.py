@@ -17,7 +17,6 @@ and ``RotationSpline`` do the interpolation. Parsing of the trajectory-file keys
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -32,9 +31,9 @@ __all__ = [
     "waypoint_path",
 ]
 
-#: Default orientation weight ``w_o`` [m/rad]: 1 degree of orientation error weighs as 1 mm of
-#: position error (docs/orientation.md, "The weight", gives the measurements behind it).
-DEFAULT_ORIENTATION_WEIGHT = 0.001 / math.radians(1.0)
+#: Default orientation weight ``w_o`` [m/rad]: 1 degree of orientation error weighs as 3.5 mm
+#: of position error (docs/orientation.md, "The weight", gives the measurements behind it).
+DEFAULT_ORIENTATION_WEIGHT = 0.2
 
 KINDS = ("constant", "path", "axis")
 """What an orientation reference fixes: one rotation, a rotation per waypoint, or an axis."""

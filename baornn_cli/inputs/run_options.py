@@ -232,7 +232,7 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
         NUMBER,
         "float",
         "Orientation weight w_o > 0 [m/rad] of a trajectory with an orientation "
-        "(g adds w_o times the angle; the default weighs 1° as 1 mm).",
+        "(the angle times w_o is the 6-D pose error's rotation part; 0.2: 1° weighs 3.5 mm).",
         metavar="W",
     ),
     _opt(

@@ -17,6 +17,9 @@ Fields in wire order::
     3 q packed double       8 link_distances packed 13 compute_us double
     4 x_ref packed (3)      9 objective double      14 obstacle_distances packed (O)
     5 x_ee packed (3)      10 accepted bool         15 self_distance double
+                                                    17 x_ref_quat packed (4)
+                                                    18 x_ee_quat packed (4)
+                                                    19 orientation_error double
 
 ``obstacle_distances`` holds one distance per obstacle (the minimum over the links and the
 obstacle's convex parts, in the order of the run metadata's ``obstacle_names``; absent, as
@@ -24,6 +27,12 @@ the official serializer leaves an empty packed field, when the scene has no obst
 ``self_distance`` is the minimum over the self-collision pairs, **+inf when self-collision
 is off** (the minimum over no pairs). Logs written before these fields decode with an empty
 ``obstacle_distances`` and a NaN ``self_distance``.
+
+``x_ref_quat`` and ``x_ee_quat`` are the reference's and the end-effector frame's orientation
+as unit quaternions ``[x, y, z, w]`` (world frame) and ``orientation_error`` the angle between
+them [rad] (for an ``axis`` target: between the axes; the reference frame is then the end
+effector's turned the least onto the target). All three are written only by a run whose
+trajectory has an orientation; position-only logs have none of them.
 
 Only this module, the step codec (:mod:`~baornn_cli.runlog.step_encode`,
 :mod:`~baornn_cli.runlog.step_decode`) and the recorder modules touch protobuf types.
@@ -60,6 +69,9 @@ STEP_FIELDS: tuple[tuple[str, int, int, bool], ...] = (
     ("compute_us", 13, _D.TYPE_DOUBLE, False),
     ("obstacle_distances", 14, _D.TYPE_DOUBLE, True),
     ("self_distance", 15, _D.TYPE_DOUBLE, False),
+    ("x_ref_quat", 17, _D.TYPE_DOUBLE, True),
+    ("x_ee_quat", 18, _D.TYPE_DOUBLE, True),
+    ("orientation_error", 19, _D.TYPE_DOUBLE, False),
 )
 
 

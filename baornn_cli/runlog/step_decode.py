@@ -19,7 +19,14 @@ from baornn_cli.runlog.step_encode import packed_len
 __all__ = ["decode_steps"]
 
 
-def _body_dtype(n_joints: int, n_links: int, n_obstacles: int) -> tuple[np.dtype, dict[str, int]]:
+#: The orientation fields' layout (two-byte tags), after the body in a run with orientation.
+_ORIENTATION = (("x_ref_quat", (0x8A, 0x01), 4), ("x_ee_quat", (0x92, 0x01), 4),
+                ("orientation_error", (0x99, 0x01), 0))  # fmt: skip
+
+
+def _body_dtype(
+    n_joints: int, n_links: int, n_obstacles: int, oriented: bool = False
+) -> tuple[np.dtype, dict[str, int]]:
     """Return the packed dtype of a :class:`StepEncoder` body and its expected tag bytes."""
     lq = "u1" if 8 * n_joints < 0x80 else "<u2"
     ll = "u1" if 8 * n_links < 0x80 else "<u2"
@@ -51,14 +58,25 @@ def _body_dtype(n_joints: int, n_links: int, n_obstacles: int) -> tuple[np.dtype
             fields.append((f"len_{name}", code))
             tags[f"len_{name}"] = value
             fields.append((name, "<f8", (n,)))
+    for name, (lo, hi), n in _ORIENTATION if oriented else ():
+        fields += [(f"tag_{name}", "u1"), (f"tag2_{name}", "u1")]
+        tags[f"tag_{name}"], tags[f"tag2_{name}"] = lo, hi
+        if n:
+            fields += [(f"len_{name}", "u1"), (name, "<f8", (n,))]
+            tags[f"len_{name}"] = 8 * n
+        else:
+            fields.append((name, "<f8"))
     return np.dtype(fields), tags
 
 
 def _decode_fixed(
-    payloads: list[bytes], n_joints: int, n_links: int, n_obstacles: int
+    payloads: list[bytes], n_joints: int, n_links: int, n_obstacles: int, oriented: bool = False
 ) -> dict[str, np.ndarray] | None:
-    """Vectorised decode of payloads in exactly the :class:`StepEncoder` layout, else None."""
-    dtype, tags = _body_dtype(n_joints, n_links, n_obstacles)
+    """Vectorised decode of payloads in exactly the :class:`StepEncoder` layout, else None.
+
+    ``oriented``: each ends in the orientation fields (a run with an orientation task).
+    """
+    dtype, tags = _body_dtype(n_joints, n_links, n_obstacles, oriented)
     n = len(payloads)
     lengths = np.fromiter(map(len, payloads), np.int64, n)
     rows = np.empty(n, dtype)
@@ -83,13 +101,21 @@ def _decode_fixed(
             return None
     if (rows["accepted"] > 1).any():
         return None
-    names = [f for f, *_ in STEP_FIELDS[1:] if n_obstacles or f != "obstacle_distances"]
+    names = [f for f, *_ in STEP_FIELDS[1:] if f in dtype.names]
     cols = {name: np.ascontiguousarray(rows[name]) for name in names}
     if not n_obstacles:
         cols["obstacle_distances"] = np.zeros((n, 0))
+    if not oriented:
+        cols.update(_no_orientation(n))
     cols["accepted"] = cols["accepted"].astype(np.bool_)
     cols["step"] = step
     return cols
+
+
+def _no_orientation(n: int) -> dict[str, np.ndarray]:
+    """The orientation columns of ``n`` steps without them: empty quaternions, NaN error."""
+    return {"x_ref_quat": np.zeros((n, 0)), "x_ee_quat": np.zeros((n, 0)),
+            "orientation_error": np.full(n, math.nan)}  # fmt: skip
 
 
 def decode_steps(
@@ -111,10 +137,14 @@ def decode_steps(
     Returns:
         Columns by field name: scalars shape (N,), ``q`` (N, m), ``x_ref``/``x_ee``
         (N, 3), ``link_distances`` (N, L), ``obstacle_distances`` (N, O);
-        ``self_distance`` NaN where a message has none (a log from before the field).
+        ``self_distance`` NaN where a message has none (a log from before the field);
+        ``x_ref_quat``/``x_ee_quat`` (N, 4) and ``orientation_error`` (N,) in a run with an
+        orientation task, else (N, 0) and NaN.
 
     """
     fast = _decode_fixed(payloads, n_joints, n_links, n_obstacles) if payloads else None
+    if fast is None and payloads:
+        fast = _decode_fixed(payloads, n_joints, n_links, n_obstacles, oriented=True)
     if fast is not None:
         return fast
     cls = step_message_class()
@@ -150,4 +180,7 @@ def decode_steps(
         obst_d[i] = msg.obstacle_distances
     for j, name in enumerate(scalars):
         cols[name] = flat[:, j].copy()
+    oriented = n > 0 and len(cls.FromString(payloads[0]).x_ref_quat) == 4
+    if not oriented:
+        cols.update(_no_orientation(n))
     return cols

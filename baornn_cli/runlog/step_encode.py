@@ -15,7 +15,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["StepEncoder", "check_float64", "packed_len", "varint"]
+__all__ = ["StepEncoder", "check_float64", "orientation_fields", "packed_len", "varint"]
 
 
 def varint(value: int) -> bytes:
@@ -116,6 +116,21 @@ class StepEncoder:
             *((0x72, self._len_o, obstacle_distances.tobytes()) if self.n_obstacles else ()),  # type: ignore[union-attr]
             0x79, self_distance,
         )  # fmt: skip
+
+
+_ORIENTATION = struct.Struct("<BBB4dBBB4dBBd").pack
+
+
+def orientation_fields(
+    ref_quat: Sequence[float], ee_quat: Sequence[float], orientation_error: float
+) -> bytes:
+    """The wire bytes of fields 17-19 (``x_ref_quat``, ``x_ee_quat``, ``orientation_error``).
+
+    They follow a step's :meth:`StepEncoder.encode` bytes (field-number order), only in a
+    run with an orientation task. Quaternions ``[x, y, z, w]``, the error in rad.
+    """
+    return _ORIENTATION(0x8A, 0x01, 32, *ref_quat, 0x92, 0x01, 32, *ee_quat, 0x99, 0x01,
+                        orientation_error)  # fmt: skip
 
 
 def check_float64(**arrays: np.ndarray) -> None:

@@ -49,6 +49,7 @@ from foxglove.messages import FrameTransforms, SceneUpdate
 
 from baornn_cli import __version__
 from baornn_cli.errors import OutputExistsError
+from baornn_cli.runlog.foxwire import TfEncoder
 from baornn_cli.runlog.outfile import GuardedFile, write_failure
 from baornn_cli.runlog.proto import (
     LIVE_TOPIC,
@@ -62,10 +63,12 @@ from baornn_cli.runlog.proto import (
     step_schema_data,
 )
 from baornn_cli.runlog.scene import SceneEncoder, StaticScene
-from baornn_cli.runlog.step_encode import StepEncoder, check_float64
+from baornn_cli.runlog.step_encode import StepEncoder, check_float64, orientation_fields
 
 __all__ = ["T0_NS", "Recorder", "StaticScene"]  # StaticScene: from runlog.scene, its input
 
+#: The ``/tf`` frame of the orientation reference (a run with an orientation task).
+REFERENCE_FRAME = "reference"
 T0_NS = 1_704_067_200_000_000_000  # 2024-01-01T00:00:00Z: fixed, so equal runs give equal logs
 STATUSES = ("complete", "interrupted", "failed")
 _FLUSH_CHECK = 64  # steps between wall-clock reads
@@ -127,6 +130,11 @@ class Recorder:
         self._flush_interval = flush_interval_s
         self._scene = SceneEncoder(static, round(trail_s * frame_rate_hz))
         self._encoder: StepEncoder | None = None
+        # A run with an orientation task: the next step's fields 17-19, and the reference
+        # frame for /tf (its quaternion; None: a position-only run writes no such frame).
+        self._orientation_tail = b""
+        self._reference_quat: tuple[float, ...] | None = None
+        self._tf_reference = TfEncoder([REFERENCE_FRAME], static.parent_frame)
         self.steps = 0
         self._closed = False
         self._wall0 = time.perf_counter()
@@ -185,6 +193,21 @@ class Recorder:
     def frame_due(self, t: float) -> bool:
         """Return whether a step at sim time ``t`` [s] writes ``/tf`` and the live scene."""
         return t >= self._next_frame - 1e-9
+
+    def write_orientation(
+        self, ref_quat: Sequence[float], ee_quat: Sequence[float], orientation_error: float
+    ) -> None:
+        """Give the next :meth:`write_step` its orientation fields (runs with an orientation).
+
+        Args:
+            ref_quat: The reference frame's orientation, unit quaternion ``[x, y, z, w]``.
+            ee_quat: The end-effector frame's, likewise.
+            orientation_error: The angle between them [rad].
+
+        The reference frame also goes to ``/tf`` as frame ``reference`` (at ``x_ref``).
+        """
+        self._orientation_tail = orientation_fields(ref_quat, ee_quat, orientation_error)
+        self._reference_quat = tuple(ref_quat)
 
     def write_step(
         self,
@@ -246,15 +269,19 @@ class Recorder:
             n_obst = 0 if obstacle_distances is None else len(obstacle_distances)
             enc = self._encoder = StepEncoder(len(q), len(link_distances), n_obst)
         ns = self.t0_ns + round(step * self._ts_ns)
-        self._log_step(
-            enc.encode(step, t, q, x_ref, x_ee, error, min_distance, link_distances, objective,
-                       accepted, antenna_length, step_size, compute_us, obstacle_distances,
-                       self_distance),
-            ns,
-        )  # fmt: skip
+        msg = enc.encode(step, t, q, x_ref, x_ee, error, min_distance, link_distances, objective,
+                         accepted, antenna_length, step_size, compute_us, obstacle_distances,
+                         self_distance)  # fmt: skip
+        if self._orientation_tail:
+            msg += self._orientation_tail
+            self._orientation_tail = b""
+        self._log_step(msg, ns)
         self.steps += 1
         if transforms is not None and self.frame_due(t):
             self._write_frame(ns, t, transforms, x_ee, closest, min_distance, obstacle_transforms)
+            if self._reference_quat is not None:
+                pose = np.array([[*x_ref.tolist(), *self._reference_quat]])
+                self._log_tf(self._tf_reference.encode(ns, pose), ns)
         self._countdown -= 1
         if self._countdown <= 0:
             self._countdown = _FLUSH_CHECK

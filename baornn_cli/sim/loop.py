@@ -19,7 +19,7 @@ import numpy as np
 
 from baornn_cli.control.base import Controller
 from baornn_cli.control.objective import Objective, ObjectiveParams
-from baornn_cli.control.oriented import make_objective
+from baornn_cli.control.oriented import OrientedObjective, make_objective
 from baornn_cli.control.registry import check_controller, make_controller
 from baornn_cli.control.tasks import Task
 from baornn_cli.geometry.engine import Engine, pose_transforms
@@ -33,6 +33,7 @@ from baornn_cli.robot.loader import load_robot
 from baornn_cli.robot.model import Robot
 from baornn_cli.robot.workspace import workspace
 from baornn_cli.sim.checks import check_start, start_configuration, unit_warnings
+from baornn_cli.sim.orientation_log import OrientationLog
 from baornn_cli.sim.runstats import RunStats
 
 #: Control steps whose reference is sampled at once (bounded memory on long runs).
@@ -77,12 +78,25 @@ class StepSink(Protocol):
         """
         ...
 
+    def write_orientation(
+        self, ref_quat: Sequence[float], ee_quat: Sequence[float], orientation_error: float
+    ) -> None:
+        """Give the next :meth:`write_step` its orientation fields (runs with an orientation).
+
+        Quaternions ``[x, y, z, w]`` of the reference and end-effector frames, the angle
+        between them [rad].
+        """
+        ...
+
 
 class NullSink:
     """A sink that records nothing (benchmarks, quick checks)."""
 
     def frame_due(self, t: float) -> bool:  # noqa: D102
         return False
+
+    def write_orientation(self, *args: object) -> None:  # noqa: D102
+        pass
 
     def write_step(self, *args: object, **fields: object) -> None:  # noqa: D102
         pass
@@ -223,6 +237,11 @@ def simulate(
     self_on = exp.config.self_collision
     if moving:
         engine.set_time(float(exp.times[0]) if total else 0.0)
+    orient = (
+        OrientationLog(objective, exp.tasks[0])
+        if isinstance(objective, OrientedObjective)
+        else None
+    )
     moved = True  # the state's x_ee and distances are computed for the first step
     state = objective.state(q)
     n_links, n_obst = engine.n_links, len(exp.scene.obstacles)
@@ -236,6 +255,8 @@ def simulate(
             x_ref_all = exp.trajectory.sample(chunk)
             xdot_ref_all = exp.trajectory.velocity(chunk)
             t_all, x_list = chunk.tolist(), x_ref_all.tolist()
+            if orient is not None:
+                orient.chunk(chunk)
         if k % STOP_POLL == 0 and should_stop():
             status = "interrupted"
             break
@@ -243,6 +264,8 @@ def simulate(
         if moving:  # q_k's distances at t_k, now: the controller's first query (at q_k) reuses it
             engine.set_time(t)
             d_links, d_obst, link, d_min = _distances(engine, q, n_links, n_obst)
+        if orient is not None:  # the objective's orientation reference of this step
+            orient.step(i)
         c0 = perf()
         out = controller.step(q, x_ref, xdot_ref_all[i])
         compute_us = (perf() - c0) * 1e-3
@@ -253,7 +276,11 @@ def simulate(
             moved = False
             d_links, d_obst, link, d_min = _distances(engine, q, n_links, n_obst)
             d_self = state.self_distance if self_on else math.inf
-        err = objective.tracking(state, x_list[i])
+        err = objective.position_error(state, x_list[i])
+        if orient is not None:
+            theta = orient.record(i, state)
+            sink.write_orientation(*theta)
+            stats.add_orientation(theta[2])
         transforms = closest = obstacle_transforms = None
         if sink.frame_due(t):
             transforms = engine.transforms(q)

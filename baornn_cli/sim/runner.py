@@ -158,6 +158,10 @@ def record_run(
         recorder.close("failed", {"error": f"{type(exc).__name__}: {exc}"})
         raise
     s = result.stats
+    oriented = {} if math.isnan(s.orientation_max) else {
+        "orientation_max_deg": math.degrees(s.orientation_max),
+        "last_orientation_error_deg": math.degrees(s.last_orientation_error),
+    }  # fmt: skip
     recorder.close(
         result.status,
         {
@@ -172,6 +176,7 @@ def record_run(
             "self_min_distance": s.self_min_distance,
             "collision_steps": s.collision_steps,
             "acceptance": s.acceptance,
+            **oriented,
         },
     )
     return result

@@ -2,7 +2,8 @@
 
 The definitions match :mod:`baornn_cli.analysis.metrics` (which recomputes them from the log):
 a run has *converged* at the first time after which the error stays within ``settle_tol``
-for the rest of the run; the steady-state statistics are taken over that settled part.
+(and in a run with an orientation task the orientation error within ``settle_tol_rad``) for the
+rest of the run; the steady-state statistics are taken over that settled part.
 """
 
 from __future__ import annotations
@@ -24,9 +25,11 @@ class RunStats:
 
     Attributes:
         settle_tol: Error band that defines convergence [m].
+        settle_tol_rad: Orientation-error band that convergence needs too [rad] (1°).
     """
 
     settle_tol: float = 0.003
+    settle_tol_rad: float = math.radians(1.0)
     steps: int = 0
     accepted: int = 0
     settle_time: float = 0.0
@@ -44,6 +47,9 @@ class RunStats:
         default_factory=lambda: [0] * (_LAST_BIN + 1)
     )
     last_error: float = math.nan
+    orientation_max: float = math.nan
+    last_orientation_error: float = math.nan
+    _orientation_out: bool = False  # the step's orientation error is outside its band
 
     def add(
         self,
@@ -69,7 +75,7 @@ class RunStats:
         self.steps += 1
         self.accepted += accepted
         self.last_error = error
-        if error > self.settle_tol:
+        if error > self.settle_tol or self._orientation_out:
             # Any excursion restarts the settled part after this step.
             self.settle_time = math.nan
             self._sum_sq = 0.0
@@ -95,6 +101,13 @@ class RunStats:
             self._in_collision = collided
         b = (math.log10(max(compute_us, 1e-1)) - _LOG_MIN) * _BINS_PER_DECADE
         self._hist[min(int(b), _LAST_BIN)] += 1
+
+    def add_orientation(self, orientation_error: float) -> None:
+        """Account for the orientation error of the step :meth:`add` accounts for next [rad]."""
+        self.last_orientation_error = orientation_error
+        self._orientation_out = orientation_error > self.settle_tol_rad
+        if not orientation_error <= self.orientation_max:  # nan at first
+            self.orientation_max = orientation_error
 
     @property
     def converged(self) -> bool:
