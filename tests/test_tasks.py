@@ -137,7 +137,7 @@ def test_task_weight_must_be_finite_positive(tmp_path: Path) -> None:
 
 
 def test_oriented_objective_adds_weighted_angle(tmp_path: Path) -> None:
-    """g = sqrt(||x_ref - f(q)||^2 + (w_o theta)^2) + penalty, theta against the step's reference."""
+    """g = sqrt(||x_ref - f(q)||^2 + (w_o theta)^2) + penalty, theta against the reference."""
     traj = load_trajectory(
         write_file(tmp_path, "a.yaml", CIRCLE + "orientation: {rpy: [3.14159265358979, 0, 0]}\n")
     )

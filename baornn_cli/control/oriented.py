@@ -48,6 +48,7 @@ class OrientedObjective(Objective):
         axis: The ``axis`` target's axis in the end-effector frame (three floats), or None
             for a full rotation target.
         reference: This step's orientation reference (:meth:`set_orientation`).
+        angular_velocity: Its angular velocity, world frame [rad/s], three floats.
     """
 
     oriented = True
@@ -64,15 +65,21 @@ class OrientedObjective(Objective):
         self.axis: tuple[float, ...] | None = tuple(o.axis.tolist()) if o.axis is not None else None
         refs = task.orientation_references(np.zeros(1))
         self.reference: tuple[float, ...] = refs[0] if refs else _IDENTITY
+        self.angular_velocity: Sequence[float] = (0.0, 0.0, 0.0)
 
-    def set_orientation(self, reference: Sequence[float]) -> None:
+    def set_orientation(
+        self, reference: Sequence[float], angular_velocity: Sequence[float] = (0.0, 0.0, 0.0)
+    ) -> None:
         """Set this step's orientation reference (:meth:`Task.orientation_references`).
 
         Args:
             reference: A rotation (nine floats, row-major), or for an ``axis`` target the
                 world direction (three floats).
+            angular_velocity: The reference's angular velocity, world frame [rad/s] (what
+                velocity controllers feed forward; BAORNN does not use it).
         """
         self.reference = tuple(reference)
+        self.angular_velocity = angular_velocity
 
     def state(self, q: np.ndarray) -> State:
         """Evaluate configuration ``q`` (one engine query), with the end effector's rotation."""

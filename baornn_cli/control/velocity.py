@@ -16,6 +16,7 @@ import numpy as np
 
 from baornn_cli.control.base import StepOutput
 from baornn_cli.control.objective import Objective, State
+from baornn_cli.control.pose_rates import orientation_rows
 
 
 def task_velocity(
@@ -38,10 +39,17 @@ def task_velocity(
 
     Returns:
         ``(J, v, error)``: Jacobian d x_ee / d q, shape (3, m); ``v = xdot_ref + K e`` [m/s],
-        shape (3,); ``error = ||e||`` with ``e = x_ref - f(q)`` [m].
+        shape (3,); ``error = ||e||`` with ``e = x_ref - f(q)`` [m]. With an orientation
+        task (:func:`~baornn_cli.control.pose_rates.orientation_rows`) the angular rows
+        follow, weighted by ``w_o``: shape (6, m) and (6,), or (5, m) and (5,) for an
+        ``axis`` target; ``error`` is then the objective's tracking term.
     """
     J = objective.engine.ee_jacobian(state.q, poses)
     e = x_ref - np.array(state.x_ee)
+    if objective.oriented:
+        Jo, vo = orientation_rows(objective, state, K, poses)  # type: ignore[arg-type]
+        err = objective.tracking(state, x_ref.tolist())
+        return np.vstack([J, Jo]), np.concatenate([xdot_ref + K * e, vo]), err
     return J, xdot_ref + K * e, math.sqrt(float(e @ e))
 
 

@@ -34,6 +34,7 @@ class OrientationLog:
         self.objective = objective
         self.task = task
         self._refs: list[tuple[float, ...]] = []
+        self._omega: list[list[float]] = []
         self._quats: list[list[float]] = []
         o = task.orientation
         assert o is not None
@@ -43,12 +44,15 @@ class OrientationLog:
     def chunk(self, times: np.ndarray) -> None:
         """Sample the references of the control steps at ``times`` [s], shape (N,)."""
         self._refs = self.task.orientation_references(times)
+        o = self.task.orientation
+        assert o is not None
+        self._omega = o.angular_velocity(times).tolist()
         if self._axis is None:
             self._quats = flat_quaternions(np.array(self._refs)).tolist()
 
     def step(self, i: int) -> None:
         """Give the objective the reference of the chunk's step ``i`` (before the controller)."""
-        self.objective.set_orientation(self._refs[i])
+        self.objective.set_orientation(self._refs[i], self._omega[i])
 
     def record(self, i: int, state: State) -> tuple[tuple[float, ...], tuple[float, ...], float]:
         """``(ref_quat, ee_quat, theta)`` of the chunk's step ``i`` at ``state``."""
