@@ -26,6 +26,7 @@ from baornn_cli.analysis.per_run import (
     run_metrics,
     tracking_metrics,
 )
+from baornn_cli.analysis.orientation_metrics import DEFAULT_SETTLE_TOL_DEG
 from baornn_cli.analysis.report_keys import JSON_KEYS
 from baornn_cli.analysis.steps import (
     RunLogLike,
@@ -61,21 +62,32 @@ __all__ = [
 ]
 
 
-def run_row(log: RunLogLike, name: str, settle_tol: float = DEFAULT_SETTLE_TOL) -> dict[str, Any]:
+def run_row(
+    log: RunLogLike,
+    name: str,
+    settle_tol: float = DEFAULT_SETTLE_TOL,
+    settle_tol_deg: float = DEFAULT_SETTLE_TOL_DEG,
+) -> dict[str, Any]:
     """Return every metric of one run as one flat dict (the JSON report's run object)."""
     row: dict[str, Any] = {"run": name}
     row.update(run_params(log.meta))
     row.update(run_metrics(log))
-    row.update(tracking_metrics(log, settle_tol))
+    row.update(tracking_metrics(log, settle_tol, settle_tol_deg))
     row.update(distance_metrics(log))
     return row
 
 
 def report_table(
-    logs: Sequence[RunLogLike], names: Sequence[str], settle_tol: float = DEFAULT_SETTLE_TOL
+    logs: Sequence[RunLogLike],
+    names: Sequence[str],
+    settle_tol: float = DEFAULT_SETTLE_TOL,
+    settle_tol_deg: float = DEFAULT_SETTLE_TOL_DEG,
 ) -> pl.DataFrame:
     """Return one row per run with every metric (columns: ``JSON_KEYS``)."""
-    rows = [run_row(log, name, settle_tol) for log, name in zip(logs, names, strict=True)]
+    rows = [
+        run_row(log, name, settle_tol, settle_tol_deg)
+        for log, name in zip(logs, names, strict=True)
+    ]
     schema = {k: spec[0] for k, spec in JSON_KEYS.items()}
     return pl.DataFrame(rows, schema=schema, orient="row")
 

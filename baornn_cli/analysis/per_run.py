@@ -7,8 +7,8 @@ Every function is pure: it reads the decoded ``/baornn/step`` columns of a run l
 Conventions:
 
 - A step is *settled* from the first time after which ``error <= settle_tol``
-  holds at every remaining step (as in ``runstats``); ``t_converge_s`` is the sim
-  time of that step.
+  (and with an orientation task ``orientation_error <= settle_tol_deg``) holds at every
+  remaining step (as in ``runstats``); ``t_converge_s`` is the sim time of that step.
 - *Below d_min* means ``min_distance < d_min``; a *collision* means
   ``min_distance <= 0``; a collision *episode* is a maximal run of consecutive
   collision steps.
@@ -29,6 +29,12 @@ from typing import Any
 import numpy as np
 import polars as pl
 
+from baornn_cli.analysis.orientation_metrics import (
+    DEFAULT_SETTLE_TOL_DEG,
+    orientation_errors,
+    orientation_metrics,
+    settle_errors,
+)
 from baornn_cli.analysis.steps import (
     RunLogLike,
     episodes,
@@ -36,6 +42,7 @@ from baornn_cli.analysis.steps import (
     settle_index,
     step_period,
 )
+from baornn_cli.inputs.orientation import DEFAULT_ORIENTATION_WEIGHT
 from baornn_cli.runlog.runparams import joint_limits, run_config, run_params
 
 __all__ = [
@@ -81,12 +88,18 @@ def _error_stats(e: np.ndarray, comp: np.ndarray, prefix: str) -> dict[str, floa
     return {f"{prefix}error_{k}_m": float(v) for k, v in s.row(0, named=True).items()}
 
 
-def tracking_metrics(log: RunLogLike, settle_tol: float = DEFAULT_SETTLE_TOL) -> dict[str, Any]:
+def tracking_metrics(
+    log: RunLogLike,
+    settle_tol: float = DEFAULT_SETTLE_TOL,
+    settle_tol_deg: float = DEFAULT_SETTLE_TOL_DEG,
+) -> dict[str, Any]:
     """Return the tracking-error metrics of one run (keys: see ``JSON_KEYS``).
 
     Args:
         log: A decoded run log.
         settle_tol: Convergence band [m].
+        settle_tol_deg: Orientation band of convergence [degrees] (runs with an
+            orientation task; :mod:`~baornn_cli.analysis.orientation_metrics`).
 
     """
     steps = log.steps
@@ -96,7 +109,7 @@ def tracking_metrics(log: RunLogLike, settle_tol: float = DEFAULT_SETTLE_TOL) ->
     out: dict[str, Any] = _error_stats(e, comp, "")
     out["error_final_m"] = float(e[-1]) if e.size else None
     out["settle_tol_m"] = float(settle_tol)
-    k = settle_index(e, settle_tol)
+    k = settle_index(*settle_errors(log, e, settle_tol, settle_tol_deg))
     out["t_converge_s"] = None if k is None else float(t[k])
     out["settled_steps"] = 0 if k is None else int(e.size - k)
     sl = slice(k if k is not None else e.size, None)
@@ -106,6 +119,7 @@ def tracking_metrics(log: RunLogLike, settle_tol: float = DEFAULT_SETTLE_TOL) ->
     late = t >= t[-1] / 2 if t.size else np.zeros(0, dtype=bool)
     out["late_error_rms_m"] = float(np.sqrt(np.mean(e[late] ** 2))) if late.any() else None
     out["late_error_max_m"] = float(e[late].max()) if late.any() else None
+    out.update(orientation_metrics(log, k, settle_tol_deg))
     return out
 
 
@@ -196,12 +210,18 @@ def objective_values(log: RunLogLike) -> np.ndarray | None:
     ``g = error + Lambda / min_distance**beta`` (paper eq. 13, as
     ``control.objective.Objective``): ``+inf`` where ``min_distance <= 0`` with
     ``Lambda > 0`` (contact), ``g = error`` for ``Lambda = 0``; ``min_distance`` is the
-    logged minimum over the links' distances. None if the metadata has no ``Lambda``.
+    logged minimum over the links' distances. With an orientation task ``error`` is the
+    weighted pose error ``hypot(error, w_o orientation_error)`` (``OrientedObjective``).
+    None if the metadata has no ``Lambda``.
     """
     lam, beta = penalty_params(log.meta)
     if lam is None:
         return None
     e = log.steps["error"].to_numpy().astype(float)
+    o = orientation_errors(log)
+    if o is not None:
+        w = run_config(log.meta).get("orientation_weight", DEFAULT_ORIENTATION_WEIGHT)
+        e = np.hypot(e, float(w) * o)
     if lam == 0.0:
         return e
     d = log.steps["min_distance"].to_numpy().astype(float)

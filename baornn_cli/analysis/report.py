@@ -74,6 +74,7 @@ def render_report(
     fmt: str = "table",
     settle_tol: float = 0.003,
     group_by: str | None = None,
+    settle_tol_deg: float = 1.0,
 ) -> str:
     """Read run logs and return their report as text (the body of ``baornn report``).
 
@@ -83,6 +84,8 @@ def render_report(
         settle_tol: Convergence band [m] for ``t_converge_s`` and the settled statistics.
         group_by: Summarise runs sharing this column (e.g. ``Lambda``; ``config`` = every
             parameter but the seed) as mean ± std; None reports each run.
+        settle_tol_deg: Orientation band [degrees] that convergence also needs in a run
+            with an orientation task.
 
     Raises:
         RunLogError: A file is not an MCAP run log (from ``runlog.read_run``).
@@ -97,7 +100,7 @@ def render_report(
         raise ConfigError(f"--format: {fmt!r} is not a format (allowed: {', '.join(FORMATS)})")
     logs = [read_run(Path(p)) for p in paths]
     names = _unique_names([Path(p) for p in paths])
-    table = report.report_table(logs, names, settle_tol)
+    table = report.report_table(logs, names, settle_tol, settle_tol_deg)
     links = report.link_table(logs, names)
     obstacles = report.obstacle_table(logs, names)
     keys: list[str] = []

@@ -61,7 +61,8 @@ JSON_KEYS: dict[str, tuple[Any, str, str, str]] = {
         pl.Float64,
         "s",
         "tracking",
-        "sim time from which error <= settle_tol at every later step; "
+        "sim time from which error <= settle_tol (with an orientation task also "
+        "orientation error <= settle_tol_deg) at every later step; "
         "null if the last step is outside the band",
     ),
     "settled_steps": (pl.Int64, "", "tracking", "number of steps from t_converge_s on"),
@@ -79,6 +80,43 @@ JSON_KEYS: dict[str, tuple[Any, str, str, str]] = {
         "RMS error over the second half of the run (t >= t_end / 2)",
     ),
     "late_error_max_m": (pl.Float64, "m", "tracking", "max error over the second half of the run"),
+    "settle_tol_deg": (
+        pl.Float64,
+        "°",
+        "orientation",
+        "orientation band that convergence also needs (--settle-tol-deg); "
+        "null without an orientation task",
+    ),
+    "orientation_error_rms_deg": (
+        pl.Float64,
+        "°",
+        "orientation",
+        "RMS of orientation_error (angle between the reference and end-effector frames; "
+        "axis target: between the axes) over all steps; null without an orientation task",
+    ),
+    "orientation_error_mean_deg": (pl.Float64, "°", "orientation", "mean orientation error"),
+    "orientation_error_median_deg": (pl.Float64, "°", "orientation", "median orientation error"),
+    "orientation_error_max_deg": (pl.Float64, "°", "orientation", "max orientation error"),
+    "orientation_error_final_deg": (
+        pl.Float64,
+        "°",
+        "orientation",
+        "orientation error at the last step",
+    ),
+    "settled_orientation_error_rms_deg": (
+        pl.Float64,
+        "°",
+        "orientation",
+        "RMS orientation error over the settled steps (from t_converge_s on)",
+    ),
+    "settled_orientation_error_mean_deg": (pl.Float64, "°", "orientation", "mean, settled steps"),
+    "settled_orientation_error_median_deg": (
+        pl.Float64,
+        "°",
+        "orientation",
+        "median, settled steps",
+    ),
+    "settled_orientation_error_max_deg": (pl.Float64, "°", "orientation", "max, settled steps"),
     "min_distance_m": (
         pl.Float64,
         "m",

@@ -20,6 +20,7 @@ __all__ = ["markdown_table", "render_text"]
 
 _SECTIONS = (
     ("tracking", "Tracking error"),
+    ("orientation", "Orientation error"),  # shown only for runs with an orientation task
     ("distance", "Clearance and joint limits"),
     ("run", "Run"),
 )
@@ -35,7 +36,7 @@ def markdown_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
 def _label(key: str) -> str:
     """Return a display label with the display unit (lengths are shown in mm)."""
     unit = JSON_KEYS[key][1] if key in JSON_KEYS else ""
-    base = key.removesuffix("_m").removesuffix("_s").replace("_", " ")
+    base = key.removesuffix("_m").removesuffix("_s").removesuffix("_deg").replace("_", " ")
     shown = {"m": "mm", "rad or m": "rad or m"}.get(unit, unit)
     return f"{base} [{shown}]" if shown else base
 
@@ -104,7 +105,11 @@ def render_text(
         skip = [c for c in table.columns if c in group_keys or c.startswith(("seed_", "settle_"))]
         sections.append(("Summary over runs", _rows_for(table.drop(skip), None)))
     else:
-        sections += [(title, _rows_for(table, s)) for s, title in _SECTIONS]
+        sections += [
+            (title, _rows_for(table, s))
+            for s, title in _SECTIONS
+            if s != "orientation" or table["settle_tol_deg"].is_not_null().any()
+        ]
         if links.height:
             runs = list(table["run"])
             by_link: dict[str, list[str]] = {}

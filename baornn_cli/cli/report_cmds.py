@@ -35,6 +35,14 @@ def report(
             help="Summarise over runs: 'config' (runs alike but for the seed) or a column.",
         ),
     ] = None,
+    settle_tol_deg: Annotated[
+        float,
+        typer.Option(
+            "--settle-tol-deg",
+            metavar="DEG",
+            help="Orientation band that convergence also needs (runs with an orientation) [°].",
+        ),
+    ] = 1.0,
 ) -> None:
     """Tracking-error and clearance tables of one or more run logs (RUN.mcap ...).
 
@@ -44,7 +52,11 @@ def report(
 
     if not math.isfinite(settle_tol) or settle_tol <= 0:
         raise ConfigError(f"--settle-tol: {settle_tol} is out of range (allowed: finite > 0)")
-    text = render_report(runs, fmt, settle_tol, group_by)  # plain text in every format
+    if not math.isfinite(settle_tol_deg) or settle_tol_deg <= 0:
+        raise ConfigError(
+            f"--settle-tol-deg: {settle_tol_deg} is out of range (allowed: finite > 0)"
+        )
+    text = render_report(runs, fmt, settle_tol, group_by, settle_tol_deg)  # plain text
     text = text if text.endswith("\n") else text + "\n"
     if output is None:
         sys.stdout.write(text)
