@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import polars as pl
 
+from baornn_cli.analysis.orientation_metrics import DEFAULT_SETTLE_TOL_DEG
 from baornn_cli.analysis.per_run import (
     DEFAULT_SETTLE_TOL,
     distance_metrics,
@@ -26,7 +27,6 @@ from baornn_cli.analysis.per_run import (
     run_metrics,
     tracking_metrics,
 )
-from baornn_cli.analysis.orientation_metrics import DEFAULT_SETTLE_TOL_DEG
 from baornn_cli.analysis.report_keys import JSON_KEYS
 from baornn_cli.analysis.steps import (
     RunLogLike,

@@ -12,6 +12,7 @@ from baornn_cli.analysis.plots.legends import (
     _suptitle,
 )
 from baornn_cli.analysis.plots.obstacles import ObstacleShape, read_obstacles
+from baornn_cli.analysis.plots.orientation import has_orientation, panel_f
 from baornn_cli.analysis.plots.series import (
     overlay_labels,
     run_label,
@@ -89,8 +90,12 @@ def _figure(
     layout = ConstrainedLayoutEngine(w_pad=pad, h_pad=pad, wspace=0.03, hspace=0.02)
     fig = Figure(figsize=st.size, dpi=st.dpi, layout=layout)
     canvas = FigureCanvasAgg(fig)
-    ax3 = fig.add_subplot(2, 3, 1, projection="3d")
-    axes = [ax3] + [fig.add_subplot(2, 3, i) for i in range(2, 7)]
+    oriented = has_orientation(logs)  # a third row: panel (f) across the figure
+    grid = fig.add_gridspec(3 if oriented else 2, 3, height_ratios=[1, 1, 0.7][: 2 + oriented])
+    ax3 = fig.add_subplot(grid[0, 0], projection="3d")
+    axes = [ax3] + [fig.add_subplot(grid[i // 3, i % 3]) for i in range(1, 6)]
+    if oriented:
+        panel_f(fig.add_subplot(grid[2, :]), logs, st)
     handles, names = _panel_a(ax3, axes[1], logs[0], frames, st, obstacles)
     xyz = _panel_b(axes[2], logs[0], st)
     c_axes, joint_title, joints, joint_order = _panel_c(axes[3], logs[0], st)

@@ -1,0 +1,48 @@
+"""Panel (f): the orientation error against time, for runs with an orientation task.
+
+Drawn only when a run logged ``orientation_error`` (a position-only figure keeps its six
+panels); the figure then gains a third row, this panel across its width.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from baornn_cli.analysis.orientation_metrics import orientation_errors
+from baornn_cli.analysis.plots.series import _arr, _line, _time_axis
+from baornn_cli.analysis.plots.style import _RUN_COLORS, FigStyle, _ticks
+from baornn_cli.analysis.steps import RunLogLike
+
+__all__ = ["ORIENTATION_TITLE", "SHORT_ORIENTATION_TITLE", "has_orientation", "panel_f"]
+
+ORIENTATION_TITLE = "(f) orientation error"
+"""Axes title of the panel (compact figures: :data:`SHORT_ORIENTATION_TITLE`)."""
+SHORT_ORIENTATION_TITLE = "(f) orientation"
+
+
+def has_orientation(logs: Sequence[RunLogLike]) -> bool:
+    """Whether any of the runs tracked an orientation (logged ``orientation_error``)."""
+    return any(orientation_errors(log) is not None for log in logs)
+
+
+def panel_f(ax: Any, logs: Sequence[RunLogLike], st: FigStyle) -> None:
+    """Draw each run's orientation error [degrees] on a symlog axis (linear below 1°)."""
+    for k, log in enumerate(logs):
+        o = orientation_errors(log)
+        if o is None:
+            continue
+        color = "k" if len(logs) == 1 else _RUN_COLORS[k % len(_RUN_COLORS)]
+        _line(ax, _arr(log, "t"), np.degrees(o), color=color)
+    ax.set_yscale("symlog", linthresh=1.0)
+    ax.set_ylim(0.0, 180.0 * 1.2)
+    ticks = [0, 1, 100] if st.compact else [0, 1, 10, 100]  # compact: room for three
+    ax.set_yticks(ticks)
+    ax.set_yticklabels([str(v) for v in ticks])
+    ax.axhline(1.0, color="0.5", lw=0.5 * st.lw, ls=":")
+    title = SHORT_ORIENTATION_TITLE if st.compact else ORIENTATION_TITLE
+    ax.set(ylabel="angle [°]" if st.compact else "angle [°], symlog", title=title)
+    _ticks(ax, st, "x")
+    _time_axis(ax, _arr(logs[0], "t"), st)
