@@ -1,17 +1,21 @@
-"""Control-loop benchmark: BAORNN step time on five worlds along the paper's circle.
+"""Control-loop benchmark: BAORNN step time on six worlds along the paper's circle.
 
     .venv/bin/python scripts/bench.py [--steps N] [--fcl-steps N] [--repeats R] [--json]
 
 Every run is the first N control steps of ``baornn run --traj circle --lambda 0.005``
 (default 50,001: the whole 50 s path; about 3 s of convergence, where nearly every step is
-accepted, then steady tracking), defaults otherwise, on five worlds:
+accepted, then steady tracking), defaults otherwise, on six worlds:
 
 - ``default``: the shipped iiwa14 and default scene;
 - ``two-obstacles``: the iiwa14 and ``tests/data/two_obstacles.yaml`` (a box and a sphere);
 - ``11-link arm``: ``tests/data/mypkg/urdf/snake11.urdf`` and ``tests/data/snake_scene.yaml``;
 - ``moving ball``: the iiwa14 and ``meshes/scenes/moving_ball.yaml`` (a ball crossing the
   circle's plane: obstacle poses set every step);
-- ``self-collision``: the default world with ``self_collision: true`` (21 self pairs).
+- ``self-collision``: the default world with ``self_collision: true`` (21 self pairs);
+- ``oriented``: the default world with the tool held down (``circle-down``: the circle with a
+  constant orientation): the cost of the orientation term, side by side with ``default``
+  (its ``vs default`` line: each variant's mean over ``default``'s mean, median of the
+  per-repeat ratios).
 
 Variants, run interleaved in one process (one run of each per repeat and world):
 
@@ -68,6 +72,7 @@ WORLDS: dict[str, dict[str, object]] = {
     },
     "moving ball": {"scene": str(ROOT / "meshes" / "scenes" / "moving_ball.yaml")},
     "self-collision": {"self_collision": True},
+    "oriented": {"traj": "circle-down"},
 }
 VARIANTS = ("coal", "coal+rec", "fcl+rec", "straightforward")
 
@@ -83,6 +88,7 @@ class TimingSink:
     def __init__(self, inner: StepSink) -> None:
         self.inner = inner
         self.write_step = inner.write_step
+        self.write_orientation = inner.write_orientation
         self._inner_due = inner.frame_due
         self.stamps: list[int] = []
         self._stamp, self._clock = self.stamps.append, time.perf_counter_ns
@@ -98,7 +104,8 @@ class TimingSink:
 
 def experiment(world: str, engine: str, steps: int) -> Experiment:
     """The first ``steps`` steps of the circle with Lambda 0.005 in ``world`` on ``engine``."""
-    overrides = {"traj": "circle", "lambda": 0.005, "engine": engine, **WORLDS[world]}
+    overrides: dict[str, object] = {"traj": "circle", "lambda": 0.005, "engine": engine}
+    overrides.update(WORLDS[world])
     return prepare(load_run_config(None, {**overrides, "duration": (steps - 1) * 0.001}))
 
 
@@ -243,6 +250,10 @@ def measure(
         w: {v: stats(runs, by_variant["straightforward"]) for v, runs in by_variant.items()}
         for w, by_variant in times.items()
     }
+    if "oriented" in times and "default" in times:  # the orientation term's cost, per repeat
+        for v, s in summary["oriented"].items():
+            pairs = zip(times["oriented"][v], times["default"][v], strict=True)
+            s["ratio_to_default"] = float(np.median([a.mean() / b.mean() for a, b in pairs]))
     return summary, dq
 
 
@@ -296,6 +307,9 @@ def main() -> None:
                 f"  {name:<16}{s['steps']:>7.0f}{s['mean_us']:>10.1f}{s['median_us']:>11.1f}"
                 f"{s['p99_us']:>9.1f}{s['steps_per_s']:>9.0f}{s['ratio_to_straightforward']:>7.2f}x"
             )
+        if "ratio_to_default" in next(iter(variants.values())):
+            ratios = ", ".join(f"{n} {s['ratio_to_default']:.2f}x" for n, s in variants.items())
+            print(f"  vs default (mean / default's mean, median over repeats): {ratios}")
     print("\nwhere the time goes (default world, coal, at the start pose; timeit, µs per call)")
     for label, us in parts.items():
         print(f"  {label:<52}{us:>8.2f}")

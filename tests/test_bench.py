@@ -25,6 +25,7 @@ def test_bench_runs_every_world_and_variant() -> None:
         "11-link arm",
         "moving ball",
         "self-collision",
+        "oriented",
     }
     for world, variants in worlds.items():
         assert set(variants) == {"coal", "coal+rec", "fcl+rec", "straightforward"}, world
@@ -32,3 +33,4 @@ def test_bench_runs_every_world_and_variant() -> None:
             assert s["steps"] == (40 if name == "fcl+rec" else 200 + (name == "straightforward"))
             assert all(math.isfinite(s[k]) and s[k] > 0 for k in ("mean_us", "median_us", "p99_us"))
         assert result["final_q_diff_straightforward_vs_coal_rad"][world] < 1e-9, world
+    assert all(s["ratio_to_default"] > 0 for s in worlds["oriented"].values())

@@ -36,6 +36,7 @@ from baornn_cli.analysis.beyond_data import (
     beyond_table,
     check_cost,
 )
+from baornn_cli.analysis.beyond_orientation import oriented_claim
 from baornn_cli.analysis.paper import CONVERGE_WITHIN_S, Claim, render_claims, run_statuses
 from baornn_cli.analysis.report_text import markdown_table
 from baornn_cli.analysis.steps import obstacle_names
@@ -171,13 +172,14 @@ def beyond_report(mcaps: Sequence[Path], out_md: Path) -> list[Claim]:
     out_md = Path(out_md)
     out_md.parent.mkdir(parents=True, exist_ok=True)
     data = beyond_table(mcaps)
-    claims = check_claims(data.table, data.obstacles)
+    claims = [*check_claims(data.table, data.obstacles), oriented_claim(data.table)]
     cost, cost_table = check_cost(data.table)
     figures = write_figures(data, out_md.parent)
     t = data.table
     statuses = run_statuses(t)
     runs = markdown_table(
-        ["run", "world"], [[f"`{r}`", RUNS.get(r, "—")] for r in t["run"].to_list()]
+        ["run", "world"],
+        [[f"`{r}`", RUNS.get(r, "—")] for r in t["run"].to_list()],
     )
     obstacle_rows = [
         [o["run"], o["obstacle"], mm(o["min_distance_m"]), f"{o['t_s']:.2f}", o["link"] or "—"]

@@ -69,8 +69,11 @@ RUNS: dict[str, str] = {
     "two-obstacles-lambda0": "a box and a sphere, circle, Lambda = 0, constraint off",
     "fold-free": "a path that folds the hand onto the base, no self-collision",
     "fold-self-collision": "the same path with `self_collision: true`",
+    "down-circle": "circle with the tool held down (a constant orientation), BAORNN",
+    "down-circle-lambda0": "circle with the tool held down, Lambda = 0, constraint off",
 }
-"""The runs of ``make beyond`` by name (config stem) and what each is."""
+"""The runs of ``make beyond`` by name (config stem) and what each is (the tool-down claim's
+verdict: :mod:`~baornn_cli.analysis.beyond_orientation`)."""
 DEFAULT_RUN = "default-circle"
 """The run whose control step the other worlds' are compared with."""
 

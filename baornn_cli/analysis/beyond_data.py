@@ -18,6 +18,7 @@ import numpy as np
 import polars as pl
 
 from baornn_cli.analysis.beyond_claims import BLOCKED_ERROR_MIN_M, DEFAULT_RUN, row_of
+from baornn_cli.analysis.beyond_orientation import hand_range_deg
 from baornn_cli.analysis.paper import CONVERGE_WITHIN_S, NOT_TESTED, Claim, verdict
 from baornn_cli.analysis.steps import step_period
 
@@ -227,16 +228,17 @@ def beyond_table(mcaps: Sequence[Path]) -> BeyondData:
             "t_self_min_s": float(s.t[k]) if k >= 0 else None,
             "self_pair": "|".join(s.pairs[s.pair[k]]) if k >= 0 and s.pair[k] >= 0 else None,
             "error_at_self_min_m": _error_at(log, float(s.t[k])) if k >= 0 else None,
+            "hand_range_deg": hand_range_deg(log),
         })  # fmt: skip
     schema = {"run": pl.String, "dmin_constraint": pl.Boolean, "self_collision": pl.Boolean,
               "dself_min": pl.Float64, "compute_us_mean": pl.Float64,
               "compute_us_mean_unpreempted": pl.Float64, "error_at_self_min_m": pl.Float64,
               "error_max_late_m": pl.Float64, "time_blocked_s": pl.Float64,
               "self_min_distance_m": pl.Float64, "t_self_min_s": pl.Float64,
-              "self_pair": pl.String}  # fmt: skip
+              "self_pair": pl.String, "hand_range_deg": pl.Float64}  # fmt: skip
     cols = ["run", "status", "steps", "trajectory", "Lambda", "d_min", "t_converge_s",
             "settled_error_rms_m", "settled_error_max_m", "min_distance_m", "steps_below_dmin",
-            "compute_us_median"]  # fmt: skip
+            "compute_us_median", "settled_orientation_error_rms_deg"]  # fmt: skip
     t_fold = next((e["t_self_min_s"] for e in extra if e["run"] == "fold-free"), None)
     for e in extra:
         at = t_fold is not None and e["run"].startswith("fold-")

@@ -22,8 +22,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from baornn_cli.control.objective import Objective, ObjectiveParams, State
-from baornn_cli.control.tasks import Task, axis_angle, rotation_angle
+from baornn_cli.control.objective import Objective, ObjectiveParams, State, _new_state
+from baornn_cli.control.tasks import _CHORD_R, Task, axis_angle, rotation_angle
 from baornn_cli.geometry.engine import Engine
 
 __all__ = ["OrientedObjective", "make_objective"]
@@ -62,6 +62,7 @@ class OrientedObjective(Objective):
         o = task.orientation
         assert o is not None
         self.weight = task.orientation_weight
+        self._w2 = 2.0 * self.weight  # theta = 2 asin(chord): tracking's weight of the asin
         self.axis: tuple[float, ...] | None = tuple(o.axis.tolist()) if o.axis is not None else None
         refs = task.orientation_references(np.zeros(1))
         self.reference: tuple[float, ...] = refs[0] if refs else _IDENTITY
@@ -78,7 +79,7 @@ class OrientedObjective(Objective):
             angular_velocity: The reference's angular velocity, world frame [rad/s] (what
                 velocity controllers feed forward; BAORNN does not use it).
         """
-        self.reference = tuple(reference)
+        self.reference = reference  # type: ignore[assignment]
         self.angular_velocity = angular_velocity
 
     def state(self, q: np.ndarray) -> State:
@@ -94,7 +95,7 @@ class OrientedObjective(Objective):
         feasible = (not self._constraint or d > self._dmin) and (
             not self._self or d_self > self._dself_min
         )
-        return State(q, x_ee, d, link, penalty, feasible, d_self, R)
+        return _new_state((q, x_ee, d, link, penalty, feasible, d_self, R))
 
     def orientation_error(self, state: State) -> float:
         """``theta``: the angle between the reference and the end-effector frame [rad]."""
@@ -105,6 +106,9 @@ class OrientedObjective(Objective):
 
     def tracking(self, state: State, x_ref: Sequence[float]) -> float:  # type: ignore[override]
         """Tracking term ``sqrt(||x_ref - f(q)||^2 + (w_o theta)^2)`` [m]."""
+        if self.axis is None:  # rotation_angle inlined: three calls a control step and more
+            chord = math.dist(self.reference, state.R_ee) * _CHORD_R  # type: ignore[arg-type]
+            return math.hypot(math.dist(x_ref, state.x_ee), self._w2 * math.asin(min(1.0, chord)))
         return math.hypot(math.dist(x_ref, state.x_ee), self.weight * self.orientation_error(state))
 
     def value(self, state: State, x_ref: Sequence[float]) -> float:

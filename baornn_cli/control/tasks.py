@@ -40,6 +40,7 @@ __all__ = [
     "rotation_angle",
 ]
 
+#: ``theta = 2 asin(||R_a - R_b||_F * _CHORD_R)`` (the chord of the rotation angle).
 _CHORD_R = 1.0 / (2.0 * math.sqrt(2.0))
 
 

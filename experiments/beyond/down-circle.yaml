@@ -1,0 +1,11 @@
+# The paper's circle with the tool pointing down (trajectories/circle-down.yaml: the
+# end-effector frame at rpy [pi, 0, 0] all the way), default scene (the rock), BAORNN with the
+# orientation term (default weight 0.2 m/rad), from home (tool up: the hand turns 180 degrees
+# first). Run by hand:
+#   baornn run --config experiments/beyond/down-circle.yaml --out results/beyond/down-circle.mcap
+traj: circle-down
+lambda: 0.005
+dmin: 0.02
+dmin_constraint: true
+duration: 30
+seed: 0
