@@ -1,12 +1,14 @@
 # `make compare`: BAORNN (5 seeds) against the baselines (jmpi, jmpi-nullspace, qp) on the
-# paper's circle and rectangle, default scene. Included by the Makefile (BIN, STAMP).
+# paper's circle and rectangle, and the circle with the tool held down (a 6-D task), default
+# scene. Included by the Makefile (BIN, STAMP).
 # Configs live in experiments/compare/; runs execute one after another (`make compare`
 # without -j) so the step times in the table are measured under the same conditions.
 COMPARE_DIR   := results/compare
 COMPARE_SEEDS := 0 1 2 3 4
-COMPARE_BASE  := $(foreach t,circle rectangle,$(foreach c,jmpi jmpi-nullspace qp,$(t)-$(c)))
+COMPARE_PATHS := circle rectangle circle-down
+COMPARE_BASE  := $(foreach t,$(COMPARE_PATHS),$(foreach c,jmpi jmpi-nullspace qp,$(t)-$(c)))
 COMPARE_MCAP  := $(COMPARE_BASE:%=$(COMPARE_DIR)/%.mcap) \
-                 $(foreach t,circle rectangle,$(COMPARE_SEEDS:%=$(COMPARE_DIR)/$(t)-baornn-seed%.mcap))
+                 $(foreach t,$(COMPARE_PATHS),$(COMPARE_SEEDS:%=$(COMPARE_DIR)/$(t)-baornn-seed%.mcap))
 
 .PHONY: compare compare-clean
 

@@ -15,7 +15,7 @@ accepted, then steady tracking), defaults otherwise, on six worlds:
 - ``oriented``: the default world with the tool held down (``circle-down``: the circle with a
   constant orientation): the cost of the orientation term, side by side with ``default``
   (its ``vs default`` line: each variant's mean over ``default``'s mean, median of the
-  per-repeat ratios).
+  per-repeat ratios, over all steps and over the second half, where both runs track).
 
 Variants, run interleaved in one process (one run of each per repeat and world):
 
@@ -252,8 +252,12 @@ def measure(
     }
     if "oriented" in times and "default" in times:  # the orientation term's cost, per repeat
         for v, s in summary["oriented"].items():
-            pairs = zip(times["oriented"][v], times["default"][v], strict=True)
+            pairs = list(zip(times["oriented"][v], times["default"][v], strict=True))
             s["ratio_to_default"] = float(np.median([a.mean() / b.mean() for a, b in pairs]))
+            # The second half: both tracking (the oriented run converges later, and accepted
+            # steps cost more), so the ratio is the orientation term's alone.
+            late = [a[len(a) // 2 :].mean() / b[len(b) // 2 :].mean() for a, b in pairs]
+            s["ratio_to_default_late"] = float(np.median(late))
     return summary, dq
 
 
@@ -308,8 +312,14 @@ def main() -> None:
                 f"{s['p99_us']:>9.1f}{s['steps_per_s']:>9.0f}{s['ratio_to_straightforward']:>7.2f}x"
             )
         if "ratio_to_default" in next(iter(variants.values())):
-            ratios = ", ".join(f"{n} {s['ratio_to_default']:.2f}x" for n, s in variants.items())
-            print(f"  vs default (mean / default's mean, median over repeats): {ratios}")
+            ratios = ", ".join(
+                f"{n} {s['ratio_to_default']:.2f}x ({s['ratio_to_default_late']:.2f}x)"
+                for n, s in variants.items()
+            )
+            print(
+                "  vs default (mean / default's mean, median over repeats; in brackets the "
+                f"second half of the steps):\n    {ratios}"
+            )
     print("\nwhere the time goes (default world, coal, at the start pose; timeit, µs per call)")
     for label, us in parts.items():
         print(f"  {label:<52}{us:>8.2f}")

@@ -19,6 +19,7 @@ from baornn_cli.runlog.reader import read_run
 COLUMNS: tuple[tuple[str, str, float, int], ...] = (
     ("t_converge_s", "converged at [s]", 1.0, 2),
     ("settled_error_rms_m", "RMS error after convergence [mm]", 1e3, 3),
+    ("settled_orientation_error_rms_deg", "RMS orientation error after convergence [°]", 1.0, 3),
     ("late_error_rms_m", "RMS error, 2nd half [mm]", 1e3, 3),
     ("late_error_max_m", "max error, 2nd half [mm]", 1e3, 3),
     ("min_distance_m", "min distance [mm]", 1e3, 1),
@@ -74,7 +75,9 @@ def write_comparison(paths: Sequence[Path], out_md: Path) -> None:
         "BAORNN with the paper's Lambda (circle 0.005, rectangle 0.002). 'Converged' = the "
         f"first time after which the error stays within {DEFAULT_SETTLE_TOL * 1e3:g} mm (so the "
         "max after it is about that band; the 2nd-half columns are over t >= T/2); "
-        "collision steps = steps with min distance <= 0. Step time = wall time of the "
+        "collision steps = steps with min distance <= 0. On `circle-down` (the tool held "
+        "down) every controller tracks the 6-D task and convergence also needs the "
+        "orientation within 1°. Step time = wall time of the "
         "control step on this machine (runs made one after another by `make compare`).\n\n"
         + comparison_markdown(comparison_table(paths))
     )

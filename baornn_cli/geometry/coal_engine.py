@@ -175,10 +175,12 @@ class CoalEngine(CullingMixin, Engine):
     def evaluate_pose(  # noqa: D102
         self, q: np.ndarray
     ) -> tuple[tuple[float, ...], tuple[float, ...], float, int, float]:
-        # The rotation of the query's own placement of the end effector (near set or all).
+        # The rotation of the query's own placement of the end effector (near set or all),
+        # flattened from its rows: a third of the time of ravel() on the column-major view.
         R = self._ee_rot_near if self._cull and not self._rest else self._ee_rot
         x_ee, d, link, d_self = self.evaluate(q)
-        return x_ee, tuple(R.ravel().tolist()), d, link, d_self
+        r0, r1, r2 = R.tolist()
+        return x_ee, (*r0, *r1, *r2), d, link, d_self
 
     def evaluate(self, q: np.ndarray) -> tuple[tuple[float, ...], float, int, float]:  # noqa: D102
         # The hot path (three calls a control step): one C++ call and three reads.

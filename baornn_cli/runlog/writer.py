@@ -133,7 +133,7 @@ class Recorder:
         # A run with an orientation task: the next step's fields 17-19, and the reference
         # frame for /tf (its quaternion; None: a position-only run writes no such frame).
         self._orientation_tail = b""
-        self._reference_quat: tuple[float, ...] | None = None
+        self._reference_quat: Sequence[float] | None = None
         self._tf_reference = TfEncoder([REFERENCE_FRAME], static.parent_frame)
         self.steps = 0
         self._closed = False
@@ -207,7 +207,7 @@ class Recorder:
         The reference frame also goes to ``/tf`` as frame ``reference`` (at ``x_ref``).
         """
         self._orientation_tail = orientation_fields(ref_quat, ee_quat, orientation_error)
-        self._reference_quat = tuple(ref_quat)
+        self._reference_quat = ref_quat
 
     def write_step(
         self,

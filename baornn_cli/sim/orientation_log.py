@@ -35,7 +35,7 @@ class OrientationLog:
         self.task = task
         self._refs: list[tuple[float, ...]] = []
         self._omega: list[list[float]] = []
-        self._quats: list[list[float]] = []
+        self._quats: list[tuple[float, ...]] = []
         o = task.orientation
         assert o is not None
         self._axis = objective.axis
@@ -48,7 +48,7 @@ class OrientationLog:
         assert o is not None
         self._omega = o.angular_velocity(times).tolist()
         if self._axis is None:
-            self._quats = flat_quaternions(np.array(self._refs)).tolist()
+            self._quats = [tuple(r) for r in flat_quaternions(np.array(self._refs)).tolist()]
 
     def step(self, i: int) -> None:
         """Give the objective the reference of the chunk's step ``i`` (before the controller)."""
@@ -60,7 +60,7 @@ class OrientationLog:
         ee = rotation_quaternion(state.R_ee)
         theta = self.objective.orientation_error(state)
         if self._axis is None:
-            return tuple(self._quats[i]), ee, theta
+            return self._quats[i], ee, theta
         return _turned(state.R_ee, ee, self._axis, self._toward), ee, theta  # type: ignore[arg-type]
 
 

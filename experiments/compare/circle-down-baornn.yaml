@@ -1,0 +1,8 @@
+# Controller comparison (`make compare`): baornn on the paper's circle with the tool held down
+# (circle-down: a constant orientation, a 6-D task), default iiwa14 and scene,
+# Ts = 1 ms, d_min = 0.02 m (the avoidance controllers keep clear of it), start at home.
+# Run by hand:  baornn run --config experiments/compare/circle-down-baornn.yaml
+traj: circle-down
+controller: baornn
+lambda: 0.005
+dmin: 0.02
