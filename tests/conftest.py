@@ -42,6 +42,18 @@ class StubState:
     feasible: bool
 
 
+#: The paper's circle as a trajectory file (append an ``orientation:`` line for a 6-D task).
+CIRCLE_YAML = """type: circle
+center: [0.0, 0.6, 0.5]
+axis_a: [1, 0, 0]
+axis_b: [0, 0, 1]
+radius: 0.2
+duration: 50.0
+"""
+#: The orientation line of the tool held down (z axis along world -z).
+TOOL_DOWN_YAML = "orientation: {rpy: [3.141592653589793, 0, 0]}\n"
+
+
 #: The fields of a step, in the order the loop passes them to ``write_step``.
 STEP_FIELDS = tuple(inspect.signature(StepSink.write_step).parameters)[1:]
 

@@ -18,16 +18,7 @@ from baornn_cli.inputs.config import load_run_config
 from baornn_cli.runlog.reader import read_run
 from baornn_cli.sim.loop import prepare
 from baornn_cli.sim.runner import record_run
-from tests.conftest import write_file
-
-CIRCLE = """type: circle
-center: [0.0, 0.6, 0.5]
-axis_a: [1, 0, 0]
-axis_b: [0, 0, 1]
-radius: 0.2
-duration: 50.0
-"""
-DOWN = "orientation: {rpy: [3.141592653589793, 0, 0]}\n"
+from tests.conftest import CIRCLE_YAML, TOOL_DOWN_YAML, write_file
 
 
 @pytest.fixture(scope="module")
@@ -35,7 +26,7 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
     """A 3 s tool-down circle from a tool-down start, and the same position-only."""
     d = tmp_path_factory.mktemp("oriented")
     out = []
-    for name, text in (("down", CIRCLE + DOWN), ("free", CIRCLE)):
+    for name, text in (("down", CIRCLE_YAML + TOOL_DOWN_YAML), ("free", CIRCLE_YAML)):
         traj = write_file(d, f"{name}.yaml", text)
         values = {"traj": str(traj), "lambda": 0.005, "duration": 3.0,
                   "q0": "1.03,0.63,0.38,-1.16,-0.22,1.39,-1.76"}  # fmt: skip
@@ -108,12 +99,12 @@ def test_log_and_tf_carry_the_reference_frame_only_when_oriented(runs: tuple[Pat
     ("text", "args", "needle"),
     [
         (
-            CIRCLE + "orientation: {quaternion: [1, 0, 0, 0.3]}\n",
+            CIRCLE_YAML + "orientation: {quaternion: [1, 0, 0, 0.3]}\n",
             (),
             "orientation.quaternion: norm",
         ),
         (
-            CIRCLE + "orientation: {axis: [0, 0, 0], toward: [0, 0, -1]}\n",
+            CIRCLE_YAML + "orientation: {axis: [0, 0, 0], toward: [0, 0, -1]}\n",
             (),
             "orientation.axis: zero",
         ),
@@ -123,8 +114,16 @@ def test_log_and_tf_carry_the_reference_frame_only_when_oriented(runs: tuple[Pat
             (),
             "orientations: orientation on only some waypoints",
         ),
-        (CIRCLE + DOWN, ("--orientation-weight", "0"), "--orientation-weight: 0.0 out of range"),
-        (CIRCLE + DOWN, ("--orientation-weight", "nan"), "--orientation-weight: non-finite"),
+        (
+            CIRCLE_YAML + TOOL_DOWN_YAML,
+            ("--orientation-weight", "0"),
+            "--orientation-weight: 0.0 out of range",
+        ),
+        (
+            CIRCLE_YAML + TOOL_DOWN_YAML,
+            ("--orientation-weight", "nan"),
+            "--orientation-weight: non-finite",
+        ),
     ],
 )
 def test_bad_orientation_input_is_one_line_exit_2(

@@ -23,17 +23,9 @@ from baornn_cli.inputs.resources import default_urdf
 from baornn_cli.runlog.reader import read_run
 from baornn_cli.sim.loop import prepare
 from baornn_cli.sim.runner import record_run
-from tests.conftest import default_world, write_file
+from tests.conftest import CIRCLE_YAML, TOOL_DOWN_YAML, default_world, write_file
 
 DOWN = Rotation.from_euler("xyz", [math.pi, 0, 0])
-CIRCLE_DOWN = """type: circle
-center: [0.0, 0.6, 0.5]
-axis_a: [1, 0, 0]
-axis_b: [0, 0, 1]
-radius: 0.2
-duration: 50.0
-orientation: {rpy: [3.141592653589793, 0, 0]}
-"""
 #: Tool down near the circle's start, 2 mm and 20 degrees of spin away from the reference.
 Q0 = "1.03,0.63,0.38,-1.16,-0.22,1.39,-1.41"
 
@@ -85,7 +77,7 @@ def test_tool_down_circle_converges_and_holds_pose_recomputed_with_yourdfpy(tmp_
     """The paper's circle with the tool's z axis down (constant rpy [pi, 0, 0]) on the iiwa and
     the rock: converged within 10 s, then <= 1 mm RMS position and <= 1 degree RMS orientation,
     and never below d_min; errors from yourdfpy's FK of the logged q, distances by python-fcl."""
-    traj = write_file(tmp_path, "circle-down.yaml", CIRCLE_DOWN)
+    traj = write_file(tmp_path, "circle-down.yaml", CIRCLE_YAML + TOOL_DOWN_YAML)
     log = read_run(_record(tmp_path, traj, duration=14.0, q0=Q0))
     s = log.steps
     t = s["t"].to_numpy()
@@ -158,3 +150,25 @@ def test_axis_target_leaves_the_spin_free() -> None:
     f0, f1 = full.state(q), full.state(turned)
     assert rotation_angle(f0.R_ee, f1.R_ee) == pytest.approx(1.0, abs=1e-9)  # type: ignore[arg-type]
     assert abs(full.orientation_error(f1) - full.orientation_error(f0)) > 0.5
+
+
+def test_ee_offset_places_the_tracked_tool_frame_in_the_ee_link() -> None:
+    """``ee_offset`` (x y z roll pitch yaw in the flange) makes the end effector a fixed frame
+    ``flange_tcp``: its pose in both engines equals yourdfpy's flange pose times the offset,
+    and a run file or the command line reads it as six numbers."""
+    offset = (0.01, -0.02, 0.1, 0.3, -0.2, 0.5)
+    rng = np.random.default_rng(5)
+    for engine in ("coal", "fcl"):
+        values = {"traj": "circle", "duration": 0.0, "ee_offset": ",".join(map(str, offset)),
+                  "engine": engine}  # fmt: skip
+        exp = prepare(load_run_config(None, values))
+        assert exp.robot.ee_link == "flange_tcp" and "flange_tcp" in exp.robot.frame_names
+        T_off = np.eye(4)
+        T_off[:3, :3] = Rotation.from_euler("xyz", offset[3:]).as_matrix()
+        T_off[:3, 3] = offset[:3]
+        for _ in range(3):
+            q = rng.uniform(exp.robot.lower, exp.robot.upper) * 0.8
+            want = _yourdfpy_poses(q, ["flange"])[0] @ T_off
+            x, R, *_ = exp.engine.evaluate_pose(q)
+            assert np.allclose(x, want[:3, 3], atol=1e-12)
+            assert np.allclose(np.reshape(R, (3, 3)), want[:3, :3], atol=1e-12)

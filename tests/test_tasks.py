@@ -18,15 +18,7 @@ from baornn_cli.inputs.resources import default_scene
 from baornn_cli.inputs.scene import load_scene
 from baornn_cli.inputs.trajectory import load_trajectory
 from baornn_cli.robot.loader import load_robot
-from tests.conftest import write_file
-
-CIRCLE = """type: circle
-center: [0.0, 0.6, 0.5]
-axis_a: [1, 0, 0]
-axis_b: [0, 0, 1]
-radius: 0.2
-duration: 50.0
-"""
+from tests.conftest import CIRCLE_YAML, write_file
 
 
 def _flat(R: Rotation) -> tuple[float, ...]:
@@ -58,10 +50,12 @@ def test_axis_angle_leaves_the_spin_about_the_axis_free() -> None:
 def test_constant_and_axis_forms_parse(tmp_path: Path) -> None:
     """rpy and quaternion give the same constant reference; the axis form keeps its axis."""
     rpy = load_trajectory(
-        write_file(tmp_path, "a.yaml", CIRCLE + "orientation: {rpy: [3.14159265358979, 0, 0]}\n")
+        write_file(
+            tmp_path, "a.yaml", CIRCLE_YAML + "orientation: {rpy: [3.14159265358979, 0, 0]}\n"
+        )
     )
     quat = load_trajectory(
-        write_file(tmp_path, "b.yaml", CIRCLE + "orientation: {quaternion: [1, 0, 0, 0]}\n")
+        write_file(tmp_path, "b.yaml", CIRCLE_YAML + "orientation: {quaternion: [1, 0, 0, 0]}\n")
     )
     assert rpy.orientation is not None and quat.orientation is not None
     assert np.allclose(
@@ -69,24 +63,27 @@ def test_constant_and_axis_forms_parse(tmp_path: Path) -> None:
     )
     ax = load_trajectory(
         write_file(
-            tmp_path, "c.yaml", CIRCLE + "orientation: {axis: [0, 0, 2], toward: [0, 0, -1]}\n"
+            tmp_path, "c.yaml", CIRCLE_YAML + "orientation: {axis: [0, 0, 2], toward: [0, 0, -1]}\n"
         )
     )
     assert ax.orientation is not None and ax.orientation.kind == "axis"
     assert np.allclose(ax.orientation.axis, [0, 0, 1])
-    assert load_trajectory(write_file(tmp_path, "d.yaml", CIRCLE)).orientation is None
+    assert load_trajectory(write_file(tmp_path, "d.yaml", CIRCLE_YAML)).orientation is None
 
 
 @pytest.mark.parametrize(
     ("text", "field"),
     [
-        (CIRCLE + "orientation: {quaternion: [1, 0, 0, 0.5]}\n", "orientation.quaternion: norm"),
         (
-            CIRCLE + "orientation: {axis: [0, 0, 0], toward: [0, 0, -1]}\n",
+            CIRCLE_YAML + "orientation: {quaternion: [1, 0, 0, 0.5]}\n",
+            "orientation.quaternion: norm",
+        ),
+        (
+            CIRCLE_YAML + "orientation: {axis: [0, 0, 0], toward: [0, 0, -1]}\n",
             "orientation.axis: zero-length",
         ),
         (
-            CIRCLE + "orientation: {rpy: [0, 0, 0], quaternion: [0, 0, 0, 1]}\n",
+            CIRCLE_YAML + "orientation: {rpy: [0, 0, 0], quaternion: [0, 0, 0, 1]}\n",
             "orientation: give rpy or",
         ),
         (
@@ -130,7 +127,7 @@ def test_csv_orientation_columns(tmp_path: Path) -> None:
 
 def test_task_weight_must_be_finite_positive(tmp_path: Path) -> None:
     """orientation_weight <= 0 or NaN is rejected by the task."""
-    traj = load_trajectory(write_file(tmp_path, "a.yaml", CIRCLE))
+    traj = load_trajectory(write_file(tmp_path, "a.yaml", CIRCLE_YAML))
     for w in (0.0, -1.0, math.nan):
         with pytest.raises(ConfigError, match="orientation_weight"):
             Task(traj, orientation_weight=w)
@@ -139,7 +136,9 @@ def test_task_weight_must_be_finite_positive(tmp_path: Path) -> None:
 def test_oriented_objective_adds_weighted_angle(tmp_path: Path) -> None:
     """g = sqrt(||x_ref - f(q)||^2 + (w_o theta)^2) + penalty, theta against the reference."""
     traj = load_trajectory(
-        write_file(tmp_path, "a.yaml", CIRCLE + "orientation: {rpy: [3.14159265358979, 0, 0]}\n")
+        write_file(
+            tmp_path, "a.yaml", CIRCLE_YAML + "orientation: {rpy: [3.14159265358979, 0, 0]}\n"
+        )
     )
     robot = load_robot()
     engine = make_engine("coal", robot, load_scene(default_scene()))

@@ -88,6 +88,8 @@ class OrientedObjective(Objective):
             x_ee, R = self.engine.ee_pose(q)
             return State(q, x_ee, math.nan, -1, 0.0, True, math.inf, R)
         x_ee, R, d, link, d_self = self.engine.evaluate_pose(q)
+        # As Objective.state (inlined there too: a shared helper would cost the position-only
+        # hot path a call per state).
         if self._Lambda > 0.0:
             penalty = self._Lambda / d**self._beta if d > 0.0 else math.inf
         else:
