@@ -115,4 +115,8 @@ class OrientedObjective(Objective):
 
     def value(self, state: State, x_ref: Sequence[float]) -> float:
         """Objective ``g``: the tracking term plus the clearance penalty."""
+        if self.axis is None:  # tracking inlined (four calls a control step)
+            chord = math.dist(self.reference, state.R_ee) * _CHORD_R  # type: ignore[arg-type]
+            e = math.dist(x_ref, state.x_ee)
+            return math.hypot(e, self._w2 * math.asin(min(1.0, chord))) + state.penalty
         return self.tracking(state, x_ref) + state.penalty

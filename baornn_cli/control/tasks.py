@@ -94,7 +94,9 @@ class Task:
         if o.kind == "axis":
             assert o.toward is not None
             return [tuple(o.toward.tolist())] * len(t)
-        return [tuple(r) for r in o.matrices(t).reshape(-1, 9).tolist()]
+        if o.kind == "constant":  # one tuple, repeated
+            return [tuple(o.matrices(np.zeros(1)).reshape(9).tolist())] * len(t)
+        return list(map(tuple, o.matrices(t).reshape(-1, 9).tolist()))
 
 
 def rotation_angle(R_a: Sequence[float], R_b: Sequence[float]) -> float:

@@ -20,8 +20,10 @@ __all__ = ["decode_steps"]
 
 
 #: The orientation fields' layout (two-byte tags), after the body in a run with orientation.
-_ORIENTATION = (("x_ref_quat", (0x8A, 0x01), 4), ("x_ee_quat", (0x92, 0x01), 4),
-                ("orientation_error", (0x99, 0x01), 0))  # fmt: skip
+_ORIENTATION: tuple[tuple[str, tuple[int, int], int], ...] = (
+    ("x_ref_quat", (0x8A, 0x01), 4), ("x_ee_quat", (0x92, 0x01), 4),
+    ("orientation_error", (0x99, 0x01), 0),
+)  # fmt: skip
 
 
 def _body_dtype(
@@ -58,14 +60,14 @@ def _body_dtype(
             fields.append((f"len_{name}", code))
             tags[f"len_{name}"] = value
             fields.append((name, "<f8", (n,)))
-    for name, (lo, hi), n in _ORIENTATION if oriented else ():
-        fields += [(f"tag_{name}", "u1"), (f"tag2_{name}", "u1")]
-        tags[f"tag_{name}"], tags[f"tag2_{name}"] = lo, hi
-        if n:
-            fields += [(f"len_{name}", "u1"), (name, "<f8", (n,))]
-            tags[f"len_{name}"] = 8 * n
+    for field, (tag1, tag2), width in _ORIENTATION if oriented else ():
+        fields += [(f"tag_{field}", "u1"), (f"tag2_{field}", "u1")]
+        tags[f"tag_{field}"], tags[f"tag2_{field}"] = tag1, tag2
+        if width:
+            fields += [(f"len_{field}", "u1"), (field, "<f8", (width,))]
+            tags[f"len_{field}"] = 8 * width
         else:
-            fields.append((name, "<f8"))
+            fields.append((field, "<f8"))
     return np.dtype(fields), tags
 
 
@@ -101,7 +103,7 @@ def _decode_fixed(
             return None
     if (rows["accepted"] > 1).any():
         return None
-    names = [f for f, *_ in STEP_FIELDS[1:] if f in dtype.names]
+    names = [f for f, *_ in STEP_FIELDS[1:] if f in (dtype.names or ())]
     cols = {name: np.ascontiguousarray(rows[name]) for name in names}
     if not n_obstacles:
         cols["obstacle_distances"] = np.zeros((n, 0))

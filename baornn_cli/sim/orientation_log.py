@@ -47,8 +47,12 @@ class OrientationLog:
         o = self.task.orientation
         assert o is not None
         self._omega = o.angular_velocity(times).tolist()
-        if self._axis is None:
-            self._quats = [tuple(r) for r in flat_quaternions(np.array(self._refs)).tolist()]
+        if self._axis is None and o.kind == "constant":
+            self._quats = [tuple(flat_quaternions(np.array(self._refs[:1]))[0].tolist())] * len(
+                times
+            )
+        elif self._axis is None:
+            self._quats = list(map(tuple, flat_quaternions(np.array(self._refs)).tolist()))
 
     def step(self, i: int) -> None:
         """Give the objective the reference of the chunk's step ``i`` (before the controller)."""
