@@ -154,7 +154,7 @@ class Objective:
 
     @staticmethod
     def tracking(state: State, x_ref: Sequence[float]) -> float:
-        """Tracking term ``||x_ref - f(q)||`` [m] (with orientation: plus ``w_o theta``).
+        """Tracking term ``||x_ref - f(q)||`` [m] (``OrientedObjective``: the pose-error norm).
 
         Args:
             state: The configuration's state.

@@ -40,6 +40,11 @@ class OrientationLog:
         assert o is not None
         self._axis = objective.axis
         self._toward = tuple(o.toward.tolist()) if o.toward is not None else None
+        # A step that did not move keeps its state: its record is the last one when the
+        # reference is fixed (constant, axis), its quaternion in any case.
+        self._fixed = o.kind != "path"
+        self._last: tuple[State | None, tuple[tuple[float, ...], tuple[float, ...], float]] = (
+            None, ((), (), 0.0))  # fmt: skip
 
     def chunk(self, times: np.ndarray) -> None:
         """Sample the references of the control steps at ``times`` [s], shape (N,)."""
@@ -60,12 +65,18 @@ class OrientationLog:
 
     def record(self, i: int, state: State) -> tuple[tuple[float, ...], tuple[float, ...], float]:
         """``(ref_quat, ee_quat, theta)`` of the chunk's step ``i`` at ``state``."""
+        last, out = self._last
+        if state is last and self._fixed:
+            return out
         assert state.R_ee is not None
-        ee = rotation_quaternion(state.R_ee)
+        ee = out[1] if state is last else rotation_quaternion(state.R_ee)
         theta = self.objective.orientation_error(state)
         if self._axis is None:
-            return self._quats[i], ee, theta
-        return _turned(state.R_ee, ee, self._axis, self._toward), ee, theta  # type: ignore[arg-type]
+            out = (self._quats[i], ee, theta)
+        else:
+            out = (_turned(state.R_ee, ee, self._axis, self._toward), ee, theta)  # type: ignore[arg-type]
+        self._last = (state, out)
+        return out
 
 
 def _turned(
