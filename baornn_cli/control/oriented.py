@@ -3,8 +3,8 @@
 The tracking term is the Euclidean norm of the weighted 6-D pose error,
 ``sqrt(||x_ref - f(q)||^2 + (w_o theta)^2)``, not the sum ``||x_ref - f(q)|| + w_o theta``:
 a sum of two cones has its minimum on a ridge that a random direction rarely descends along
-(measured: the sum did not converge in 20 s on the tool-down circle at any weight from
-0.057 to 1 m/rad; the norm converges in ~10 s; docs/orientation.md, "The weight"). Both
+(measured: the sum had not converged after 12-20 s on the tool-down circle at any weight
+from 0.057 to 1 m/rad; the norm converges in ~10 s; docs/orientation.md, "The objective"). Both
 vanish together and agree within a factor sqrt(2).
 docs/method.md, "Orientation"; the tasks and angles are in :mod:`baornn_cli.control.tasks`.
 The rotation of the end-effector frame comes out of the same engine query as its position

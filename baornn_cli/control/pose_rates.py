@@ -19,7 +19,6 @@ objective does. scipy's ``Rotation`` gives the logarithm.
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from baornn_cli.control.objective import State
 from baornn_cli.control.oriented import OrientedObjective
@@ -41,6 +40,8 @@ def orientation_rows(
     Returns:
         ``(J_o (3, m), v_o (3,))``, or ``(2, m)`` and ``(2,)`` for an ``axis`` target.
     """
+    from scipy.spatial.transform import Rotation  # here: a position-only start needs no scipy
+
     assert state.R_ee is not None
     w = objective.weight
     Jo = objective.engine.ee_angular_jacobian(state.q, poses)
