@@ -4,7 +4,7 @@
 
 Every run is the first N control steps of ``baornn run --traj circle --lambda 0.005``
 (default 50,001: the whole 50 s path; about 3 s of convergence, where nearly every step is
-accepted, then steady tracking), defaults otherwise, on five worlds:
+accepted, then steady tracking), defaults otherwise, on six worlds:
 
 - ``default``: the shipped iiwa14 and default scene;
 - ``two-obstacles``: the iiwa14 and ``tests/data/two_obstacles.yaml`` (a box and a sphere);
@@ -15,8 +15,14 @@ accepted, then steady tracking), defaults otherwise, on five worlds:
 - ``many links``: PAL's TIAGo (``tests/data/robots/tiago``: 61 collision links, torso, arm
   and a five-finger hand held by the palm rule) on a 4 cm circle around its palm with a 3 cm
   ball beside it (``tests/data/tiago_circle.yaml``, ``tiago_scene.yaml``), from a bent-arm
-  start pose; its mean is also given relative to the default world's (``vs default``: the
-  median over repeats of the two means' ratio, each repeat running both worlds in turn).
+  start pose;
+- ``oriented``: the default world with the tool held down (``circle-down``: the circle with a
+  constant orientation): the cost of the orientation term, side by side with ``default``.
+
+Every world's mean is also given relative to the default world's: ``vs default`` is the
+median over repeats of the two means' ratio (each repeat runs every world in turn), ``cpu vs``
+the same for process CPU time, and ``late vs`` the ratio over the second half of the steps,
+where both runs track (an oriented run converges later, and accepted steps cost more).
 
 Variants, run interleaved in one process (one run of each per repeat and world):
 
@@ -84,6 +90,7 @@ WORLDS: dict[str, dict[str, object]] = {
         "traj": str(DATA / "tiago_circle.yaml"),
         "q0": [0.15, 1.0, 0.3, -1.0, 1.6, 0.5, 0.5, 0.0],
     },
+    "oriented": {"traj": "circle-down"},
 }
 VARIANTS = ("coal", "coal+rec", "fcl+rec", "straightforward")
 
@@ -99,6 +106,7 @@ class TimingSink:
     def __init__(self, inner: StepSink) -> None:
         self.inner = inner
         self.write_step = inner.write_step
+        self.write_orientation = inner.write_orientation
         self._inner_due = inner.frame_due
         self.stamps: list[int] = []
         self._stamp, self._clock = self.stamps.append, time.perf_counter_ns
@@ -114,7 +122,8 @@ class TimingSink:
 
 def experiment(world: str, engine: str, steps: int) -> Experiment:
     """The first ``steps`` steps of the circle with Lambda 0.005 in ``world`` on ``engine``."""
-    overrides = {"traj": "circle", "lambda": 0.005, "engine": engine, **WORLDS[world]}
+    overrides: dict[str, object] = {"traj": "circle", "lambda": 0.005, "engine": engine}
+    overrides.update(WORLDS[world])
     return prepare(load_run_config(None, {**overrides, "duration": (steps - 1) * 0.001}))
 
 
@@ -271,6 +280,13 @@ def measure(
                 base = times["default"][v]
                 ratios = [a.mean() / b.mean() for a, b in zip(runs, base, strict=True)]
                 summary[w][v]["mean_vs_default"] = float(np.median(ratios))
+                # The second half: both runs tracking (an oriented run converges later, and
+                # accepted steps cost more), so the ratio is the per-step cost alone.
+                late = [
+                    a[len(a) // 2 :].mean() / b[len(b) // 2 :].mean()
+                    for a, b in zip(runs, base, strict=True)
+                ]
+                summary[w][v]["late_vs_default"] = float(np.median(late))
                 cpu_ratios = np.array(cpu[w][v]) / np.array(cpu["default"][v])
                 summary[w][v]["cpu_vs_default"] = float(np.median(cpu_ratios))
     return summary, dq
@@ -319,7 +335,7 @@ def main() -> None:
         print(f"\n{world} (final q, straightforward vs coal: max |dq| = {dq[world]:.1e} rad)")
         print(
             f"  {'variant':<16}{'steps':>7}{'mean µs':>10}{'median µs':>11}{'p99 µs':>9}"
-            f"{'steps/s':>9}{'ratio':>8}{'cpu µs':>8}{'vs default':>12}{'cpu vs':>8}"
+            f"{'steps/s':>9}{'ratio':>8}{'cpu µs':>8}{'vs default':>12}{'cpu vs':>8}{'late vs':>9}"
         )
         for name, s in variants.items():
             print(
@@ -328,6 +344,7 @@ def main() -> None:
                 + f"{s['cpu_us']:>8.1f}"
                 + (
                     f"{s['mean_vs_default']:>11.2f}x{s['cpu_vs_default']:>7.2f}x"
+                    f"{s['late_vs_default']:>8.2f}x"
                     if "mean_vs_default" in s
                     else ""
                 )

@@ -26,6 +26,7 @@ def test_bench_runs_every_world_and_variant() -> None:
         "moving ball",
         "self-collision",
         "many links",
+        "oriented",
     }
     for world, variants in worlds.items():
         assert set(variants) == {"coal", "coal+rec", "fcl+rec", "straightforward"}, world
@@ -34,4 +35,6 @@ def test_bench_runs_every_world_and_variant() -> None:
             assert all(math.isfinite(s[k]) and s[k] > 0 for k in ("mean_us", "median_us", "p99_us"))
         assert result["final_q_diff_straightforward_vs_coal_rad"][world] < 1e-9, world
         for s in variants.values():
-            assert math.isfinite(s["mean_vs_default"]) and s["cpu_us"] > 0, world
+            assert (
+                math.isfinite(s["mean_vs_default"]) and s["late_vs_default"] > 0 and s["cpu_us"] > 0
+            ), world

@@ -23,6 +23,7 @@ from baornn_cli.inputs.option_values import (
     STR,
     Parse,
     as_controller,
+    as_ee_offset,
     as_gains,
     as_path,
     as_paths,
@@ -249,6 +250,25 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
         "bool",
         "Look for an SRDF beside the URDF (--no-srdf ignores one).",
         flag="--find-srdf/--no-srdf",
+    ),
+    _opt(
+        "ee_offset",
+        "ee_offset",
+        as_ee_offset,
+        "str",
+        "Tool point and frame in the end-effector link: x,y,z [m],roll,pitch,yaw [rad] "
+        "(the tracked point and, with an orientation, the tracked frame).",
+        metavar="X,Y,Z,R,P,Y",
+        none="the link frame itself",
+    ),
+    _opt(
+        "orientation_weight",
+        "orientation_weight",
+        NUMBER,
+        "float",
+        "Orientation weight w_o > 0 [m/rad] of a trajectory with an orientation "
+        "(the angle times w_o is the 6-D pose error's rotation part; 0.2: 1° weighs 3.5 mm).",
+        metavar="W",
     ),
     _opt(
         "scene",

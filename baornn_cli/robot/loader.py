@@ -13,14 +13,16 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from baornn_cli.cache import cached
 from baornn_cli.errors import ModelError
 from baornn_cli.inputs.resources import default_urdf
+from baornn_cli.inputs.shapes import rpy_matrix
 from baornn_cli.robot.end_effector import EeChoice, choose_ee, prismatic_tail
 from baornn_cli.robot.kinematics import KinematicChain
 from baornn_cli.robot.link_geometry import link_geometry, resolve_mesh
@@ -103,6 +105,25 @@ def _left_out(choice: EeChoice) -> str | None:
     )
 
 
+def _tool_frame(spec: UrdfSpec, ee: int, offset: Sequence[float]) -> UrdfSpec:
+    """``spec`` with a fixed frame ``<ee link>_tcp`` at ``offset`` (x y z roll pitch yaw) in it."""
+    name = f"{spec.links[ee]}_tcp"
+    while name in spec.links:
+        name += "_"
+    T = np.eye(4)
+    T[:3, :3] = rpy_matrix(np.asarray(offset[3:], float))
+    T[:3, 3] = offset[:3]
+    joint = JointSpec(name=f"{name}_joint", type="fixed", parent=spec.links[ee], child=name,
+                      origin=T, axis=np.array([1.0, 0.0, 0.0]), lower=0.0, upper=0.0,
+                      velocity=math.inf, mimic="")  # fmt: skip
+    return dataclasses.replace(
+        spec,
+        links=(*spec.links, name),
+        parent_joint=(*spec.parent_joint, joint),
+        collisions=(*spec.collisions, ()),
+    )
+
+
 def compile_robot(
     spec: UrdfSpec,
     ee_link: str | None = None,
@@ -110,6 +131,7 @@ def compile_robot(
     *,
     semantics: Semantics | None = None,
     srdf_note: str = "",
+    ee_offset: Sequence[float] | None = None,
 ) -> Robot:
     """Build a :class:`Robot` from a parsed URDF (see :func:`load_robot`).
 
@@ -122,7 +144,15 @@ def compile_robot(
             joint is held (at its state value, else 0 clipped into its limits), its state
             is the start pose and its disabled pairs leave the self pairs.
         srdf_note: How the SRDF was found (given, or found beside the URDF), for messages.
+        ee_offset: A tool point and frame on the end effector (see :func:`load_robot`).
     """
+    if ee_offset is not None:
+        base = ee_link
+        if base is None:
+            base = semantics.ee_link if semantics is not None else spec.links[choose_ee(spec).frame]
+        if base in spec.links:
+            spec = _tool_frame(spec, spec.links.index(base), ee_offset)
+            ee_link = spec.links[-1]
     path, names = spec.path, spec.links
     index = {n: i for i, n in enumerate(names)}
     warnings: list[str] = []
@@ -250,6 +280,7 @@ def load_robot(
     group: str | None = None,
     state: str | None = None,
     discover_srdf: bool = True,
+    ee_offset: Sequence[float] | None = None,
 ) -> Robot:
     """Load a robot from a URDF file, and its SRDF if it has one.
 
@@ -267,6 +298,9 @@ def load_robot(
             :func:`~baornn_cli.robot.semantics.resolve`.
         state: SRDF ``group_state`` to start from; None: the first of ready, home, default.
         discover_srdf: Look for an SRDF beside the URDF when ``srdf`` is None.
+        ee_offset: A tool point and frame in the end-effector link, ``x, y, z`` [m] and
+            ``roll, pitch, yaw`` [rad]: it becomes a fixed frame ``<ee link>_tcp`` on that
+            link, and the end effector (``ee_link``, ``ee_frame``). None: the link itself.
 
     The compiled robot is kept in the load cache (:mod:`baornn_cli.cache`), keyed by the
     arguments and validated by the URDF's, SRDF's and meshes' sizes and modification times.
@@ -296,13 +330,38 @@ def load_robot(
             if g.kind == "mesh"
         ]
         semantics = None if srdf is None else resolve(spec, read_srdf(srdf), group, state)
-        robot = compile_robot(spec, ee_link, package_paths, semantics=semantics, srdf_note=note)
+        robot = compile_robot(
+            spec, ee_link, package_paths, semantics=semantics, srdf_note=note, ee_offset=ee_offset
+        )
         return robot, [path, *meshes, *([] if srdf is None else [srdf])]
 
-    args = (
+    args: tuple[object, ...] = (
         str(path.resolve()),
         ee_link,
         tuple(str(Path(p).resolve()) for p in package_paths),
         *(() if srdf is None else (str(srdf.resolve()), group, state, note)),
     )
+    if ee_offset is not None:
+        args += (tuple(float(v) for v in ee_offset),)
     return dataclasses.replace(cached("robot", args, build), urdf_path=path)
+
+
+def load_robot_of(cfg: Mapping[str, Any]) -> Robot:
+    """Load the robot of a run configuration (run-file keys, as a log's metadata records them).
+
+    Args:
+        cfg: The run's resolved configuration (``urdf``, ``ee_link``, ``package_paths``,
+            ``srdf``, ``group``, ``state``, ``find_srdf``, ``ee_offset``; missing keys take
+            their defaults).
+    """
+    srdf = cfg.get("srdf")
+    return load_robot(
+        Path(cfg["urdf"]) if cfg.get("urdf") else None,
+        cfg.get("ee_link"),
+        tuple(Path(p) for p in cfg.get("package_paths") or ()),
+        srdf=Path(srdf) if srdf else None,
+        group=cfg.get("group"),
+        state=cfg.get("state"),
+        discover_srdf=cfg.get("find_srdf", True),
+        ee_offset=cfg.get("ee_offset"),
+    )
