@@ -30,7 +30,7 @@ from baornn_cli.sim.runner import record_run
 GOLDEN = Path(__file__).parent / "data" / "golden_log.json"
 RUNS = {"circle": 1.5, "rectangle": 1.0}
 #: Run-file keys that switch off the features that are on by default (none before them).
-OFF: dict[str, object] = {}
+OFF: dict[str, object] = {"velocity_limits": False}
 
 
 def log_digest(path: Path) -> dict[str, object]:

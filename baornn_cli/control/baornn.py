@@ -18,6 +18,13 @@ freezes the arm); its distance part is reused while ``q_k`` is unchanged and the
 stand still. **Moving obstacles**: one that comes within ``d_min`` of a resting ``q_k`` makes
 ``q_k`` infeasible; an antenna collapsed to it then counts as worse (``g = inf``) and step 5
 keeps any feasible candidate, better or not (the arm gives way; else ``q_k`` stays).
+
+**Velocity and acceleration limits** (:mod:`baornn_cli.control.limits`): the candidate of
+step 4 is first clipped into the step's box (``|q' - q_k| <= s v_max Ts``, and with
+acceleration limits ``|q' - 2 q_k + q_{k-1}| <= A Ts²``), then projected as above, so step 5
+judges the step the arm would execute. The antennae are virtual and are not clipped. With
+acceleration limits, holding still after a fast step would break the bound: a rejected step
+then brakes (the point of the box nearest ``q_k``), if that point is feasible.
 """
 
 from __future__ import annotations
@@ -28,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from baornn_cli.control.base import StepOutput
+from baornn_cli.control.limits import Limits, StepLimiter
 from baornn_cli.control.objective import Objective, State
 from baornn_cli.errors import ConfigError
 
@@ -62,9 +70,19 @@ class Baornn:
     """The BAORNN controller. Knows an objective and joint limits, not a robot."""
 
     name = "baornn"
+    applies_limits = True  # the candidate goes through the run's limits (module docstring)
 
-    def __init__(self, objective: Objective, gains: BaornnGains, rng: np.random.Generator):
-        """Create the controller; ``rng`` gives the directions, the only randomness used."""
+    def __init__(
+        self,
+        objective: Objective,
+        gains: BaornnGains,
+        rng: np.random.Generator,
+        limits: Limits | None = None,
+    ):
+        """Create the controller; ``rng`` gives the directions, the only randomness used.
+
+        ``limits``: the run's velocity and acceleration limits; None: position limits only.
+        """
         self.objective = objective
         self.gains = gains
         self.rng = rng
@@ -72,6 +90,16 @@ class Baornn:
         self._moving = getattr(objective, "moving", False)  # obstacles move: no state lasts
         self._directions = np.zeros((0, len(objective.lower)))  # drawn ahead, in draw order
         self._margin: tuple[np.ndarray | None, float] = (None, 0.0)  # a q's distance to a limit
+        self._limits = limits if limits is not None and limits.active else None
+        self._limiter: StepLimiter | None = None  # acceleration limits: the previous step
+        self._free = -1.0  # a candidate step of at most this size needs no clip [rad]
+        if self._limits is not None:
+            if self._limits.accel is not None:
+                self._limiter = StepLimiter(self._limits)
+            elif gains.iterations == 1:  # velocity limits alone: below the smallest bound
+                self._free = self._limits.free_step
+        self._box: tuple[np.ndarray, np.ndarray] | None = None  # this step's box, when needed
+        self._q_k = np.zeros(0)  # the configuration this step started from
 
     def step(self, q: np.ndarray, x_ref: np.ndarray, xdot_ref: np.ndarray) -> StepOutput:
         """Run ``iterations`` search iterations against the reference of this step.
@@ -84,13 +112,47 @@ class Baornn:
         state = self._state  # the one cache: an unchanged configuration in a still scene
         if state is None or state.q is not q or self._moving:
             state = self.objective.state(q)
+        if self._limits is not None:
+            self._q_k = q
+            self._box = None if self._limiter is None else self._limiter.start(q)
         accepted, g, lam, delta = False, 0.0, 0.0, 0.0
         x = x_ref.tolist()  # three floats: the objective's tracking term is one math.dist
         for _ in range(self.gains.iterations):
             state, moved, g, lam, delta = self._iterate(state, x)
             accepted |= moved
+        if not accepted and self._limiter is not None:
+            state, g = self._brake(state, x, g)
+            self._state = state
+            return StepOutput(state.q, False, g, lam, delta, state)
         self._state = state
         return StepOutput(state.q if accepted else q, accepted, g, lam, delta, state)
+
+    def _clip_step(self, q: np.ndarray, delta: float) -> np.ndarray:
+        """Clip a candidate (in place) into this step's velocity/acceleration box."""
+        if delta <= self._free:  # no joint can leave the velocity box
+            return q
+        box = self._box
+        if box is None:  # velocity limits only: the box of q_k, made when first needed
+            assert self._limits is not None
+            step = self._limits.step
+            box = self._box = (self._q_k - step, self._q_k + step)
+        return np.clip(q, box[0], box[1], out=q)
+
+    def _brake(self, state: State, x_ref: list[float], g: float) -> tuple[State, float]:
+        """A rejected step under acceleration limits: the box's point nearest ``q_k``.
+
+        Returns that point's state and ``g`` if it is feasible (or ``q_k`` is in the box),
+        else ``state`` and ``g`` unchanged (the distance constraint wins over the bound).
+        """
+        assert self._box is not None
+        q = np.clip(state.q, self._box[0], self._box[1])
+        if np.array_equal(q, state.q):
+            return state, g
+        np.clip(q, self.objective.lower, self.objective.upper, out=q)
+        braked = self.objective.state(q)
+        if not braked.feasible:
+            return state, g
+        return braked, self.objective.value(braked, x_ref)
 
     def _iterate(self, state: State, x_ref: list[float]) -> tuple[State, bool, float, float, float]:
         """One search iteration (eqs. 14–21): ``(state, moved, g, lambda_k, delta_k)``."""
@@ -110,7 +172,10 @@ class Baornn:
         direction = 1.0 if g_l > g_r else -1.0 if g_l < g_r else 0.0  # sign(g_L - g_R)
         if lam == 0.0 or direction == 0.0:  # no step, a tie, or both antennae in contact
             return state, False, g_k, lam, delta
-        candidate = self._project(state, state.q - (delta * direction) * b, clip)
+        q_c = state.q - (delta * direction) * b
+        if self._limits is not None:
+            q_c = self._clip_step(q_c, delta)
+        candidate = self._project(state, q_c, clip)
         g_c = obj.value(candidate, x_ref)
         if candidate is not state and (g_c < g_k or not state.feasible):  # (21)
             return candidate, True, g_c, lam, delta

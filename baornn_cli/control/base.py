@@ -9,6 +9,7 @@ from typing import Any, NamedTuple, Protocol
 
 import numpy as np
 
+from baornn_cli.control.limits import Limits
 from baornn_cli.control.objective import Objective, State
 from baornn_cli.inputs.config import ControllerParams
 
@@ -65,6 +66,10 @@ class Setup(NamedTuple):
         gains: The controller's ``gains`` dataclass filled from the run's ``--gain NAME=VALUE``
             / ``gains:`` values (unspecified gains keep their defaults); None for a
             controller without gains (see :class:`ControllerClass`).
+        limits: The feasible set of the executed step (position, velocity, acceleration;
+            :class:`~baornn_cli.control.limits.Limits`). A controller that applies it itself
+            says so with ``applies_limits = True``; otherwise the run loop clips its steps
+            into the velocity box.
     """
 
     objective: Objective
@@ -72,6 +77,7 @@ class Setup(NamedTuple):
     rng: np.random.Generator
     params: ControllerParams
     gains: Any
+    limits: Limits | None = None
 
 
 class ControllerClass(Protocol):

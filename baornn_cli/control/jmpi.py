@@ -8,8 +8,9 @@ with no obstacle avoidance. ``J⁺`` is the Moore–Penrose inverse; singular va
 ``sigma_cutoff`` count as zero, so the exactly singular home pose of the iiwa (arm straight
 up, rank 1) moves along the one direction it can. Joint limits by clamping (Baerlocher and
 Boulic 2004): a joint that would overshoot is stopped on its limit and the task re-solved
-with the remaining joints. ``qdot`` is then scaled uniformly into the URDF velocity limits
-(direction kept).
+with the remaining joints. ``qdot`` is then scaled uniformly into the run's velocity limits
+(``velocity_scale`` times the URDF's; direction kept) and the step projected onto the run's
+limits (:mod:`~baornn_cli.control.limits`; this clips only with acceleration limits).
 
 ``jmpi-nullspace`` adds Maciejewski and Klein's (1985) obstacle-avoidance term for the
 closest link, restricted to the normal direction. With ``J_n = nᵀ J_o`` the distance rate
@@ -38,9 +39,11 @@ import numpy as np
 
 from baornn_cli.control.base import StepOutput
 from baornn_cli.control.gains import check_ranges
+from baornn_cli.control.limits import Limits
 from baornn_cli.control.objective import Objective, State
 from baornn_cli.control.velocity import (
     adaptive_damping,
+    baseline_limits,
     integrate,
     pseudoinverse,
     scale_to_limits,
@@ -106,18 +109,23 @@ class Jmpi:
     """Closed-loop inverse kinematics with the Jacobian pseudo-inverse; no avoidance."""
 
     name = "jmpi"
+    applies_limits = True
 
-    def __init__(self, objective: Objective, gains: JmpiGains, ts: float) -> None:
+    def __init__(
+        self, objective: Objective, gains: JmpiGains, ts: float, limits: Limits | None = None
+    ) -> None:
         """Create the controller.
 
         Args:
             objective: Objective bound to the robot (FK, Jacobians, limits).
             gains: Gains.
             ts: Sampling period [s].
+            limits: The run's limits; None: the URDF's velocity limits.
         """
         self.objective = objective
         self.gains = gains
         self.ts = ts
+        self.limiter = baseline_limits(objective, ts, limits)
 
     def _pinv(self, J: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         p = pseudoinverse(J, self.gains.sigma_cutoff)
@@ -164,8 +172,9 @@ class Jmpi:
                 break
             fixed[over] = (np.clip(q_next[over], lower[over], upper[over]) - q[over]) / ts
             active &= ~over
-        qdot = scale_to_limits(qdot, obj.engine.robot.velocity)
-        return integrate(obj, q, qdot, ts, err)
+        qdot = scale_to_limits(qdot, self.limiter.limits.velocity)
+        self.limiter.start(q)
+        return integrate(self.limiter, q, qdot, ts, err)
 
 
 class JmpiNullspace(Jmpi):
@@ -173,7 +182,13 @@ class JmpiNullspace(Jmpi):
 
     name = "jmpi-nullspace"
 
-    def __init__(self, objective: Objective, gains: NullspaceGains, ts: float) -> None:
+    def __init__(
+        self,
+        objective: Objective,
+        gains: NullspaceGains,
+        ts: float,
+        limits: Limits | None = None,
+    ) -> None:
         """Create the controller.
 
         Args:
@@ -181,8 +196,9 @@ class JmpiNullspace(Jmpi):
                 where the avoidance term reaches full strength.
             gains: Gains.
             ts: Sampling period [s].
+            limits: The run's limits; None: the URDF's velocity limits.
         """
-        super().__init__(objective, JmpiGains(gains.K, gains.sigma_cutoff), ts)
+        super().__init__(objective, JmpiGains(gains.K, gains.sigma_cutoff), ts, limits)
         self.ns = gains
         self.dmin = objective.params.dmin
         self._span = max(gains.d_influence - self.dmin, 1e-9)

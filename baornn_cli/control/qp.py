@@ -6,8 +6,10 @@ Each control step solves, for the joint velocity ``qdot`` [rad/s or m/s]::
     s.t.  max(-qdot_max, gamma (q- - q)/Ts) ≤ qdot ≤ min(qdot_max, gamma (q+ - q)/Ts)
           -n_iᵀ J_i qdot ≤ xi (d_i - d_s) / (d_infl - d_s)      for each link i with d_i < d_infl
 
-then integrates ``q_{k+1} = clip(q_k + Ts qdot, q-, q+)``. ``J`` is the end-effector position
-Jacobian, ``qdot_max`` the URDF velocity limits. For link i, ``n_i`` is the unit vector from
+then integrates ``q_{k+1} = P_Omega(q_k + Ts qdot)`` (the run's limits,
+:mod:`~baornn_cli.control.limits`). ``J`` is the end-effector position Jacobian, ``qdot_max``
+the run's velocity limits (``velocity_scale`` times the URDF's; none with velocity limits off),
+the same ones every controller's step is clipped to. For link i, ``n_i`` is the unit vector from
 the obstacle witness point to the link witness point and ``J_i`` the position Jacobian of the
 link witness point, so ``n_iᵀ J_i qdot`` is the distance rate ``ḋ_i`` and the inequality is
 the velocity damper ``ḋ_i ≥ -xi (d_i - d_s)/(d_infl - d_s)`` (Faverjon–Tournassoud; NEO):
@@ -38,8 +40,9 @@ import numpy as np
 
 from baornn_cli.control.base import StepOutput
 from baornn_cli.control.gains import check_ranges
+from baornn_cli.control.limits import Limits
 from baornn_cli.control.objective import Objective, State
-from baornn_cli.control.velocity import integrate, task_velocity, witness
+from baornn_cli.control.velocity import baseline_limits, integrate, task_velocity, witness
 
 _UNBOUNDED = 1e6  # stands in for an infinite velocity bound [rad/s or m/s]
 
@@ -85,9 +88,15 @@ class Qp:
     """Tracking QP with joint position/velocity limits and link–obstacle velocity dampers."""
 
     name = "qp"
+    applies_limits = True
 
     def __init__(
-        self, objective: Objective, gains: QpGains, ts: float, solver: str = SOLVER
+        self,
+        objective: Objective,
+        gains: QpGains,
+        ts: float,
+        solver: str = SOLVER,
+        limits: Limits | None = None,
     ) -> None:
         """Create the controller.
 
@@ -97,6 +106,7 @@ class Qp:
             gains: Gains.
             ts: Sampling period [s].
             solver: qpsolvers backend name.
+            limits: The run's limits; None: the URDF's velocity limits.
         """
         import qpsolvers  # deferred: only QP runs pay for importing it
 
@@ -105,6 +115,7 @@ class Qp:
         self.gains = gains
         self.ts = ts
         self.solver = solver
+        self.limiter = baseline_limits(objective, ts, limits)
         self.d_s = objective.params.dmin + gains.margin
         self._span = max(gains.d_influence - self.d_s, 1e-9)
         m = objective.engine.robot.n_joints
@@ -150,9 +161,14 @@ class Qp:
         state = obj.state(q)
         poses = obj.engine.poses(q)  # one FK for every Jacobian of the step
         J, v, err = task_velocity(obj, state, x_ref, xdot_ref, g.K, poses)
-        vmax = obj.engine.robot.velocity
+        vmax = self.limiter.limits.velocity
         lb = np.maximum(-vmax, g.limit_gain * (obj.lower - q) / ts)
         ub = np.minimum(vmax, g.limit_gain * (obj.upper - q) / ts)
+        lo, hi = self.limiter.start(q)  # with acceleration limits, a box around q_k + dq_prev
+        lb, ub = (
+            np.minimum(np.maximum(lb, (lo - q) / ts), ub),
+            np.maximum(np.minimum(ub, (hi - q) / ts), lb),
+        )
         lb, ub = np.maximum(lb, -_UNBOUNDED), np.minimum(ub, _UNBOUNDED)  # continuous joints
         damp = self.dampers(state, poses)
         G, h = damp if damp is not None else (None, None)
@@ -162,4 +178,4 @@ class Qp:
         if qdot is None:
             self.failures += 1
             return StepOutput(q, False, err, 0.0, 0.0)
-        return integrate(obj, q, qdot, ts, err)
+        return integrate(self.limiter, q, qdot, ts, err)

@@ -21,6 +21,7 @@ from baornn_cli.control.baornn import Baornn, BaornnGains
 from baornn_cli.control.base import Controller, Setup
 from baornn_cli.control.gains import build_gains, gain_names
 from baornn_cli.control.jmpi import Jmpi, JmpiGains, JmpiNullspace, NullspaceGains
+from baornn_cli.control.limits import applies_limits
 from baornn_cli.control.objective import Objective
 from baornn_cli.control.plugins import installed, is_spec, load_entry_point, load_spec
 from baornn_cli.control.qp import Qp, QpGains
@@ -40,12 +41,15 @@ class ControllerEntry:
         summary: One line for ``baornn run --help``.
         gains: Its gains dataclass (the names ``--gain`` accepts), or None: no gains.
         build: Builds the controller for one run.
+        applies_limits: Its steps go through the run's limits itself (so it can honour
+            acceleration limits; see :mod:`baornn_cli.control.limits`).
     """
 
     name: str
     summary: str
     gains: type | None
     build: Callable[[Setup], Controller]
+    applies_limits: bool = True
 
     @property
     def gain_names(self) -> tuple[str, ...]:
@@ -56,7 +60,10 @@ class ControllerEntry:
 def _baornn(s: Setup) -> Controller:
     p = s.params
     return Baornn(
-        s.objective, BaornnGains(p.c1, p.c2, p.iterations, p.antenna_from_tracking), s.rng
+        s.objective,
+        BaornnGains(p.c1, p.c2, p.iterations, p.antenna_from_tracking),
+        s.rng,
+        s.limits,
     )
 
 
@@ -68,19 +75,19 @@ CONTROLLERS: dict[str, ControllerEntry] = {
         "jmpi",
         "Jacobian pseudoinverse tracking, no avoidance",
         JmpiGains,
-        lambda s: Jmpi(s.objective, s.gains, s.ts),
+        lambda s: Jmpi(s.objective, s.gains, s.ts, s.limits),
     ),
     "jmpi-nullspace": ControllerEntry(
         "jmpi-nullspace",
         "pseudoinverse with obstacle avoidance in the null space",
         NullspaceGains,
-        lambda s: JmpiNullspace(s.objective, s.gains, s.ts),
+        lambda s: JmpiNullspace(s.objective, s.gains, s.ts, s.limits),
     ),
     "qp": ControllerEntry(
         "qp",
         "velocity QP with distance constraints",
         QpGains,
-        lambda s: Qp(s.objective, s.gains, s.ts),
+        lambda s: Qp(s.objective, s.gains, s.ts, limits=s.limits),
     ),
 }
 """The built-in controllers by name; ``baornn`` (the paper's method) is the default."""
@@ -118,7 +125,8 @@ def resolve(spec: str, where: str = "controller") -> ControllerEntry:
         raise ConfigError(f"{where}: {spec}: its gains attribute must be a dataclass or None")
     doc = (cls.__doc__ or "").strip().splitlines()
     build: Callable[[Setup], Controller] = cls.from_setup  # type: ignore[attr-defined]
-    return ControllerEntry(spec, doc[0] if doc else cls.__name__, gains, build)
+    aware = applies_limits(cls)
+    return ControllerEntry(spec, doc[0] if doc else cls.__name__, gains, build, aware)
 
 
 def check_gains(
@@ -160,7 +168,8 @@ def _checked(config: RunConfig) -> tuple[ControllerEntry, Any]:
 def setup(exp: Experiment, objective: Objective, gains: Any) -> Setup:
     """Return the :class:`Setup` controllers of ``exp`` are built from."""
     cfg = exp.config
-    return Setup(objective, cfg.ts, np.random.default_rng(cfg.seed), cfg.params, gains)
+    rng = np.random.default_rng(cfg.seed)
+    return Setup(objective, cfg.ts, rng, cfg.params, gains, exp.limits())
 
 
 def make_controller(exp: Experiment, objective: Objective) -> Controller:

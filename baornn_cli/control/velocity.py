@@ -3,8 +3,10 @@
 The baselines (:mod:`~baornn_cli.control.jmpi`, :mod:`~baornn_cli.control.qp`) are
 resolved-rate controllers: each step they compute a joint velocity ``qdot`` [rad/s or m/s]
 from the end-effector position Jacobian of our own kinematics and integrate it over one
-sampling period, ``q_{k+1} = clip(q_k + Ts qdot, q-, q+)``. Geometry (the end effector, link
-distances, witness points, Jacobians) comes from the objective's engine, as for BAORNN.
+sampling period, ``q_{k+1} = P_Omega(q_k + Ts qdot)``: clipped into the run's velocity (and
+acceleration) box, then the position limits (:mod:`~baornn_cli.control.limits`). Geometry
+(the end effector, link distances, witness points, Jacobians) comes from the objective's
+engine, as for BAORNN.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from baornn_cli.control.base import StepOutput
+from baornn_cli.control.limits import Limits, StepLimiter
 from baornn_cli.control.objective import Objective, State
 
 
@@ -114,13 +117,20 @@ def scale_to_limits(qdot: np.ndarray, velocity: np.ndarray) -> np.ndarray:
     return qdot / ratio if ratio > 1.0 else qdot
 
 
+def baseline_limits(objective: Objective, ts: float, limits: Limits | None) -> StepLimiter:
+    """The limiter of a baseline: the run's ``limits``, or None: the URDF's (scale 1)."""
+    if limits is None:
+        limits = Limits(objective.lower, objective.upper, ts, objective.engine.robot.velocity)
+    return StepLimiter(limits)
+
+
 def integrate(
-    objective: Objective, q: np.ndarray, qdot: np.ndarray, ts: float, error: float
+    limiter: StepLimiter, q: np.ndarray, qdot: np.ndarray, ts: float, error: float
 ) -> StepOutput:
-    """Integrate ``qdot`` over one period, clamping positions into the joint limits.
+    """Integrate ``qdot`` over one period and project the step onto the run's limits.
 
     Args:
-        objective: Owns the joint limits.
+        limiter: The run's limits, started at ``q`` (:meth:`StepLimiter.start`).
         q: Current joint positions, shape (m,).
         qdot: Commanded joint velocity, shape (m,).
         ts: Sampling period [s].
@@ -128,10 +138,10 @@ def integrate(
 
     Returns:
         The step; ``q`` is the input object itself when nothing moved, ``step_size`` is the
-        realised ``||q_{k+1} - q_k||`` (``||qdot|| Ts`` unless a position limit clamped it),
+        realised ``||q_{k+1} - q_k||`` (``||qdot|| Ts`` unless a limit clipped it),
         ``antenna_length`` is 0.
     """
-    q_next = np.clip(q + ts * qdot, objective.lower, objective.upper)
+    q_next = limiter.clip(q + ts * qdot)
     dq = q_next - q
     size = math.sqrt(float(dq @ dq))
     if size == 0.0:

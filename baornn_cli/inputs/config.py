@@ -26,6 +26,7 @@ from typing import Any
 
 from baornn_cli.errors import ConfigError
 from baornn_cli.inputs.config_fields import FieldError, validate_fields
+from baornn_cli.inputs.option_values import as_accel
 from baornn_cli.inputs.run_options import OPTION_OF_KEY, RUN_OPTIONS, flag_name
 from baornn_cli.inputs.userfiles import as_mapping, read_yaml
 
@@ -109,6 +110,11 @@ class RunConfig:
         engine: Geometry engine, one of :data:`ENGINES`.
         self_collision: Also keep the arm's non-adjacent links apart (link–link pairs).
         dself_min: Minimum link–link distance [m] with ``self_collision``, ≥ 0.
+        velocity_limits: Clip every executed step to ``velocity_scale`` times the URDF's
+            joint velocity limits (:mod:`baornn_cli.control.limits`); False: the paper's runs.
+        velocity_scale: Fraction of the URDF's velocity limits enforced, in (0, 1].
+        accel_limits: Joint acceleration limits [rad/s² or m/s²]: one value for every joint
+            or one per joint (checked against the robot by the run); None: none.
         origins: Where each value was set, by run-file key: the message prefix naming it
             (``"command line: --dmin"``, ``"run.yaml: dmin"``); keys left at their
             defaults are absent. Not part of the config's value (ignored by ``==``).
@@ -131,6 +137,9 @@ class RunConfig:
     engine: str = "coal"
     self_collision: bool = False
     dself_min: float = 0.005
+    velocity_limits: bool = True
+    velocity_scale: float = 1.0
+    accel_limits: tuple[float, ...] | None = None
     origins: Mapping[str, str] = field(default_factory=dict, compare=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -153,6 +162,9 @@ class RunConfig:
                 )
             object.__setattr__(self, "q0", tuple(float(v) for v in q0))
         object.__setattr__(self, "package_paths", tuple(Path(p) for p in self.package_paths))
+        if self.accel_limits is not None:
+            accel = as_accel(self.accel_limits, "RunConfig: accel_limits", None)
+            object.__setattr__(self, "accel_limits", accel)
         if not isinstance(self.params, ControllerParams):
             raise FieldError("RunConfig", "params", "expected ControllerParams")
         validate_fields(self)
@@ -283,7 +295,7 @@ def run_command(config: RunConfig) -> list[str]:
             argv += [a for name, v in value.items() for a in (opt.flag, f"{name}={v!r}")]
         elif key == "package_paths":
             argv += [a for p in value for a in (opt.flag, p)]
-        elif key == "q0":
+        elif key in ("q0", "accel_limits"):
             argv += [opt.flag, ",".join(repr(v) for v in value)]
         else:
             argv += [opt.flag, repr(value) if isinstance(value, float) else str(value)]

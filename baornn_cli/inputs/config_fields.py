@@ -46,6 +46,7 @@ RANGES: dict[str, tuple[Callable[[Any], bool], str]] = {
     "seed": (lambda v: v >= 0, "integer ≥ 0"),
     "duration": (lambda v: v is None or v >= 0, "duration ≥ 0 [s], or null for the whole path"),
     "dself_min": (lambda v: v >= 0, "dself_min ≥ 0 [m]"),
+    "velocity_scale": (lambda v: 0 < v <= 1, "0 < velocity_scale ≤ 1"),
 }
 """Field -> (predicate, allowed-range text). Ints and bools are checked by type."""
 

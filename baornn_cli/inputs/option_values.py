@@ -9,6 +9,7 @@ file's directory) when it is given. The rows of
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -22,12 +23,14 @@ __all__ = [
     "NUMBER",
     "STR",
     "Parse",
+    "as_accel",
     "as_controller",
     "as_gains",
     "as_path",
     "as_paths",
     "as_q0",
     "as_traj",
+    "as_velocity_scale",
 ]
 
 _E = ConfigError
@@ -103,3 +106,40 @@ def as_paths(value: Any, where: str, base: Path | None) -> tuple[Path, ...]:
     """One path or a list of them (see :func:`as_path`)."""
     items = value if isinstance(value, list | tuple) else [value]
     return tuple(as_path(v, f"{where}[{i}]", base) for i, v in enumerate(items))
+
+
+def as_velocity_scale(value: Any, where: str, base: Path | None) -> float:
+    """The velocity scale: a number in (0, 1] (NaN and infinity are not)."""
+    allowed = "(allowed: a number in (0, 1], the fraction of the URDF's velocity limits)"
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise _E(f"{where}: expected a number, got {value!r} {allowed}")
+    if not (math.isfinite(value) and 0 < value <= 1):
+        raise _E(f"{where}: {value!r} is out of range {allowed}")
+    return float(value)
+
+
+def as_accel(value: Any, where: str, base: Path | None) -> tuple[float, ...]:
+    """Acceleration limits: one number or one per joint (a list, or comma-separated text).
+
+    Each is finite and > 0 [rad/s²]; the count is checked against the robot by the run.
+    """
+    allowed = "(allowed: numbers > 0 [rad/s²], one for every joint or one per joint)"
+    items: Any = value
+    if isinstance(value, str):
+        items = value.replace(",", " ").split()
+        try:
+            items = [float(v) for v in items]
+        except ValueError:
+            raise _E(f"{where}: expected numbers, got {value!r} {allowed}") from None
+    elif not isinstance(value, list | tuple):
+        items = [value]
+    if not items:
+        raise _E(f"{where}: no value {allowed}")
+    out = []
+    for v in items:
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            raise _E(f"{where}: expected a number, got {v!r} {allowed}")
+        if not (math.isfinite(v) and v > 0):
+            raise _E(f"{where}: {v!r} is out of range {allowed}")
+        out.append(float(v))
+    return tuple(out)

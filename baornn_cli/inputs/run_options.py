@@ -22,12 +22,14 @@ from baornn_cli.inputs.option_values import (
     NUMBER,
     STR,
     Parse,
+    as_accel,
     as_controller,
     as_gains,
     as_path,
     as_paths,
     as_q0,
     as_traj,
+    as_velocity_scale,
 )
 
 __all__ = ["OPTION_OF_KEY", "RUN_OPTIONS", "RunOption", "flag_name"]
@@ -196,6 +198,32 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
         "float",
         "Minimum link-link distance [m] with --self-collision, ≥ 0.",
         metavar="M",
+    ),
+    _opt(
+        "velocity_limits",
+        "velocity_limits",
+        BOOL,
+        "bool",
+        "Clip every executed step to the URDF's joint velocity limits (off: the paper's runs).",
+    ),
+    _opt(
+        "velocity_scale",
+        "velocity_scale",
+        as_velocity_scale,
+        "float",
+        "Fraction of the URDF's velocity limits enforced, in (0, 1].",
+        metavar="S",
+    ),
+    _opt(
+        "accel_limits",
+        "accel_limits",
+        as_accel,
+        "str",
+        "Joint acceleration limit [rad/s²], one for every joint or one per joint: bounds "
+        "|q_k+1 - 2 q_k + q_k-1| ≤ A Ts².",
+        flag="--accel-limit",
+        metavar="A|A1,A2,...",
+        none="none",
     ),
     _opt(
         "urdf",

@@ -18,6 +18,7 @@ from typing import Protocol
 import numpy as np
 
 from baornn_cli.control.base import Controller
+from baornn_cli.control.limits import Limits, StepLimiter, applies_limits
 from baornn_cli.control.objective import Objective, ObjectiveParams
 from baornn_cli.control.registry import check_controller, make_controller
 from baornn_cli.geometry.engine import Engine, pose_transforms
@@ -31,6 +32,7 @@ from baornn_cli.robot.loader import load_robot
 from baornn_cli.robot.model import Robot
 from baornn_cli.robot.workspace import workspace
 from baornn_cli.sim.checks import check_start, start_configuration, unit_warnings
+from baornn_cli.sim.limit_checks import check_limits, limit_step
 from baornn_cli.sim.runstats import RunStats
 
 #: Control steps whose reference is sampled at once (bounded memory on long runs).
@@ -119,6 +121,11 @@ class Experiment:
         )
         return Objective(self.engine, params)
 
+    def limits(self) -> Limits:
+        """The feasible set of this experiment's executed steps (robot limits, run options)."""
+        r = self.robot
+        return Limits.of_run(r.lower, r.upper, r.velocity, self.config)
+
 
 def prepare(config: RunConfig) -> Experiment:
     """Load and validate the robot, scene, trajectory and start pose of a run.
@@ -133,9 +140,10 @@ def prepare(config: RunConfig) -> Experiment:
         InfeasibleError: The start pose collides or is closer than ``dmin`` (obstacles at
             t = 0), or with self-collision a self pair is closer than ``dself_min``.
     """
-    check_controller(config)  # names the key or flag that set a bad controller or gain
+    entry = check_controller(config)  # names the key or flag that set a bad controller or gain
     warnings: list[str] = []  # checks that do not stop the run append one line each
     robot = load_robot(config.urdf, config.ee_link, config.package_paths)
+    warnings += check_limits(config, robot, entry.applies_limits)
     scene = load_scene(config.scene)
     engine = make_engine(config.engine, robot, scene, self_collision=config.self_collision)
     trajectory = load_trajectory(config.traj)
@@ -201,6 +209,8 @@ def simulate(
     engine = exp.engine
     if controller is None:
         controller = make_controller(exp, objective)
+    limits = exp.limits()  # a controller that does not apply them has its steps clipped here
+    limiter = None if applies_limits(controller) or not limits.active else StepLimiter(limits)
     x_ref_all = xdot_ref_all = np.zeros((0, 3))
     t_all: list[float] = []
     x_list: list[list[float]] = []
@@ -237,6 +247,8 @@ def simulate(
         c0 = perf()
         out = controller.step(q, x_ref, xdot_ref_all[i])
         compute_us = (perf() - c0) * 1e-3
+        if limiter is not None:
+            out = limit_step(limiter, q, out)
         if out.q is not q:  # a step that did not move keeps its state and distances
             q, moved = out.q, True
             state = out.state if out.state is not None else objective.state(q)
