@@ -17,13 +17,16 @@ Fields in wire order::
     3 q packed double       8 link_distances packed 13 compute_us double
     4 x_ref packed (3)      9 objective double      14 obstacle_distances packed (O)
     5 x_ee packed (3)      10 accepted bool         15 self_distance double
+                                                    16 qdot packed (m) [rad/s]
 
 ``obstacle_distances`` holds one distance per obstacle (the minimum over the links and the
 obstacle's convex parts, in the order of the run metadata's ``obstacle_names``; absent, as
 the official serializer leaves an empty packed field, when the scene has no obstacles).
 ``self_distance`` is the minimum over the self-collision pairs, **+inf when self-collision
 is off** (the minimum over no pairs). Logs written before these fields decode with an empty
-``obstacle_distances`` and a NaN ``self_distance``.
+``obstacle_distances`` and a NaN ``self_distance``. ``qdot`` is the executed joint velocity
+``(q_k - q_{k-1}) / Ts`` (``q_{-1}``: the start pose), written only with velocity limits on
+(absent, so the log is the paper setting's to the bit, with ``--no-velocity-limits``).
 
 Only this module, the step codec (:mod:`~baornn_cli.runlog.step_encode`,
 :mod:`~baornn_cli.runlog.step_decode`) and the recorder modules touch protobuf types.
@@ -60,6 +63,7 @@ STEP_FIELDS: tuple[tuple[str, int, int, bool], ...] = (
     ("compute_us", 13, _D.TYPE_DOUBLE, False),
     ("obstacle_distances", 14, _D.TYPE_DOUBLE, True),
     ("self_distance", 15, _D.TYPE_DOUBLE, False),
+    ("qdot", 16, _D.TYPE_DOUBLE, True),
 )
 
 

@@ -19,8 +19,13 @@ from baornn_cli.runlog.step_encode import packed_len
 __all__ = ["decode_steps"]
 
 
-def _body_dtype(n_joints: int, n_links: int, n_obstacles: int) -> tuple[np.dtype, dict[str, int]]:
-    """Return the packed dtype of a :class:`StepEncoder` body and its expected tag bytes."""
+def _body_dtype(
+    n_joints: int, n_links: int, n_obstacles: int, qdot: bool = False
+) -> tuple[np.dtype, dict[str, int]]:
+    """Return the packed dtype of a :class:`StepEncoder` body and its expected tag bytes.
+
+    ``qdot``: the body ends with field 16 (two tag bytes), as with velocity limits on.
+    """
     lq = "u1" if 8 * n_joints < 0x80 else "<u2"
     ll = "u1" if 8 * n_links < 0x80 else "<u2"
     lo = "u1" if 8 * n_obstacles < 0x80 else "<u2"
@@ -38,9 +43,10 @@ def _body_dtype(n_joints: int, n_links: int, n_obstacles: int) -> tuple[np.dtype
         ("link_distances", 0x42, (ll, len_l, n_links)), ("objective", 0x49, None),
         ("accepted", 0x50, "bool"), ("antenna_length", 0x59, None), ("step_size", 0x61, None),
         ("compute_us", 0x69, None), *obst, ("self_distance", 0x79, None),
+        *((("qdot", 0x0182, (lq, len_q, n_joints)),) if qdot else ()),
     )  # fmt: skip
     for name, tag, kind in layout:
-        fields.append((f"tag_{name}", "u1"))
+        fields.append((f"tag_{name}", "u1" if tag < 0x100 else "<u2"))
         tags[f"tag_{name}"] = tag
         if kind is None:
             fields.append((name, "<f8"))
@@ -55,10 +61,10 @@ def _body_dtype(n_joints: int, n_links: int, n_obstacles: int) -> tuple[np.dtype
 
 
 def _decode_fixed(
-    payloads: list[bytes], n_joints: int, n_links: int, n_obstacles: int
+    payloads: list[bytes], n_joints: int, n_links: int, n_obstacles: int, qdot: bool = False
 ) -> dict[str, np.ndarray] | None:
     """Vectorised decode of payloads in exactly the :class:`StepEncoder` layout, else None."""
-    dtype, tags = _body_dtype(n_joints, n_links, n_obstacles)
+    dtype, tags = _body_dtype(n_joints, n_links, n_obstacles, qdot)
     n = len(payloads)
     lengths = np.fromiter(map(len, payloads), np.int64, n)
     rows = np.empty(n, dtype)
@@ -83,10 +89,12 @@ def _decode_fixed(
             return None
     if (rows["accepted"] > 1).any():
         return None
-    names = [f for f, *_ in STEP_FIELDS[1:] if n_obstacles or f != "obstacle_distances"]
+    names = [f for f, *_ in STEP_FIELDS[1:] if f in (dtype.names or ())]
     cols = {name: np.ascontiguousarray(rows[name]) for name in names}
     if not n_obstacles:
         cols["obstacle_distances"] = np.zeros((n, 0))
+    if not qdot:
+        cols["qdot"] = np.zeros((n, 0))
     cols["accepted"] = cols["accepted"].astype(np.bool_)
     cols["step"] = step
     return cols
@@ -110,13 +118,15 @@ def decode_steps(
 
     Returns:
         Columns by field name: scalars shape (N,), ``q`` (N, m), ``x_ref``/``x_ee``
-        (N, 3), ``link_distances`` (N, L), ``obstacle_distances`` (N, O);
+        (N, 3), ``link_distances`` (N, L), ``obstacle_distances`` (N, O), ``qdot`` (N, m)
+        where every message has it, else (N, 0);
         ``self_distance`` NaN where a message has none (a log from before the field).
 
     """
-    fast = _decode_fixed(payloads, n_joints, n_links, n_obstacles) if payloads else None
-    if fast is not None:
-        return fast
+    for qdot in (False, True):  # field 16 is written with velocity limits on
+        fast = _decode_fixed(payloads, n_joints, n_links, n_obstacles, qdot) if payloads else None
+        if fast is not None:
+            return fast
     cls = step_message_class()
     n = len(payloads)
     cols: dict[str, np.ndarray] = {
@@ -134,6 +144,7 @@ def decode_steps(
     step, accepted = cols["step"], cols["accepted"]
     q, x_ref, x_ee, link_d = cols["q"], cols["x_ref"], cols["x_ee"], cols["link_distances"]
     obst_d = cols["obstacle_distances"]
+    qdot: list[Any] = []
     msg = cls()
     parse = msg.ParseFromString
     for i, payload in enumerate(payloads):
@@ -148,6 +159,9 @@ def decode_steps(
         x_ee[i] = msg.x_ee
         link_d[i] = msg.link_distances
         obst_d[i] = msg.obstacle_distances
+        qdot.append(msg.qdot)
+    whole = bool(qdot) and all(len(v) == n_joints for v in qdot)
+    cols["qdot"] = np.array(qdot, dtype=float) if whole else np.zeros((n, 0))
     for j, name in enumerate(scalars):
         cols[name] = flat[:, j].copy()
     return cols

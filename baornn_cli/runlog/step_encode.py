@@ -52,7 +52,9 @@ class StepEncoder:
 
     """
 
-    __slots__ = ("_len_l", "_len_o", "_len_q", "_pack", "n_joints", "n_links", "n_obstacles")
+    __slots__ = (
+        "_len_l", "_len_o", "_len_q", "_pack", "_qdot_head", "n_joints", "n_links", "n_obstacles"
+    )  # fmt: skip
 
     def __init__(self, n_joints: int, n_links: int, n_obstacles: int = 0) -> None:
         self.n_joints = n_joints
@@ -67,6 +69,15 @@ class StepEncoder:
             f"{obst} Bd"
         )
         self._pack = struct.Struct(fmt.replace(" ", "")).pack
+        self._qdot_head = b"\x82\x01" + varint(8 * n_joints)  # field 16, packed doubles
+
+    def qdot_field(self, qdot: np.ndarray) -> bytes:
+        """Return field 16 (``qdot``, float64, shape (m,)): appended to :meth:`encode`'s bytes.
+
+        The last field by number, so the message stays in the official serializer's order;
+        written only with velocity limits on (:mod:`baornn_cli.runlog.proto`).
+        """
+        return self._qdot_head + qdot.tobytes()
 
     def encode(
         self,

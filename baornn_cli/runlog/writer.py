@@ -88,6 +88,8 @@ class Recorder:
         t0_ns: Log time of step 0 [ns since the epoch].
         trail_s: Length of the executed end-effector trail [s of sim time].
         static_period_s: Sim time between re-sends of the static scene [s]; 0: never.
+        qdot_from: The start pose: write each step's joint velocity ``(q_k - q_{k-1}) / Ts``
+            (field 16) from it on; None: no such field (velocity limits off).
         overwrite: Replace an existing file (the default: the caller, e.g. ``runner``,
             enforces ``--force``); False raises ``OutputExistsError`` instead.
 
@@ -110,6 +112,7 @@ class Recorder:
         t0_ns: int = T0_NS,
         trail_s: float = 2.0,
         static_period_s: float = 0.0,
+        qdot_from: np.ndarray | None = None,
         overwrite: bool = True,
     ) -> None:
         self.path = Path(path)
@@ -127,6 +130,7 @@ class Recorder:
         self._flush_interval = flush_interval_s
         self._scene = SceneEncoder(static, round(trail_s * frame_rate_hz))
         self._encoder: StepEncoder | None = None
+        self._q_prev = None if qdot_from is None else np.array(qdot_from, dtype=float)
         self.steps = 0
         self._closed = False
         self._wall0 = time.perf_counter()
@@ -246,12 +250,13 @@ class Recorder:
             n_obst = 0 if obstacle_distances is None else len(obstacle_distances)
             enc = self._encoder = StepEncoder(len(q), len(link_distances), n_obst)
         ns = self.t0_ns + round(step * self._ts_ns)
-        self._log_step(
-            enc.encode(step, t, q, x_ref, x_ee, error, min_distance, link_distances, objective,
-                       accepted, antenna_length, step_size, compute_us, obstacle_distances,
-                       self_distance),
-            ns,
-        )  # fmt: skip
+        msg = enc.encode(step, t, q, x_ref, x_ee, error, min_distance, link_distances, objective,
+                         accepted, antenna_length, step_size, compute_us, obstacle_distances,
+                         self_distance)  # fmt: skip
+        if self._q_prev is not None:
+            msg += enc.qdot_field((q - self._q_prev) / self.ts)
+            self._q_prev = q  # never changed in place: a step that moves makes a new array
+        self._log_step(msg, ns)
         self.steps += 1
         if transforms is not None and self.frame_due(t):
             self._write_frame(ns, t, transforms, x_ee, closest, min_distance, obstacle_transforms)

@@ -63,6 +63,8 @@ def run_metadata(exp: Experiment, command_line: Sequence[str]) -> dict[str, obje
         "joint_types": [j.type for j in r.joints],
         "joint_lower": r.lower.tolist(),
         "joint_upper": r.upper.tolist(),
+        "joint_velocity": [v if math.isfinite(v) else None for v in r.velocity.tolist()],
+        "velocity_limit": [v if math.isfinite(v) else None for v in exp.limits().velocity.tolist()],
         "link_names": [link.name for link in r.collision_links],
         "frame_names": list(r.frame_names),
         "ee_link": r.ee_link,
@@ -122,6 +124,7 @@ def open_recorder(
         run_metadata(exp, command_line),
         static_scene(exp),
         attachments(exp),
+        qdot_from=exp.q0 if exp.config.velocity_limits else None,
         overwrite=overwrite,
     )
 
