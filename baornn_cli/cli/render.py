@@ -53,6 +53,22 @@ def _path_row(exp: Experiment) -> str:
     return text
 
 
+def executable_row(exp: Experiment, result: RunResult) -> str:
+    """The summary's verdict on the joint speeds, and the joints the URDF leaves unlimited."""
+    from baornn_cli.sim.limit_checks import unlimited_joints
+
+    names = [j.name for j in exp.robot.joints]
+    text = result.motion.verdict(names) if result.motion is not None else "not measured"
+    free = unlimited_joints(exp.robot)
+    if free:
+        text += f"; unlimited (no velocity limit in the URDF): {', '.join(free)}"
+    if not exp.config.velocity_limits:
+        text += "; velocity limits off"
+    elif exp.config.velocity_scale != 1.0:
+        text += f"; enforced at {exp.config.velocity_scale:g}× the URDF's limits"
+    return text
+
+
 def summary_table(exp: Experiment, result: RunResult, path: Path) -> Table:
     """The end-of-run summary of ``baornn run``.
 
@@ -107,6 +123,7 @@ def summary_table(exp: Experiment, result: RunResult, path: Path) -> Table:
             else "no obstacles",
         ),
         ("collisions", f"{s.collision_steps} steps in {s.collision_episodes} episodes"),
+        ("executable on the URDF's limits", executable_row(exp, result)),
         ("accepted steps", f"{100 * s.acceptance:.1f} %"),
         (
             "step time median / p99",
@@ -147,6 +164,12 @@ def inspection_tables(info: dict[str, Any]) -> list[Table | str]:
         "(0 inside the limits, else mid-range)"
     )
     out.append(joints)
+    free = [j["name"] for j in info["joints"] if j["velocity"] is None]
+    if free:
+        out.append(
+            f"velocity unlimited (no <limit velocity> in the URDF): {escape(', '.join(free))}; "
+            "a run's velocity limits apply to the other joints only"
+        )
     if info["held_joints"]:
         held = ", ".join(f"{h['name']} = {_num(h['value'])}" for h in info["held_joints"])
         out.append(f"held (off the chain, fixed during a run): {escape(held)}")

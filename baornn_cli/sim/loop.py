@@ -33,6 +33,7 @@ from baornn_cli.robot.model import Robot
 from baornn_cli.robot.workspace import workspace
 from baornn_cli.sim.checks import check_start, start_configuration, unit_warnings
 from baornn_cli.sim.limit_checks import check_limits, limit_step
+from baornn_cli.sim.motion_stats import MotionStats
 from baornn_cli.sim.runstats import RunStats
 
 #: Control steps whose reference is sampled at once (bounded memory on long runs).
@@ -178,6 +179,7 @@ class RunResult:
         wall_s: Wall time of the loop [s].
         stats: Streaming summary statistics.
         q_final: Last configuration, shape (m,).
+        motion: Peak joint speeds against the URDF's velocity limits.
     """
 
     status: str
@@ -185,6 +187,7 @@ class RunResult:
     wall_s: float
     stats: RunStats
     q_final: np.ndarray
+    motion: MotionStats | None = None
 
 
 def simulate(
@@ -216,6 +219,8 @@ def simulate(
     x_list: list[list[float]] = []
     q = exp.q0.copy()
     stats = RunStats()
+    motion = MotionStats(exp.q0, exp.robot.velocity, exp.config.ts, REFERENCE_CHUNK)
+    q_rows = motion.buffer  # step k's q in row k % REFERENCE_CHUNK, reduced chunk by chunk
     total = len(exp.times)
     status = "complete"
     perf = time.perf_counter_ns
@@ -233,6 +238,7 @@ def simulate(
     for k in range(total):
         i = k % REFERENCE_CHUNK
         if i == 0:  # sampled in chunks: memory does not grow with steps
+            motion.add(k - motion.steps)
             chunk = exp.times[k : k + REFERENCE_CHUNK]
             x_ref_all = exp.trajectory.sample(chunk)
             xdot_ref_all = exp.trajectory.velocity(chunk)
@@ -257,6 +263,7 @@ def simulate(
             d_links, d_obst, link, d_min = _distances(engine, q, n_links, n_obst)
             d_self = state.self_distance if self_on else math.inf
         err = objective.tracking(state, x_list[i])
+        q_rows[i] = q
         transforms = closest = obstacle_transforms = None
         if sink.frame_due(t):
             transforms = engine.transforms(q)
@@ -274,7 +281,9 @@ def simulate(
             progress(k + 1, total)
     if progress is not None:
         progress(stats.steps, total)
-    return RunResult(status, stats.steps, time.perf_counter() - wall0, stats, q.copy())
+    wall = time.perf_counter() - wall0
+    motion.add(stats.steps - motion.steps)
+    return RunResult(status, stats.steps, wall, stats, q.copy(), motion)
 
 
 def _distances(
