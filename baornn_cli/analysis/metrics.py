@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import polars as pl
 
+from baornn_cli.analysis.motion import motion_metrics
 from baornn_cli.analysis.per_run import (
     DEFAULT_SETTLE_TOL,
     distance_metrics,
@@ -68,6 +69,7 @@ def run_row(log: RunLogLike, name: str, settle_tol: float = DEFAULT_SETTLE_TOL) 
     row.update(run_metrics(log))
     row.update(tracking_metrics(log, settle_tol))
     row.update(distance_metrics(log))
+    row.update(motion_metrics(log))
     return row
 
 

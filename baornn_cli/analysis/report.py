@@ -38,15 +38,17 @@ def render_tables(
     settle_tol: float,
     group_keys: Sequence[str] = (),
     obstacles: pl.DataFrame | None = None,
+    joints: pl.DataFrame | None = None,
 ) -> str:
     """Return already computed report tables as text in format ``fmt`` (see FORMATS).
 
     ``obstacles``: the per-obstacle table (``metrics.obstacle_table``); None: none shown.
+    ``joints``: the per-joint motion table (``motion.joint_motion_table``); None: none shown.
     """
     if fmt not in FORMATS:
         raise ValueError(f"format: {fmt!r} (allowed: {', '.join(FORMATS)})")
     if fmt in ("table", "markdown"):
-        return render_text(table, links, fmt, group_keys, obstacles)
+        return render_text(table, links, fmt, group_keys, obstacles, joints)
     if fmt == "csv":
         return table.write_csv()
     doc: dict[str, Any] = {"schema": JSON_SCHEMA, "settle_tol_m": settle_tol}
@@ -65,6 +67,11 @@ def render_tables(
                 {k: _clean(v) for k, v in orow.items() if k != "run"}
                 for orow in (mine.iter_rows(named=True) if isinstance(mine, pl.DataFrame) else ())
             ]
+            if joints is not None:
+                r["joint_motion"] = [
+                    {k: _clean(v) for k, v in j.items() if k != "run"}
+                    for j in joints.filter(pl.col("run") == r["run"]).iter_rows(named=True)
+                ]
         doc["runs"] = rows
     return json.dumps(doc, indent=2, allow_nan=False) + "\n"
 
@@ -90,6 +97,7 @@ def render_report(
 
     """
     from baornn_cli.analysis import metrics as report
+    from baornn_cli.analysis.motion import joint_motion_table
     from baornn_cli.errors import ConfigError
     from baornn_cli.runlog.reader import read_run
 
@@ -116,7 +124,8 @@ def render_report(
             if group_by == report.GROUP_CONFIG
             else [group_by]
         )
-    return render_tables(table, links, fmt, settle_tol, keys, obstacles)
+    joints = joint_motion_table(logs, names)
+    return render_tables(table, links, fmt, settle_tol, keys, obstacles, joints)
 
 
 def _group_column(table: pl.DataFrame, logs: Sequence[Any], key: str) -> pl.DataFrame:

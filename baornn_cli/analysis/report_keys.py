@@ -115,6 +115,79 @@ JSON_KEYS: dict[str, tuple[Any, str, str, str]] = {
     ),
     "joint_limit_joint": (pl.String, "", "distance", "joint of that closest approach"),
     "t_joint_limit_s": (pl.Float64, "s", "distance", "sim time of that closest approach"),
+    "velocity_limits": (
+        pl.Boolean,
+        "",
+        "motion",
+        "whether the run enforced velocity limits (config `velocity_limits`); null in logs "
+        "from before the option",
+    ),
+    "velocity_scale": (
+        pl.Float64,
+        "",
+        "motion",
+        "fraction of the URDF's velocity limits enforced (config `velocity_scale`)",
+    ),
+    "qdot_max_rad_s": (
+        pl.Float64,
+        "rad/s or m/s",
+        "motion",
+        "peak joint speed |q_k − q_k−1| / Ts (1-step difference, from the logged q and the "
+        "start pose) over joints and steps",
+    ),
+    "qdot_max_joint": (pl.String, "", "motion", "joint of that peak speed"),
+    "qdot_max_ratio": (
+        pl.Float64,
+        "",
+        "motion",
+        "max over joints of peak speed / the URDF's velocity limit (≤ 1: executable); null "
+        "if no joint has a limit or the log does not record them",
+    ),
+    "qdot_ratio_joint": (pl.String, "", "motion", "joint of that largest ratio"),
+    "t_qdot_ratio_s": (pl.Float64, "s", "motion", "sim time of that joint's peak speed"),
+    "time_over_velocity_limit_s": (
+        pl.Float64,
+        "s",
+        "motion",
+        "steps × Ts on which some joint ran above (1 + 1e-9) × its URDF velocity limit",
+    ),
+    "executable": (
+        pl.Boolean,
+        "",
+        "motion",
+        "no joint ever above its URDF velocity limit (time_over_velocity_limit_s = 0)",
+    ),
+    "unlimited_joints": (
+        pl.String,
+        "",
+        "motion",
+        "joints whose URDF gives no velocity limit (comma-separated; empty: none)",
+    ),
+    "qddot_max_rad_s2": (
+        pl.Float64,
+        "rad/s² or m/s²",
+        "motion",
+        "peak joint acceleration from 1-step differences |q_k+1 − 2 q_k + q_k−1| / Ts²",
+    ),
+    "qddot_10ms_max_rad_s2": (
+        pl.Float64,
+        "rad/s² or m/s²",
+        "motion",
+        "peak joint acceleration from 10-ms differences |q_k+n − 2 q_k + q_k−n| / (n Ts)², "
+        "n = 10 ms / Ts",
+    ),
+    "jerk_max_rad_s3": (
+        pl.Float64,
+        "rad/s³ or m/s³",
+        "motion",
+        "peak joint jerk from 1-step third differences / Ts³",
+    ),
+    "jerk_10ms_max_rad_s3": (
+        pl.Float64,
+        "rad/s³ or m/s³",
+        "motion",
+        "peak joint jerk from 10-ms third differences / (n Ts)³",
+    ),
 }
 """Every key of a JSON report run object: (dtype, unit, section, description).
 
@@ -125,7 +198,12 @@ The JSON report is ``{"schema": JSON_SCHEMA, "settle_tol_m": float,
 link's smallest distance over the run and when) and ``"obstacle_min_distance"``: a list
 of ``{"obstacle": str, "min_distance_m": float, "t_s": float, "link": str | null}`` (per
 obstacle, in metadata ``obstacle_names`` order: its smallest distance to any link over
-the run, when, and the link closest to it then; null if that is not in the log). With
+the run, when, and the link closest to it then; null if that is not in the log) and
+``"joint_motion"``: a list of one object per joint, ``{"joint": str,
+"velocity_limit_rad_s", "qdot_max_rad_s", "qdot_max_ratio", "t_qdot_max_s",
+"time_over_velocity_limit_s", "qddot_max_rad_s2", "qddot_10ms_max_rad_s2",
+"jerk_max_rad_s3", "jerk_10ms_max_rad_s3"}`` (the run keys of the same names, per joint;
+:mod:`baornn_cli.analysis.motion`). With
 ``group_by`` it is
 ``{"schema", "settle_tol_m", "group_by": [keys], "groups": [group, ...]}`` where
 each group has the ``group_by`` keys, ``n_runs`` and ``<key>_mean`` /
@@ -138,6 +216,7 @@ def json_keys_markdown() -> str:
     """Return the JSON report keys as a markdown table (key, type, unit, meaning) for docs."""
     lines = ["| key | type | unit | meaning |", "|---|---|---|---|"]
     for key, (dtype, unit, _section, text) in JSON_KEYS.items():
-        kind = {pl.String: "string", pl.Int64: "integer", pl.Float64: "number"}.get(dtype, "?")
+        kinds = {pl.String: "string", pl.Int64: "integer", pl.Float64: "number"}
+        kind = kinds.get(dtype, "boolean" if dtype == pl.Boolean else "?")
         lines.append(f"| `{key}` | {kind} | {unit} | {text} |")
     return "\n".join(lines) + "\n"

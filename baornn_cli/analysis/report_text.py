@@ -21,6 +21,7 @@ __all__ = ["markdown_table", "render_text"]
 _SECTIONS = (
     ("tracking", "Tracking error"),
     ("distance", "Clearance and joint limits"),
+    ("motion", "Joint motion (against the URDF's velocity limits)"),
     ("run", "Run"),
 )
 
@@ -35,6 +36,8 @@ def markdown_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
 def _label(key: str) -> str:
     """Return a display label with the display unit (lengths are shown in mm)."""
     unit = JSON_KEYS[key][1] if key in JSON_KEYS else ""
+    for unit_suffix in ("_rad_s3", "_rad_s2", "_rad_s"):  # joint rates: the unit is shown
+        key = key.removesuffix(unit_suffix)
     base = key.removesuffix("_m").removesuffix("_s").replace("_", " ")
     shown = {"m": "mm", "rad or m": "rad or m"}.get(unit, unit)
     return f"{base} [{shown}]" if shown else base
@@ -93,6 +96,7 @@ def render_text(
     fmt: str,
     group_keys: Sequence[str] = (),
     obstacles: pl.DataFrame | None = None,
+    joints: pl.DataFrame | None = None,
 ) -> str:
     """Return the report as a transposed rich table (``fmt="table"``) or markdown.
 
@@ -114,6 +118,8 @@ def render_text(
             sections.append(("Per-link minimum distance", list(by_link.items())))
         if obstacles is not None and obstacles.height:
             sections.append(("Per-obstacle minimum distance", _obstacle_rows(table, obstacles)))
+        if joints is not None and joints.height:
+            sections.append(("Per-joint motion", _joint_rows(table, joints)))
     if fmt == "markdown":
         lines: list[str] = []
         for title, rows in sections:
@@ -155,4 +161,21 @@ def _obstacle_rows(table: pl.DataFrame, obstacles: pl.DataFrame) -> list[tuple[s
         d[k] = _fmt("min_distance_m", r["min_distance_m"])
         at = out.setdefault(f"  at [s] (closest link) {r['obstacle']}", ["—"] * len(runs))
         at[k] = f"{_fmt('t_s', r['t_s'])} ({r['link'] or '—'})"
+    return list(out.items())
+
+
+def _joint_rows(table: pl.DataFrame, joints: pl.DataFrame) -> list[tuple[str, list[str]]]:
+    """Per joint: peak speed (× its limit) and peak acceleration (1-step / 10-ms differences)."""
+    runs = list(table["run"])
+    out: dict[str, list[str]] = {}
+    for r in joints.iter_rows(named=True):
+        if r["run"] not in runs:
+            continue
+        k, j = runs.index(r["run"]), r["joint"]
+        speed = out.setdefault(f"{j} peak speed [rad/s] (× limit)", ["—"] * len(runs))
+        ratio = r["qdot_max_ratio"]
+        times = "no limit" if ratio is None else f"{ratio:.2f}×"
+        speed[k] = f"{_fmt('', r['qdot_max_rad_s'])} ({times})"
+        acc = out.setdefault(f"{j} peak accel. 1 step / 10 ms [rad/s²]", ["—"] * len(runs))
+        acc[k] = f"{_fmt('', r['qddot_max_rad_s2'])} / {_fmt('', r['qddot_10ms_max_rad_s2'])}"
     return list(out.items())
