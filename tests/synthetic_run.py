@@ -93,6 +93,7 @@ def write_run(
         "joint_types": [j.type for j in robot.joints],
         "joint_lower": robot.lower.tolist(),
         "joint_upper": robot.upper.tolist(),
+        "joint_velocity": robot.velocity.tolist(),
         "link_names": [lk.name for lk in robot.collision_links],
         "frame_names": list(robot.frame_names),
         "ee_link": robot.ee_link,

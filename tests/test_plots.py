@@ -74,7 +74,8 @@ def _legend(owner: Any) -> list[str]:
 
 
 def test_single_run_figure_has_paper_panels(runs: tuple[list[Path], dict], tmp_path: Path) -> None:
-    """One run: a 1800×1000 PNG with the six Fig. 4/5 panels, labelled axes with units,
+    """One run: a 1800×1000 PNG with the six Fig. 4/5 panels and the joint speeds (f),
+    labelled axes with units,
     and a title naming the run's parameters."""
     from matplotlib.image import imread
 
@@ -167,11 +168,12 @@ def _is_grey(color: Any) -> bool:
 @pytest.mark.parametrize("size", [plots.FIGSIZE_IN, PAPER_FULL, PAPER_COLUMN])
 def test_panel_labels_are_distinct(runs: tuple[list[Path], dict], size: tuple) -> None:
     """Every panel has its own label: the 3-D view is (a), its top view (a′), then (b)–(e)
-    as in the paper, at every size (compact figures shorten the text, not the letter)."""
+    as in the paper and the joint speeds (f), at every size (compact figures shorten the
+    text, not the letter)."""
     paths, _ = runs
     titles = _titles(_figure(paths[:1], size=size))
-    assert len(set(titles)) == 6
-    assert [t.split(" ")[0] for t in titles] == ["(a)", "(a′)", "(b)", "(c)", "(d)", "(e)"]
+    assert len(set(titles)) == 7
+    assert [t.split(" ")[0] for t in titles] == ["(a)", "(a′)", "(b)", "(c)", "(d)", "(e)", "(f)"]
 
 
 @pytest.fixture(scope="module")
@@ -213,7 +215,7 @@ def test_prismatic_joint_on_its_own_axis_in_mm(mixed_run: Path) -> None:
 def test_one_length_unit_mm(runs: tuple[list[Path], dict]) -> None:
     """Every length in the figure is in mm: the 3-D and top views, positions, errors and
     distances (axis labels say [mm], never [m]; the data are scaled by 1000); the only
-    other units are s and rad."""
+    other units are s, rad and the joint speeds' fraction of their limits."""
     import re
 
     paths, _ = runs
@@ -221,7 +223,7 @@ def test_one_length_unit_mm(runs: tuple[list[Path], dict]) -> None:
         labels = [ax.get_xlabel() for ax in fig.axes] + [ax.get_ylabel() for ax in fig.axes]
         labels += [ax.get_zlabel() for ax in fig.axes if hasattr(ax, "get_zlabel")]
         units = {u for text in labels for u in re.findall(r"\[([^\]]*)\]", text)}
-        assert units == {"mm", "s", "rad"}, units
+        assert units == {"mm", "s", "rad", "× limit"}, units
     log = read_run(paths[0])
     fig = _figure(paths[:1])
     (dist,) = [line for line in fig.axes[5].get_lines() if line.get_label() == "min distance"]

@@ -38,6 +38,7 @@ from baornn_cli.analysis.plots.timeplots import (
     _panel_d,
     _panel_e,
 )
+from baornn_cli.analysis.plots.velocity import panel_f
 from baornn_cli.analysis.steps import RunLogLike
 
 if TYPE_CHECKING:
@@ -89,19 +90,23 @@ def _figure(
     layout = ConstrainedLayoutEngine(w_pad=pad, h_pad=pad, wspace=0.03, hspace=0.02)
     fig = Figure(figsize=st.size, dpi=st.dpi, layout=layout)
     canvas = FigureCanvasAgg(fig)
-    ax3 = fig.add_subplot(2, 3, 1, projection="3d")
-    axes = [ax3] + [fig.add_subplot(2, 3, i) for i in range(2, 7)]
+    grid = fig.add_gridspec(3, 3, height_ratios=(1.0, 1.0, 0.5))  # (f) below, full width
+    ax3 = fig.add_subplot(grid[0, 0], projection="3d")
+    axes = [ax3] + [fig.add_subplot(grid[(i - 1) // 3, (i - 1) % 3]) for i in range(2, 7)]
     handles, names = _panel_a(ax3, axes[1], logs[0], frames, st, obstacles)
     xyz = _panel_b(axes[2], logs[0], st)
     c_axes, joint_title, joints, joint_order = _panel_c(axes[3], logs[0], st)
     _panel_d(axes[4], logs, st)
     _panel_e(axes[5], logs, st)
+    axes.append(fig.add_subplot(grid[2, :]))  # after (c)'s twin axis: panels keep their index
+    panel_f(axes[6], logs[0], st, joint_order)
     if st.compact:  # no room in the panels: one legend for the figure
         for entries in (
             xyz,
             joints,
             *(a.get_legend_handles_labels() for a in c_axes),
             axes[5].get_legend_handles_labels(),
+            axes[6].get_legend_handles_labels(),
         ):
             handles += entries[0]
             names += entries[1]
@@ -131,6 +136,7 @@ def _figure(
         _place_legend(axes[3], c_axes, renderer, joint_title, lambda x: rank.get(x, len(rank)))
         _place_legend(axes[4], [axes[4]], renderer)
         _place_legend(axes[5], [axes[5]], renderer)
+        _place_legend(axes[6], [axes[6]], renderer)
     return fig
 
 

@@ -23,6 +23,7 @@ PANEL_TITLES = (
     "(c) joint angles",
     "(d) tracking error",
     "(e) min. link–obstacle distance",
+    "(f) peak joint speed / velocity limit",
 )
 """Axes titles of the figure, in axes order (tests and users can find panels by them).
 Panel (c) reads "(c) joint positions" when the robot has prismatic joints; figures
@@ -34,6 +35,7 @@ SHORT_TITLES = (
     "(c) joints",
     "(d) error",
     "(e) distance",
+    "(f) speed",
 )
 """Panel titles of compact figures (same letters as :data:`PANEL_TITLES`)."""
 
