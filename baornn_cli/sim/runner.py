@@ -124,7 +124,7 @@ def open_recorder(
         run_metadata(exp, command_line),
         static_scene(exp),
         attachments(exp),
-        qdot_from=exp.q0 if exp.config.velocity_limits else None,
+        qdot_from=exp.q0 if exp.config.velocity_limits and exp.limits().active else None,
         overwrite=overwrite,
     )
 
