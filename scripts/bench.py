@@ -22,6 +22,10 @@ Variants, run interleaved in one process (one run of each per repeat and world):
 - ``fcl+rec``: the same with ``engine: fcl`` (certified python-fcl); it runs only the first
   ``--fcl-steps`` steps (default 10,001), so more of its steps are convergence steps: its
   ratio is to the straightforward loop's mean over the same first steps;
+- ``coal+limits``, ``coal+rec+limits``: ``coal`` and ``coal+rec`` with the joint velocity
+  limits on (the default of ``baornn run``; the four variants above run with
+  ``velocity_limits: false``, the paper's setting, which the straightforward loop follows).
+  The cost of the limits is each one's mean over its variant without them (``limits on/off``);
 - ``straightforward``: Algorithm 1 written plainly below on the coal engine: every step
   ``g_k`` from scratch, two antennae, the candidate (four ``objective.state`` calls), no
   cache, no link distances, no recording (``engine.forget()`` before ``g_k``'s: the engine's
@@ -69,7 +73,9 @@ WORLDS: dict[str, dict[str, object]] = {
     "moving ball": {"scene": str(ROOT / "meshes" / "scenes" / "moving_ball.yaml")},
     "self-collision": {"self_collision": True},
 }
-VARIANTS = ("coal", "coal+rec", "fcl+rec", "straightforward")
+VARIANTS = ("coal", "coal+rec", "fcl+rec", "coal+limits", "coal+rec+limits", "straightforward")
+LIMITS_PAIRS = {"coal": "coal+limits", "coal+rec": "coal+rec+limits"}
+"""Each variant without velocity limits -> the same with them (the cost of the limits)."""
 
 
 class TimingSink:
@@ -96,9 +102,13 @@ class TimingSink:
         return np.diff(np.array(self.stamps, dtype=np.int64)) * 1e-3
 
 
-def experiment(world: str, engine: str, steps: int) -> Experiment:
-    """The first ``steps`` steps of the circle with Lambda 0.005 in ``world`` on ``engine``."""
+def experiment(world: str, engine: str, steps: int, limits: bool = False) -> Experiment:
+    """The first ``steps`` steps of the circle with Lambda 0.005 in ``world`` on ``engine``.
+
+    ``limits``: with the joint velocity limits (``baornn run``'s default); else without.
+    """
     overrides = {"traj": "circle", "lambda": 0.005, "engine": engine, **WORLDS[world]}
+    overrides["velocity_limits"] = limits
     return prepare(load_run_config(None, {**overrides, "duration": (steps - 1) * 0.001}))
 
 
@@ -227,12 +237,21 @@ def measure(
     """Interleaved runs of every variant and world: statistics and final-q differences [rad]."""
     times: dict[str, dict[str, list[np.ndarray]]] = {w: {v: [] for v in VARIANTS} for w in worlds}
     dq: dict[str, float] = {}
-    exps = {w: (experiment(w, "coal", steps), experiment(w, "fcl", fcl_steps)) for w in worlds}
+    exps = {
+        w: (
+            experiment(w, "coal", steps),
+            experiment(w, "fcl", fcl_steps),
+            experiment(w, "coal", steps, limits=True),
+        )
+        for w in worlds
+    }
     for _ in range(repeats):
-        for world, (coal, fcl) in exps.items():
+        for world, (coal, fcl, limited) in exps.items():
             runs = {
                 "coal": run_simulate(coal, None),
+                "coal+limits": run_simulate(limited, None),
                 "coal+rec": run_simulate(coal, tmp / "coal.mcap"),
+                "coal+rec+limits": run_simulate(limited, tmp / "limits.mcap"),
                 "fcl+rec": run_simulate(fcl, tmp / "fcl.mcap"),
                 "straightforward": run_straightforward(coal),
             }
@@ -240,9 +259,15 @@ def measure(
                 times[world][name].append(us)
             dq[world] = float(np.abs(runs["coal"][1] - runs["straightforward"][1]).max())
     summary = {
-        w: {v: stats(runs, by_variant["straightforward"]) for v, runs in by_variant.items()}
+        w: {v: stats(by_variant[v], by_variant["straightforward"]) for v in VARIANTS}
         for w, by_variant in times.items()
     }
+    for w, by_variant in times.items():  # limits on / off: median of the per-repeat ratios
+        for off, on in LIMITS_PAIRS.items():
+            ratios = [
+                a.mean() / b.mean() for a, b in zip(by_variant[on], by_variant[off], strict=True)
+            ]
+            summary[w][on]["ratio_limits_on_off"] = float(np.median(ratios))
     return summary, dq
 
 
@@ -278,7 +303,8 @@ def main() -> None:
         f"BAORNN on the circle, Lambda 0.005: {args.steps} steps x {args.repeats} interleaved "
         "repeats (median over repeats).\nPer-step time = wall time between successive steps "
         "reaching the sink (controller, loop,\nrecorder); ratio = mean / the straightforward "
-        "loop's mean over the same steps."
+        "loop's mean over the same steps;\nlimits on/off = mean with the velocity limits / "
+        "the same variant without (median of the\nper-repeat ratios)."
     )
     if fcl_steps < args.steps:
         print(
@@ -289,12 +315,14 @@ def main() -> None:
         print(f"\n{world} (final q, straightforward vs coal: max |dq| = {dq[world]:.1e} rad)")
         print(
             f"  {'variant':<16}{'steps':>7}{'mean µs':>10}{'median µs':>11}{'p99 µs':>9}"
-            f"{'steps/s':>9}{'ratio':>8}"
+            f"{'steps/s':>9}{'ratio':>8}{'limits on/off':>15}"
         )
         for name, s in variants.items():
+            cost = f"{s['ratio_limits_on_off']:>14.3f}x" if "ratio_limits_on_off" in s else ""
             print(
                 f"  {name:<16}{s['steps']:>7.0f}{s['mean_us']:>10.1f}{s['median_us']:>11.1f}"
                 f"{s['p99_us']:>9.1f}{s['steps_per_s']:>9.0f}{s['ratio_to_straightforward']:>7.2f}x"
+                f"{cost}"
             )
     print("\nwhere the time goes (default world, coal, at the start pose; timeit, µs per call)")
     for label, us in parts.items():

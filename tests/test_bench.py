@@ -27,7 +27,11 @@ def test_bench_runs_every_world_and_variant() -> None:
         "self-collision",
     }
     for world, variants in worlds.items():
-        assert set(variants) == {"coal", "coal+rec", "fcl+rec", "straightforward"}, world
+        assert set(variants) == {
+            "coal", "coal+rec", "fcl+rec", "coal+limits", "coal+rec+limits", "straightforward"
+        }, world  # fmt: skip
+        for name in ("coal+limits", "coal+rec+limits"):
+            assert math.isfinite(variants[name]["ratio_limits_on_off"]), world
         for name, s in variants.items():
             assert s["steps"] == (40 if name == "fcl+rec" else 200 + (name == "straightforward"))
             assert all(math.isfinite(s[k]) and s[k] > 0 for k in ("mean_us", "median_us", "p99_us"))
