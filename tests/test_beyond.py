@@ -272,3 +272,73 @@ def test_beyond_report_writes_claims_cost_and_tables(tmp_path: Path) -> None:
     assert "| default-circle |" in text and "reference" in text
     assert [c.verdict for c in claims[:4]] == [NOT_TESTED] * 4
     assert (tmp_path / "beyond" / "beyond-fold.png").stat().st_size > 0
+
+
+def _limits_table(**overrides: dict[str, Any]) -> pl.DataFrame:
+    """Claim 5's three runs: limits on (default), off, and with an acceleration limit."""
+    base = {"status": "complete", "t_converge_s": 3.5, "settled_error_rms_m": 2.2e-4,
+            "min_distance_m": 0.054, "steps_below_dmin": 0, "qdot_max_ratio": 1.0,
+            "qdot_ratio_joint": "joint_4", "time_over_velocity_limit_s": 0.0,
+            "qddot_max_rad_s2": 4712.0, "qddot_10ms_max_rad_s2": 221.0}  # fmt: skip
+    rows = {
+        "default-circle": {"run": "default-circle", **base},
+        "limits-off": {
+            **base,
+            "run": "limits-off",
+            "qdot_max_ratio": 2.8,
+            "time_over_velocity_limit_s": 1.38,
+        },
+        "limits-accel": {
+            **base,
+            "run": "limits-accel",
+            "qdot_max_ratio": 0.84,
+            "qddot_max_rad_s2": 50.0,
+            "qddot_10ms_max_rad_s2": 42.0,
+        },
+    }
+    for run, kw in overrides.items():
+        rows[run] = {**rows[run], **kw}
+    return pl.DataFrame(list(rows.values()))
+
+
+def test_limits_claim_reproduced_with_its_numbers() -> None:
+    """Claim 5: limits on and with the acceleration limit executable, tracked and clear;
+    limits off above them: reproduced, each run's peak ratio and tracking in the evidence."""
+    from baornn_cli.analysis.beyond_limits import limits_claim
+
+    claim = limits_claim(_limits_table(), 50.0)
+    assert claim.verdict == REPRODUCED
+    assert "1.00× its limit (joint_4)" in claim.evidence[0]
+    assert "converged at t = 3.50 s, RMS after 0.22 mm" in claim.evidence[0]
+    assert "2.80× its limit" in claim.evidence[1] and "1.380 s above" in claim.evidence[1]
+    assert (
+        "A = 50 rad/s²" in claim.evidence[2] and "peak acceleration 50 rad/s²" in claim.evidence[2]
+    )
+
+
+@pytest.mark.parametrize(
+    ("overrides", "accel"),
+    [
+        ({"default-circle": {"qdot_max_ratio": 1.01}}, 50.0),  # limits on, yet above them
+        ({"default-circle": {"t_converge_s": None}}, 50.0),  # not tracked
+        ({"default-circle": {"steps_below_dmin": 3}}, 50.0),  # closer than d_min
+        ({"limits-off": {"qdot_max_ratio": 0.9}}, 50.0),  # the limits never bind: vacuous
+        ({"limits-accel": {"qddot_max_rad_s2": 50.1}}, 50.0),  # the acceleration bound broken
+        ({"limits-accel": {"settled_error_rms_m": 2e-3}}, 50.0),  # accel run not tracked
+        ({}, None),  # the accel run's limit unknown
+        ({"limits-accel": {"status": "interrupted"}}, 50.0),
+    ],
+)
+def test_limits_claim_not_reproduced_when_a_check_fails(overrides: dict, accel: Any) -> None:
+    """Each check of claim 5 can fail it on its own."""
+    from baornn_cli.analysis.beyond_limits import limits_claim
+
+    assert limits_claim(_limits_table(**overrides), accel).verdict == NOT_REPRODUCED
+
+
+def test_limits_claim_not_tested_without_its_runs() -> None:
+    """Without the run with limits or the one without, claim 5 is not tested."""
+    from baornn_cli.analysis.beyond_limits import limits_claim
+
+    table = _limits_table().filter(pl.col("run") != "limits-off")
+    assert limits_claim(table, 50.0).verdict == NOT_TESTED

@@ -36,6 +36,13 @@ from baornn_cli.analysis.beyond_data import (
     beyond_table,
     check_cost,
 )
+from baornn_cli.analysis.beyond_limits import (
+    ACCEL_RUN,
+    accel_limit_of,
+    limits_claim,
+    limits_figure,
+)
+from baornn_cli.analysis.beyond_limits import FIGURE as LIMITS_FIGURE
 from baornn_cli.analysis.paper import CONVERGE_WITHIN_S, Claim, render_claims, run_statuses
 from baornn_cli.analysis.report_text import markdown_table
 from baornn_cli.analysis.steps import obstacle_names
@@ -47,6 +54,7 @@ FIGURES = {
     "arch": "beyond-arch.png",
     "two": "beyond-two.png",
     "fold": "beyond-fold.png",
+    "limits": LIMITS_FIGURE,
 }
 """The claim figures written next to REPORT.md."""
 
@@ -141,6 +149,9 @@ def write_figures(data: BeyondData, out_dir: Path) -> dict[str, Path]:
         a.legend(loc="best", fontsize=8)
         _error_axis(b, fold)
         save("fold", fig, "Claim 4: a path that folds the arm onto itself")
+    limits = limits_figure(logs, out_dir)
+    if limits is not None:
+        out["limits"] = limits
     return out
 
 
@@ -171,7 +182,8 @@ def beyond_report(mcaps: Sequence[Path], out_md: Path) -> list[Claim]:
     out_md = Path(out_md)
     out_md.parent.mkdir(parents=True, exist_ok=True)
     data = beyond_table(mcaps)
-    claims = check_claims(data.table, data.obstacles)
+    accel = accel_limit_of(data.logs.get(ACCEL_RUN))
+    claims = [*check_claims(data.table, data.obstacles), limits_claim(data.table, accel)]
     cost, cost_table = check_cost(data.table)
     figures = write_figures(data, out_md.parent)
     t = data.table

@@ -16,6 +16,7 @@ The claims:
 4. A path that folds the arm onto itself: without ``--self-collision`` links intersect,
    with it they stay ``>= dself_min`` apart (self distances measured alike for both runs,
    :func:`~baornn_cli.analysis.beyond_data.self_distance_series`).
+5. Motion a real arm can execute: :mod:`~baornn_cli.analysis.beyond_limits`.
 
 "Tracked" is the paper pack's criterion (:mod:`baornn_cli.analysis.paper`): the error settles
 in the report's 3 mm band within :data:`~baornn_cli.analysis.paper.CONVERGE_WITHIN_S` and its
@@ -60,7 +61,7 @@ BALL = "ball"
 """Name of the moving obstacle of claim 1 in its scene."""
 
 RUNS: dict[str, str] = {
-    "default-circle": "default scene, circle (the cost reference)",
+    "default-circle": "default scene, circle, default velocity limits (the cost reference)",
     "ball-baornn": "moving ball crossing the circle's plane, BAORNN",
     "ball-lambda0": "moving ball crossing the circle's plane, Lambda = 0, constraint off",
     "arch-hull": "path through an arch, the arch as one convex hull",
@@ -69,6 +70,8 @@ RUNS: dict[str, str] = {
     "two-obstacles-lambda0": "a box and a sphere, circle, Lambda = 0, constraint off",
     "fold-free": "a path that folds the hand onto the base, no self-collision",
     "fold-self-collision": "the same path with `self_collision: true`",
+    "limits-off": "default scene, circle, no velocity limits (the paper's setting)",
+    "limits-accel": "default scene, circle, velocity limits and a 50 rad/s² acceleration limit",
 }
 """The runs of ``make beyond`` by name (config stem) and what each is."""
 DEFAULT_RUN = "default-circle"

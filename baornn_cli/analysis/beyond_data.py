@@ -236,7 +236,8 @@ def beyond_table(mcaps: Sequence[Path]) -> BeyondData:
               "self_pair": pl.String}  # fmt: skip
     cols = ["run", "status", "steps", "trajectory", "Lambda", "d_min", "t_converge_s",
             "settled_error_rms_m", "settled_error_max_m", "min_distance_m", "steps_below_dmin",
-            "compute_us_median"]  # fmt: skip
+            "compute_us_median", "qdot_max_ratio", "qdot_ratio_joint",
+            "time_over_velocity_limit_s", "qddot_max_rad_s2", "qddot_10ms_max_rad_s2"]  # fmt: skip
     t_fold = next((e["t_self_min_s"] for e in extra if e["run"] == "fold-free"), None)
     for e in extra:
         at = t_fold is not None and e["run"].startswith("fold-")

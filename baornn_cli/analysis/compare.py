@@ -23,6 +23,8 @@ COLUMNS: tuple[tuple[str, str, float, int], ...] = (
     ("late_error_max_m", "max error, 2nd half [mm]", 1e3, 3),
     ("min_distance_m", "min distance [mm]", 1e3, 1),
     ("collision_steps", "collision steps", 1.0, 0),
+    ("qdot_max_ratio", "peak speed / URDF limit", 1.0, 2),
+    ("qddot_10ms_max_rad_s2", "peak accel. (10 ms) [rad/s²]", 1.0, 0),
     ("compute_us_median", "step time median [µs]", 1.0, 0),
     ("compute_us_p99", "step time p99 [µs]", 1.0, 0),
 )
@@ -74,7 +76,10 @@ def write_comparison(paths: Sequence[Path], out_md: Path) -> None:
         "BAORNN with the paper's Lambda (circle 0.005, rectangle 0.002). 'Converged' = the "
         f"first time after which the error stays within {DEFAULT_SETTLE_TOL * 1e3:g} mm (so the "
         "max after it is about that band; the 2nd-half columns are over t >= T/2); "
-        "collision steps = steps with min distance <= 0. Step time = wall time of the "
+        "collision steps = steps with min distance <= 0; peak speed / URDF limit = the largest "
+        "joint speed |q_k - q_k-1| / Ts over the URDF's velocity limit (<= 1: executable; "
+        "every controller runs with the default velocity limits on), peak accel. = from 10-ms "
+        "differences of q. Step time = wall time of the "
         "control step on this machine (runs made one after another by `make compare`).\n\n"
         + comparison_markdown(comparison_table(paths))
     )
