@@ -18,6 +18,7 @@ from the run table (:func:`~baornn_cli.analysis.beyond_data.beyond_table`) by
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
@@ -102,7 +103,7 @@ def accel_limit_of(log: Any | None) -> float | None:
     return None if not values else float(max(values))
 
 
-def limits_figure(logs: dict[str, Any], out_dir: Path) -> Path | None:
+def limits_figure(logs: Mapping[str, Any], out_dir: Path) -> Path | None:
     """Each run's peak joint speed over its URDF limit, first :data:`SHOWN_S` s; None: no runs."""
     from matplotlib.figure import Figure
 

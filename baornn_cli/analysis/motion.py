@@ -17,7 +17,7 @@ is *executable* when no joint ever does (``qdot_max_ratio <= 1``).
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -174,7 +174,7 @@ def motion_metrics(log: RunLogLike) -> dict[str, Any]:
     return out
 
 
-def joint_motion_table(logs: list[RunLogLike], names: list[str]) -> pl.DataFrame:
+def joint_motion_table(logs: Sequence[RunLogLike], names: Sequence[str]) -> pl.DataFrame:
     """One row per run and joint: the columns of :data:`JOINT_COLUMNS`."""
     rows: list[dict[str, Any]] = []
     for log, run in zip(logs, names, strict=True):

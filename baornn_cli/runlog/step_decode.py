@@ -123,8 +123,10 @@ def decode_steps(
         ``self_distance`` NaN where a message has none (a log from before the field).
 
     """
-    for qdot in (False, True):  # field 16 is written with velocity limits on
-        fast = _decode_fixed(payloads, n_joints, n_links, n_obstacles, qdot) if payloads else None
+    for with_qdot in (False, True):  # field 16 is written with velocity limits on
+        fast = (
+            _decode_fixed(payloads, n_joints, n_links, n_obstacles, with_qdot) if payloads else None
+        )
         if fast is not None:
             return fast
     cls = step_message_class()

@@ -8,3 +8,4 @@ lambda: 0
 dmin: 0.02
 dmin_constraint: false
 seed: 0
+velocity_limits: false  # the paper's setting (docs/limits.md)

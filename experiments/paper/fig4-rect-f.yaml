@@ -8,3 +8,4 @@ lambda: 0.0002
 dmin: 0.002
 dmin_constraint: true
 seed: 0
+velocity_limits: false  # the paper's setting (docs/limits.md)
