@@ -26,11 +26,14 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from baornn_cli.errors import ConfigError
+
+if TYPE_CHECKING:
+    from baornn_cli.inputs.config import RunConfig
 
 __all__ = ["LIMIT_AWARE", "Limits", "StepLimiter", "applies_limits"]
 
@@ -69,7 +72,9 @@ class Limits:
         if not (self.ts > 0 and math.isfinite(self.ts)):
             raise ConfigError(f"ts: {self.ts} out of range (allowed: finite > 0 [s])")
         if not np.all(self.velocity > 0):
-            raise ConfigError("velocity limits: allowed: > 0 [rad/s], or inf (unlimited)")
+            raise ConfigError(
+                f"velocity limits: {self.velocity.tolist()} (allowed: > 0 [rad/s], or inf)"
+            )
 
     @classmethod
     def of_run(
@@ -77,7 +82,7 @@ class Limits:
         lower: np.ndarray,
         upper: np.ndarray,
         urdf_velocity: np.ndarray,
-        config: Any,
+        config: RunConfig,
     ) -> Limits:
         """Build the set from a robot's limits and a run's options.
 

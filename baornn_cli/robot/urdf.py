@@ -55,7 +55,7 @@ class JointSpec:
         axis: Unit joint axis in the child frame, shape (3,).
         lower: Lower limit [rad] or [m]; -inf when absent or continuous.
         upper: Upper limit [rad] or [m]; +inf when absent or continuous.
-        velocity: Velocity limit [rad/s] or [m/s]; inf when absent.
+        velocity: Velocity limit [rad/s] or [m/s]; inf when absent or not > 0.
         mimic: Name of the joint this one mimics, or "".
     """
 
@@ -112,6 +112,8 @@ def _joint(path: Path, j: yourdfpy.Joint) -> JointSpec:
     if lower > upper:
         raise ModelError(f"{path}: joint '{j.name}': limit lower {lower} > upper {upper}")
     velocity = math.inf if lim is None else _num(lim.velocity, math.inf)
+    if not velocity > 0:  # velocity="0" (or negative): exporters' "unspecified", not "never moves"
+        velocity = math.inf
     origin = np.eye(4) if j.origin is None else np.asarray(j.origin, dtype=float)
     return JointSpec(
         name=j.name,
