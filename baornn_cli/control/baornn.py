@@ -92,12 +92,17 @@ class Baornn:
         self._margin: tuple[np.ndarray | None, float] = (None, 0.0)  # a q's distance to a limit
         self._limits = limits if limits is not None and limits.active else None
         self._limiter: StepLimiter | None = None  # acceleration limits: the previous step
-        self._free = -1.0  # a candidate step of at most this size needs no clip [rad]
+        # Velocity limits alone, one iteration: the clip is needed only when the step
+        # delta_k b leaves the box, i.e. delta_k max_i |b_i| / (v_i Ts) > 1; that maximum is
+        # computed with each batch of directions (``_reach``), so most steps skip the clip.
+        self._step: np.ndarray | None = None
+        self._reach: list[float] = []  # max_i |b_i| / step_i of the directions drawn, reversed
+        self._b_reach = math.inf  # that of the current direction (inf: always clip)
         if self._limits is not None:
             if self._limits.accel is not None:
                 self._limiter = StepLimiter(self._limits)
-            elif gains.iterations == 1:  # velocity limits alone: below the smallest bound
-                self._free = self._limits.free_step
+            elif gains.iterations == 1:
+                self._step = self._limits.step
         self._box: tuple[np.ndarray, np.ndarray] | None = None  # this step's box, when needed
         self._q_k = np.zeros(0)  # the configuration this step started from
 
@@ -127,10 +132,8 @@ class Baornn:
         self._state = state
         return StepOutput(state.q if accepted else q, accepted, g, lam, delta, state)
 
-    def _clip_step(self, q: np.ndarray, delta: float) -> np.ndarray:
+    def _clip_step(self, q: np.ndarray) -> np.ndarray:
         """Clip a candidate (in place) into this step's velocity/acceleration box."""
-        if delta <= self._free:  # no joint can leave the velocity box
-            return q
         box = self._box
         if box is None:  # velocity limits only: the box of q_k, made when first needed
             assert self._limits is not None
@@ -173,8 +176,8 @@ class Baornn:
         if lam == 0.0 or direction == 0.0:  # no step, a tie, or both antennae in contact
             return state, False, g_k, lam, delta
         q_c = state.q - (delta * direction) * b
-        if self._limits is not None:
-            q_c = self._clip_step(q_c, delta)
+        if self._limits is not None and delta * self._b_reach > 1.0:  # it leaves the box
+            q_c = self._clip_step(q_c)
         candidate = self._project(state, q_c, clip)
         g_c = obj.value(candidate, x_ref)
         if candidate is not state and (g_c < g_k or not state.feasible):  # (21)
@@ -200,7 +203,11 @@ class Baornn:
         if not len(self._directions):
             B = self.rng.standard_normal((256, self._directions.shape[1]))
             self._directions = B / np.sqrt(np.einsum("ij,ij->i", B, B))[:, None]
+            if self._step is not None:
+                self._reach = (np.abs(self._directions) / self._step).max(axis=1).tolist()[::-1]
         b, self._directions = self._directions[0], self._directions[1:]
+        if self._step is not None:
+            self._b_reach = self._reach.pop()
         return b
 
     def _project(self, state: State, q: np.ndarray, clip: bool) -> State:

@@ -110,11 +110,6 @@ class Limits:
         return self.velocity * self.ts
 
     @property
-    def free_step(self) -> float:
-        """Largest ``max_i |dq_i|`` that no velocity bound clips [rad or m] (inf: none)."""
-        return float(np.min(self.step)) if len(self.velocity) else math.inf
-
-    @property
     def active(self) -> bool:
         """Whether the set bounds steps at all (a finite velocity limit, or accelerations)."""
         return self.accel is not None or bool(np.isfinite(self.velocity).any())

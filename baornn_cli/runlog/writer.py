@@ -131,6 +131,7 @@ class Recorder:
         self._scene = SceneEncoder(static, round(trail_s * frame_rate_hz))
         self._encoder: StepEncoder | None = None
         self._q_prev = None if qdot_from is None else np.array(qdot_from, dtype=float)
+        self._qdot_rest = b""  # field 16 of a step that did not move (all zeros), made once
         self.steps = 0
         self._closed = False
         self._wall0 = time.perf_counter()
@@ -254,8 +255,7 @@ class Recorder:
                          accepted, antenna_length, step_size, compute_us, obstacle_distances,
                          self_distance)  # fmt: skip
         if self._q_prev is not None:
-            msg += enc.qdot_field((q - self._q_prev) / self.ts)
-            self._q_prev = q  # never changed in place: a step that moves makes a new array
+            msg += self._qdot(enc, q)
         self._log_step(msg, ns)
         self.steps += 1
         if transforms is not None and self.frame_due(t):
@@ -269,6 +269,19 @@ class Recorder:
                 self._next_flush = now + self._flush_interval
         if self._out.error is not None:
             self._stop()
+
+    def _qdot(self, enc: StepEncoder, q: np.ndarray) -> bytes:
+        """Field 16 of this step: ``(q - q_prev) / Ts``; a step that did not move reuses zeros.
+
+        ``q`` is the loop's array, never changed in place (a step that moves makes a new one),
+        so identity says whether it moved (~3/4 of BAORNN's steps do not).
+        """
+        prev, self._q_prev = self._q_prev, q
+        if q is prev:
+            if not self._qdot_rest:
+                self._qdot_rest = enc.qdot_field(np.zeros(len(q)))
+            return self._qdot_rest
+        return enc.qdot_field((q - prev) / self.ts)
 
     def _stop(self) -> None:
         """Close the log after a failed write and raise the one-line ``LogWriteError``."""
