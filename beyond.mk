@@ -1,6 +1,7 @@
 # `make beyond`: worlds beyond the paper: a moving ball, an arch as one hull and
 # as convex parts, two obstacles at once, a path that folds the arm onto itself (with and
-# without self-collision), and the default circle as the cost reference. Included by the
+# without self-collision), the default circle with and without joint velocity and
+# acceleration limits, and the default circle as the cost reference. Included by the
 # Makefile (BIN, STAMP). Each run's config is a file in experiments/beyond/ (scenes and
 # paths in its subfolders), runnable by hand with `baornn run --config`. As `make paper`:
 # real file dependencies (editing a config, its scene or path reruns that run and the
@@ -20,7 +21,7 @@ beyond: $(BEYOND_MCAP) $(BEYOND_PNG) $(BEYOND_DIR)/REPORT.md  ## Worlds beyond t
 
 # Written to a temporary name and renamed when complete (see paper.mk). Every run depends
 # on every scene and path file of the pack and on the arch mesh they use: an edit reruns
-# all nine runs (under a minute), never leaves one stale.
+# all eleven runs (about a minute), never leaves one stale.
 $(BEYOND_DIR)/%.mcap: experiments/beyond/%.yaml $(BEYOND_INPUTS) $(STAMP)
 	@mkdir -p $(@D)
 	rm -f $(@:.mcap=.part.mcap)
