@@ -21,7 +21,8 @@ from baornn_cli.runlog.outfile import GuardedFile
 from baornn_cli.runlog.reader import read_run
 from baornn_cli.runlog.writer import Recorder, StaticScene
 
-LIMIT = 1_500_000  # bytes: a 20 s circle logs ~4 MB, its inputs and scene ~0.2 MB
+LIMIT = 2_500_000  # bytes: a 20 s circle logs ~3.8 MB in chunks of ~1.4 MB, its inputs and
+# scene ~0.2 MB: the first chunk fits, the second does not
 
 
 def _small_file_limit() -> None:
