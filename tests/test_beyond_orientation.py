@@ -15,7 +15,7 @@ from baornn_cli.analysis.paper import NOT_REPRODUCED, NOT_TESTED, REPRODUCED
 
 
 def _table(**overrides: dict[str, Any]) -> pl.DataFrame:
-    base = {"status": "complete", "d_min": 0.02, "settled_error_max_m": 2.5e-3,
+    base = {"status": "complete", "d_min": 0.02, "settled_error_p99_m": 2.5e-3,
             "steps_below_dmin": 0, "min_distance_m": 0.06}  # fmt: skip
     rows = {
         "down-circle": {**base, "t_converge_s": 11.0, "settled_error_rms_m": 4e-4,

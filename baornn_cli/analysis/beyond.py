@@ -36,6 +36,13 @@ from baornn_cli.analysis.beyond_data import (
     beyond_table,
     check_cost,
 )
+from baornn_cli.analysis.beyond_limits import (
+    ACCEL_RUN,
+    accel_limit_of,
+    limits_claim,
+    limits_figure,
+)
+from baornn_cli.analysis.beyond_limits import FIGURE as LIMITS_FIGURE
 from baornn_cli.analysis.beyond_orientation import oriented_claim
 from baornn_cli.analysis.paper import CONVERGE_WITHIN_S, Claim, render_claims, run_statuses
 from baornn_cli.analysis.report_text import markdown_table
@@ -48,6 +55,7 @@ FIGURES = {
     "arch": "beyond-arch.png",
     "two": "beyond-two.png",
     "fold": "beyond-fold.png",
+    "limits": LIMITS_FIGURE,
 }
 """The claim figures written next to REPORT.md."""
 
@@ -142,6 +150,9 @@ def write_figures(data: BeyondData, out_dir: Path) -> dict[str, Path]:
         a.legend(loc="best", fontsize=8)
         _error_axis(b, fold)
         save("fold", fig, "Claim 4: a path that folds the arm onto itself")
+    limits = limits_figure(logs, out_dir)
+    if limits is not None:
+        out["limits"] = limits
     return out
 
 
@@ -172,7 +183,12 @@ def beyond_report(mcaps: Sequence[Path], out_md: Path) -> list[Claim]:
     out_md = Path(out_md)
     out_md.parent.mkdir(parents=True, exist_ok=True)
     data = beyond_table(mcaps)
-    claims = [*check_claims(data.table, data.obstacles), oriented_claim(data.table)]
+    accel = accel_limit_of(data.logs.get(ACCEL_RUN))
+    claims = [
+        *check_claims(data.table, data.obstacles),
+        limits_claim(data.table, accel),
+        oriented_claim(data.table),
+    ]
     cost, cost_table = check_cost(data.table)
     figures = write_figures(data, out_md.parent)
     t = data.table

@@ -75,7 +75,7 @@ def oriented_claim(table: pl.DataFrame) -> Claim:
 
     Args:
         table: Needs ``run``, ``status``, ``t_converge_s``, ``settled_error_rms_m``,
-            ``settled_error_max_m``, ``settled_orientation_error_rms_deg``,
+            ``settled_error_p99_m``, ``settled_orientation_error_rms_deg``,
             ``steps_below_dmin``, ``min_distance_m``, ``d_min``, ``hand_range_deg``.
     """
     ev: list[str] = []

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import polars as pl
 
+from baornn_cli.analysis.motion import motion_metrics
 from baornn_cli.analysis.orientation_metrics import DEFAULT_SETTLE_TOL_DEG
 from baornn_cli.analysis.per_run import (
     DEFAULT_SETTLE_TOL,
@@ -74,6 +75,7 @@ def run_row(
     row.update(run_metrics(log))
     row.update(tracking_metrics(log, settle_tol, settle_tol_deg))
     row.update(distance_metrics(log))
+    row.update(motion_metrics(log))
     return row
 
 

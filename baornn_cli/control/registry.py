@@ -21,6 +21,7 @@ from baornn_cli.control.baornn import Baornn, BaornnGains
 from baornn_cli.control.base import Controller, Setup
 from baornn_cli.control.gains import build_gains, gain_names
 from baornn_cli.control.jmpi import Jmpi, JmpiGains, JmpiNullspace, NullspaceGains
+from baornn_cli.control.limits import applies_limits
 from baornn_cli.control.objective import Objective
 from baornn_cli.control.plugins import installed, is_spec, load_entry_point, load_spec
 from baornn_cli.control.qp import Qp, QpGains
@@ -43,6 +44,8 @@ class ControllerEntry:
         build: Builds the controller for one run.
         uses: The BAORNN parameters it reads (:mod:`~baornn_cli.control.uses`); None:
             undeclared, taken as all.
+        applies_limits: Its steps go through the run's limits itself (so it can honour
+            acceleration limits; see :mod:`baornn_cli.control.limits`).
     """
 
     name: str
@@ -50,6 +53,7 @@ class ControllerEntry:
     gains: type | None
     build: Callable[[Setup], Controller]
     uses: frozenset[str] | None = None
+    applies_limits: bool = True
 
     @property
     def unused(self) -> frozenset[str]:
@@ -65,7 +69,10 @@ class ControllerEntry:
 def _baornn(s: Setup) -> Controller:
     p = s.params
     return Baornn(
-        s.objective, BaornnGains(p.c1, p.c2, p.iterations, p.antenna_from_tracking), s.rng
+        s.objective,
+        BaornnGains(p.c1, p.c2, p.iterations, p.antenna_from_tracking),
+        s.rng,
+        s.limits,
     )
 
 
@@ -81,21 +88,21 @@ CONTROLLERS: dict[str, ControllerEntry] = {
         "jmpi",
         "Jacobian pseudoinverse tracking, no avoidance",
         JmpiGains,
-        lambda s: Jmpi(s.objective, s.gains, s.ts),
+        lambda s: Jmpi(s.objective, s.gains, s.ts, s.limits),
         USES["jmpi"],
     ),
     "jmpi-nullspace": ControllerEntry(
         "jmpi-nullspace",
         "pseudoinverse with obstacle avoidance in the null space",
         NullspaceGains,
-        lambda s: JmpiNullspace(s.objective, s.gains, s.ts),
+        lambda s: JmpiNullspace(s.objective, s.gains, s.ts, s.limits),
         USES["jmpi-nullspace"],
     ),
     "qp": ControllerEntry(
         "qp",
         "velocity QP with distance constraints",
         QpGains,
-        lambda s: Qp(s.objective, s.gains, s.ts),
+        lambda s: Qp(s.objective, s.gains, s.ts, limits=s.limits),
         USES["qp"],
     ),
 }
@@ -136,7 +143,8 @@ def resolve(spec: str, where: str = "controller") -> ControllerEntry:
     build: Callable[[Setup], Controller] = cls.from_setup  # type: ignore[attr-defined]
     uses = getattr(cls, "uses", None)
     uses = None if uses is None else frozenset(str(u) for u in uses)
-    return ControllerEntry(spec, doc[0] if doc else cls.__name__, gains, build, uses)
+    doc_line = doc[0] if doc else cls.__name__
+    return ControllerEntry(spec, doc_line, gains, build, uses, applies_limits(cls))
 
 
 def check_gains(
@@ -178,7 +186,8 @@ def _checked(config: RunConfig) -> tuple[ControllerEntry, Any]:
 def setup(exp: Experiment, objective: Objective, gains: Any) -> Setup:
     """Return the :class:`Setup` controllers of ``exp`` are built from."""
     cfg = exp.config
-    return Setup(objective, cfg.ts, np.random.default_rng(cfg.seed), cfg.params, gains)
+    rng = np.random.default_rng(cfg.seed)
+    return Setup(objective, cfg.ts, rng, cfg.params, gains, exp.limits())
 
 
 def make_controller(exp: Experiment, objective: Objective) -> Controller:

@@ -27,9 +27,13 @@ _ORIENTATION: tuple[tuple[str, tuple[int, int], int], ...] = (
 
 
 def _body_dtype(
-    n_joints: int, n_links: int, n_obstacles: int, oriented: bool = False
+    n_joints: int, n_links: int, n_obstacles: int, qdot: bool = False, oriented: bool = False
 ) -> tuple[np.dtype, dict[str, int]]:
-    """Return the packed dtype of a :class:`StepEncoder` body and its expected tag bytes."""
+    """Return the packed dtype of a :class:`StepEncoder` body and its expected tag bytes.
+
+    ``qdot``: the body ends with field 16 (two tag bytes), as with velocity limits on;
+    ``oriented``: then come the orientation fields 17-19 (a run with an orientation task).
+    """
     lq = "u1" if 8 * n_joints < 0x80 else "<u2"
     ll = "u1" if 8 * n_links < 0x80 else "<u2"
     lo = "u1" if 8 * n_obstacles < 0x80 else "<u2"
@@ -47,9 +51,10 @@ def _body_dtype(
         ("link_distances", 0x42, (ll, len_l, n_links)), ("objective", 0x49, None),
         ("accepted", 0x50, "bool"), ("antenna_length", 0x59, None), ("step_size", 0x61, None),
         ("compute_us", 0x69, None), *obst, ("self_distance", 0x79, None),
+        *((("qdot", 0x0182, (lq, len_q, n_joints)),) if qdot else ()),
     )  # fmt: skip
     for name, tag, kind in layout:
-        fields.append((f"tag_{name}", "u1"))
+        fields.append((f"tag_{name}", "u1" if tag < 0x100 else "<u2"))
         tags[f"tag_{name}"] = tag
         if kind is None:
             fields.append((name, "<f8"))
@@ -72,13 +77,18 @@ def _body_dtype(
 
 
 def _decode_fixed(
-    payloads: list[bytes], n_joints: int, n_links: int, n_obstacles: int, oriented: bool = False
+    payloads: list[bytes],
+    n_joints: int,
+    n_links: int,
+    n_obstacles: int,
+    qdot: bool = False,
+    oriented: bool = False,
 ) -> dict[str, np.ndarray] | None:
     """Vectorised decode of payloads in exactly the :class:`StepEncoder` layout, else None.
 
-    ``oriented``: each ends in the orientation fields (a run with an orientation task).
+    ``qdot``, ``oriented``: whether each payload carries field 16, and fields 17-19.
     """
-    dtype, tags = _body_dtype(n_joints, n_links, n_obstacles, oriented)
+    dtype, tags = _body_dtype(n_joints, n_links, n_obstacles, qdot, oriented)
     n = len(payloads)
     lengths = np.fromiter(map(len, payloads), np.int64, n)
     rows = np.empty(n, dtype)
@@ -107,6 +117,8 @@ def _decode_fixed(
     cols = {name: np.ascontiguousarray(rows[name]) for name in names}
     if not n_obstacles:
         cols["obstacle_distances"] = np.zeros((n, 0))
+    if not qdot:
+        cols["qdot"] = np.zeros((n, 0))
     if not oriented:
         cols.update(_no_orientation(n))
     cols["accepted"] = cols["accepted"].astype(np.bool_)
@@ -138,17 +150,20 @@ def decode_steps(
 
     Returns:
         Columns by field name: scalars shape (N,), ``q`` (N, m), ``x_ref``/``x_ee``
-        (N, 3), ``link_distances`` (N, L), ``obstacle_distances`` (N, O);
+        (N, 3), ``link_distances`` (N, L), ``obstacle_distances`` (N, O), ``qdot`` (N, m)
+        where every message has it, else (N, 0);
         ``self_distance`` NaN where a message has none (a log from before the field);
         ``x_ref_quat``/``x_ee_quat`` (N, 4) and ``orientation_error`` (N,) in a run with an
         orientation task, else (N, 0) and NaN.
 
     """
-    fast = _decode_fixed(payloads, n_joints, n_links, n_obstacles) if payloads else None
-    if fast is None and payloads:
-        fast = _decode_fixed(payloads, n_joints, n_links, n_obstacles, oriented=True)
-    if fast is not None:
-        return fast
+    # Field 16 is written with velocity limits on (the default), 17-19 with an orientation.
+    for with_qdot, oriented in ((True, False), (False, False), (True, True), (False, True)):
+        if not payloads:
+            break
+        fast = _decode_fixed(payloads, n_joints, n_links, n_obstacles, with_qdot, oriented)
+        if fast is not None:
+            return fast
     cls = step_message_class()
     n = len(payloads)
     cols: dict[str, np.ndarray] = {
@@ -166,6 +181,8 @@ def decode_steps(
     step, accepted = cols["step"], cols["accepted"]
     q, x_ref, x_ee, link_d = cols["q"], cols["x_ref"], cols["x_ee"], cols["link_distances"]
     obst_d = cols["obstacle_distances"]
+    qdot: list[Any] = []
+    quats: list[tuple[Any, Any, float]] = []
     msg = cls()
     parse = msg.ParseFromString
     for i, payload in enumerate(payloads):
@@ -180,9 +197,17 @@ def decode_steps(
         x_ee[i] = msg.x_ee
         link_d[i] = msg.link_distances
         obst_d[i] = msg.obstacle_distances
+        qdot.append(msg.qdot)
+        if msg.HasField("orientation_error"):
+            quats.append((msg.x_ref_quat, msg.x_ee_quat, msg.orientation_error))
+    whole = bool(qdot) and all(len(v) == n_joints for v in qdot)
+    cols["qdot"] = np.array(qdot, dtype=float) if whole else np.zeros((n, 0))
     for j, name in enumerate(scalars):
         cols[name] = flat[:, j].copy()
-    oriented = n > 0 and len(cls.FromString(payloads[0]).x_ref_quat) == 4
-    if not oriented:
+    if quats and len(quats) == n:
+        cols["x_ref_quat"] = np.array([r for r, _, _ in quats], dtype=float)
+        cols["x_ee_quat"] = np.array([e for _, e, _ in quats], dtype=float)
+        cols["orientation_error"] = np.array([a for _, _, a in quats], dtype=float)
+    else:
         cols.update(_no_orientation(n))
     return cols

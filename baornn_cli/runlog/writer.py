@@ -91,6 +91,8 @@ class Recorder:
         t0_ns: Log time of step 0 [ns since the epoch].
         trail_s: Length of the executed end-effector trail [s of sim time].
         static_period_s: Sim time between re-sends of the static scene [s]; 0: never.
+        qdot_from: The start pose: write each step's joint velocity ``(q_k - q_{k-1}) / Ts``
+            (field 16) from it on; None: no such field (velocity limits off).
         overwrite: Replace an existing file (the default: the caller, e.g. ``runner``,
             enforces ``--force``); False raises ``OutputExistsError`` instead.
 
@@ -113,6 +115,7 @@ class Recorder:
         t0_ns: int = T0_NS,
         trail_s: float = 2.0,
         static_period_s: float = 0.0,
+        qdot_from: np.ndarray | None = None,
         overwrite: bool = True,
     ) -> None:
         self.path = Path(path)
@@ -135,6 +138,8 @@ class Recorder:
         self._orientation_tail = b""
         self._reference_quat: Sequence[float] | None = None
         self._tf_reference = TfEncoder([REFERENCE_FRAME], static.parent_frame)
+        self._q_prev = None if qdot_from is None else np.array(qdot_from, dtype=float)
+        self._qdot_rest = b""  # field 16 of a step that did not move (all zeros), made once
         self.steps = 0
         self._closed = False
         self._wall0 = time.perf_counter()
@@ -272,6 +277,8 @@ class Recorder:
         msg = enc.encode(step, t, q, x_ref, x_ee, error, min_distance, link_distances, objective,
                          accepted, antenna_length, step_size, compute_us, obstacle_distances,
                          self_distance)  # fmt: skip
+        if self._q_prev is not None:
+            msg += self._qdot(enc, q)
         if self._orientation_tail:
             msg += self._orientation_tail
             self._orientation_tail = b""
@@ -291,6 +298,19 @@ class Recorder:
                 self._next_flush = now + self._flush_interval
         if self._out.error is not None:
             self._stop()
+
+    def _qdot(self, enc: StepEncoder, q: np.ndarray) -> bytes:
+        """Field 16 of this step: ``(q - q_prev) / Ts``; a step that did not move reuses zeros.
+
+        ``q`` is the loop's array, never changed in place (a step that moves makes a new one),
+        so identity says whether it moved (~3/4 of BAORNN's steps do not).
+        """
+        prev, self._q_prev = self._q_prev, q
+        if q is prev:
+            if not self._qdot_rest:
+                self._qdot_rest = enc.qdot_field(np.zeros(len(q)))
+            return self._qdot_rest
+        return enc.qdot_field((q - prev) / self.ts)
 
     def _stop(self) -> None:
         """Close the log after a failed write and raise the one-line ``LogWriteError``."""

@@ -18,6 +18,7 @@ from typing import Protocol
 import numpy as np
 
 from baornn_cli.control.base import Controller
+from baornn_cli.control.limits import Limits, StepLimiter, applies_limits
 from baornn_cli.control.objective import Objective, ObjectiveParams
 from baornn_cli.control.oriented import OrientedObjective, make_objective
 from baornn_cli.control.registry import check_controller, make_controller
@@ -33,6 +34,8 @@ from baornn_cli.robot.loader import load_robot
 from baornn_cli.robot.model import Robot
 from baornn_cli.robot.workspace import workspace
 from baornn_cli.sim.checks import check_start, start_configuration, unit_warnings
+from baornn_cli.sim.limit_checks import check_limits, limit_step
+from baornn_cli.sim.motion_stats import MotionStats
 from baornn_cli.sim.orientation_log import OrientationLog
 from baornn_cli.sim.runstats import RunStats
 
@@ -142,6 +145,11 @@ class Experiment:
         )
         return make_objective(self.engine, params, self.tasks)
 
+    def limits(self) -> Limits:
+        """The feasible set of this experiment's executed steps (robot limits, run options)."""
+        r = self.robot
+        return Limits.of_run(r.lower, r.upper, r.velocity, self.config)
+
 
 def prepare(config: RunConfig) -> Experiment:
     """Load and validate the robot, scene, trajectory and start pose of a run.
@@ -156,7 +164,7 @@ def prepare(config: RunConfig) -> Experiment:
         InfeasibleError: The start pose collides or is closer than ``dmin`` (obstacles at
             t = 0), or with self-collision a self pair is closer than ``dself_min``.
     """
-    check_controller(config)  # names the key or flag that set a bad controller or gain
+    entry = check_controller(config)  # names the key or flag that set a bad controller or gain
     warnings: list[str] = []  # checks that do not stop the run append one line each
     robot = load_robot(
         config.urdf,
@@ -168,6 +176,7 @@ def prepare(config: RunConfig) -> Experiment:
         discover_srdf=config.find_srdf,
         ee_offset=config.ee_offset,
     )
+    warnings += check_limits(config, robot, entry.applies_limits)
     scene = load_scene(config.scene)
     engine = make_engine(config.engine, robot, scene, self_collision=config.self_collision)
     trajectory = load_trajectory(config.traj)
@@ -202,6 +211,7 @@ class RunResult:
         wall_s: Wall time of the loop [s].
         stats: Streaming summary statistics.
         q_final: Last configuration, shape (m,).
+        motion: Peak joint speeds against the URDF's velocity limits.
     """
 
     status: str
@@ -209,6 +219,7 @@ class RunResult:
     wall_s: float
     stats: RunStats
     q_final: np.ndarray
+    motion: MotionStats | None = None
 
 
 def simulate(
@@ -233,11 +244,15 @@ def simulate(
     engine = exp.engine
     if controller is None:
         controller = make_controller(exp, objective)
+    limits = exp.limits()  # a controller that does not apply them has its steps clipped here
+    limiter = None if applies_limits(controller) or not limits.active else StepLimiter(limits)
     x_ref_all = xdot_ref_all = np.zeros((0, 3))
     t_all: list[float] = []
     x_list: list[list[float]] = []
     q = exp.q0.copy()
     stats = RunStats()
+    motion = MotionStats(exp.q0, exp.robot.velocity, exp.config.ts, REFERENCE_CHUNK)
+    q_rows = motion.buffer  # step k's q in row k % REFERENCE_CHUNK, reduced chunk by chunk
     total = len(exp.times)
     status = "complete"
     perf = time.perf_counter_ns
@@ -260,6 +275,7 @@ def simulate(
     for k in range(total):
         i = k % REFERENCE_CHUNK
         if i == 0:  # sampled in chunks: memory does not grow with steps
+            motion.add(k - motion.steps)
             chunk = exp.times[k : k + REFERENCE_CHUNK]
             x_ref_all = exp.trajectory.sample(chunk)
             xdot_ref_all = exp.trajectory.velocity(chunk)
@@ -278,6 +294,8 @@ def simulate(
         c0 = perf()
         out = controller.step(q, x_ref, xdot_ref_all[i])
         compute_us = (perf() - c0) * 1e-3
+        if limiter is not None:
+            out = limit_step(limiter, q, out)
         if out.q is not q:  # a step that did not move keeps its state and distances
             q, moved = out.q, True
             state = out.state if out.state is not None else objective.state(q)
@@ -290,6 +308,7 @@ def simulate(
             theta = orient.record(i, state)
             sink.write_orientation(*theta)
             stats.add_orientation(theta[2])
+        q_rows[i] = q
         transforms = closest = obstacle_transforms = None
         if sink.frame_due(t):
             transforms = engine.transforms(q)
@@ -307,7 +326,9 @@ def simulate(
             progress(k + 1, total)
     if progress is not None:
         progress(stats.steps, total)
-    return RunResult(status, stats.steps, time.perf_counter() - wall0, stats, q.copy())
+    wall = time.perf_counter() - wall0
+    motion.add(stats.steps - motion.steps)
+    return RunResult(status, stats.steps, wall, stats, q.copy(), motion)
 
 
 def _distances(

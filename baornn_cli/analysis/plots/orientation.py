@@ -1,4 +1,4 @@
-"""Panel (f): the orientation error against time, for runs with an orientation task.
+"""Panel (g): the orientation error against time, for runs with an orientation task.
 
 Drawn only when a run logged ``orientation_error`` (a position-only figure keeps its six
 panels); the figure then gains a third row, this panel across its width.
@@ -16,11 +16,11 @@ from baornn_cli.analysis.plots.series import _arr, _line, _time_axis
 from baornn_cli.analysis.plots.style import _RUN_COLORS, FigStyle, _ticks
 from baornn_cli.analysis.steps import RunLogLike
 
-__all__ = ["ORIENTATION_TITLE", "SHORT_ORIENTATION_TITLE", "has_orientation", "panel_f"]
+__all__ = ["ORIENTATION_TITLE", "SHORT_ORIENTATION_TITLE", "has_orientation", "panel_g"]
 
-ORIENTATION_TITLE = "(f) orientation error"
+ORIENTATION_TITLE = "(g) orientation error"
 """Axes title of the panel (compact figures: :data:`SHORT_ORIENTATION_TITLE`)."""
-SHORT_ORIENTATION_TITLE = "(f) orientation"
+SHORT_ORIENTATION_TITLE = "(g) orientation"
 
 
 def has_orientation(logs: Sequence[RunLogLike]) -> bool:
@@ -28,7 +28,7 @@ def has_orientation(logs: Sequence[RunLogLike]) -> bool:
     return any(orientation_errors(log) is not None for log in logs)
 
 
-def panel_f(ax: Any, logs: Sequence[RunLogLike], st: FigStyle) -> None:
+def panel_g(ax: Any, logs: Sequence[RunLogLike], st: FigStyle) -> None:
     """Draw each run's orientation error [degrees] on a symlog axis (linear below 1°)."""
     for k, log in enumerate(logs):
         o = orientation_errors(log)
