@@ -168,12 +168,13 @@ def _is_grey(color: Any) -> bool:
 @pytest.mark.parametrize("size", [plots.FIGSIZE_IN, PAPER_FULL, PAPER_COLUMN])
 def test_panel_labels_are_distinct(runs: tuple[list[Path], dict], size: tuple) -> None:
     """Every panel has its own label: the 3-D view is (a), its top view (a′), then (b)–(e)
-    as in the paper and the joint speeds (f), at every size (compact figures shorten the
-    text, not the letter)."""
+    as in the paper and the joint speeds (f); compact (column-wide) figures shorten the text,
+    not the letter, and keep the paper's panels only (a third row leaves them no height)."""
     paths, _ = runs
     titles = _titles(_figure(paths[:1], size=size))
-    assert len(set(titles)) == 7
-    assert [t.split(" ")[0] for t in titles] == ["(a)", "(a′)", "(b)", "(c)", "(d)", "(e)", "(f)"]
+    letters = ["(a)", "(a′)", "(b)", "(c)", "(d)", "(e)", "(f)"][: 6 if size == PAPER_COLUMN else 7]
+    assert len(set(titles)) == len(letters)
+    assert [t.split(" ")[0] for t in titles] == letters
 
 
 @pytest.fixture(scope="module")

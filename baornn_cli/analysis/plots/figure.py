@@ -91,27 +91,31 @@ def _figure(
     layout = ConstrainedLayoutEngine(w_pad=pad, h_pad=pad, wspace=0.03, hspace=0.02)
     fig = Figure(figsize=st.size, dpi=st.dpi, layout=layout)
     canvas = FigureCanvasAgg(fig)
-    oriented = has_orientation(logs)  # a fourth row: panel (g) across the figure
-    rows = (1.0, 1.0, 0.5, 0.5)[: 3 + oriented]  # (f) below, full width
-    grid = fig.add_gridspec(len(rows), 3, height_ratios=rows)
+    # (f) below, full width; beside it on the right, for an oriented run, (g): a fourth row
+    # would leave the panels too short for their legends at paper sizes. A compact (column-wide)
+    # figure keeps the paper's panels (a)-(e) only: a third row leaves them no height there.
+    oriented = has_orientation(logs) and not st.compact
+    grid = fig.add_gridspec(
+        2 if st.compact else 3, 3, height_ratios=(1.0, 1.0, 0.5)[: 3 - st.compact]
+    )
     ax3 = fig.add_subplot(grid[0, 0], projection="3d")
     axes = [ax3] + [fig.add_subplot(grid[(i - 1) // 3, (i - 1) % 3]) for i in range(2, 7)]
     if oriented:
-        panel_g(fig.add_subplot(grid[3, :]), logs, st)
+        panel_g(fig.add_subplot(grid[2, 2]), logs, st)
     handles, names = _panel_a(ax3, axes[1], logs[0], frames, st, obstacles)
     xyz = _panel_b(axes[2], logs[0], st)
     c_axes, joint_title, joints, joint_order = _panel_c(axes[3], logs[0], st)
     _panel_d(axes[4], logs, st)
     _panel_e(axes[5], logs, st)
-    axes.append(fig.add_subplot(grid[2, :]))  # after (c)'s twin axis: panels keep their index
-    panel_f(axes[6], logs[0], st, joint_order)
+    if not st.compact:  # after (c)'s twin axis: the panels keep their index
+        axes.append(fig.add_subplot(grid[2, :2] if oriented else grid[2, :]))
+        panel_f(axes[6], logs[0], st, joint_order)
     if st.compact:  # no room in the panels: one legend for the figure
         for entries in (
             xyz,
             joints,
             *(a.get_legend_handles_labels() for a in c_axes),
             axes[5].get_legend_handles_labels(),
-            axes[6].get_legend_handles_labels(),
         ):
             handles += entries[0]
             names += entries[1]

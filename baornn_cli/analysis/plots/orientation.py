@@ -21,6 +21,8 @@ __all__ = ["ORIENTATION_TITLE", "SHORT_ORIENTATION_TITLE", "has_orientation", "p
 ORIENTATION_TITLE = "(g) orientation error"
 """Axes title of the panel (compact figures: :data:`SHORT_ORIENTATION_TITLE`)."""
 SHORT_ORIENTATION_TITLE = "(g) orientation"
+FLOOR_DEG = 0.01
+"""The log axis' floor [°]: smaller errors are drawn on it."""
 
 
 def has_orientation(logs: Sequence[RunLogLike]) -> bool:
@@ -29,20 +31,25 @@ def has_orientation(logs: Sequence[RunLogLike]) -> bool:
 
 
 def panel_g(ax: Any, logs: Sequence[RunLogLike], st: FigStyle) -> None:
-    """Draw each run's orientation error [degrees] on a symlog axis (linear below 1°)."""
+    """Draw each run's orientation error [degrees] on a log axis with a floor at 0.01°.
+
+    As panel (d): a settled error of tenths of a degree stays readable beside the 180° of a
+    start, and smaller errors are drawn on the floor (its tick reads "≤0.01").
+    """
     for k, log in enumerate(logs):
         o = orientation_errors(log)
         if o is None:
             continue
         color = "k" if len(logs) == 1 else _RUN_COLORS[k % len(_RUN_COLORS)]
-        _line(ax, _arr(log, "t"), np.degrees(o), color=color)
-    ax.set_yscale("symlog", linthresh=1.0)
-    ax.set_ylim(0.0, 180.0 * 1.2)
-    ticks = [0, 1, 100] if st.compact else [0, 1, 10, 100]  # compact: room for three
+        _line(ax, _arr(log, "t"), np.maximum(np.degrees(o), FLOOR_DEG), color=color)
+    ax.set_yscale("log")
+    ax.set_ylim(FLOOR_DEG, 180.0 * 1.5)
+    ticks = [FLOOR_DEG, 1.0, 100.0] if st.compact else [FLOOR_DEG, 0.1, 1.0, 10.0, 100.0]
     ax.set_yticks(ticks)
-    ax.set_yticklabels([str(v) for v in ticks])
+    ax.set_yticklabels(["≤0.01", *(f"{v:g}" for v in ticks[1:])])
+    ax.minorticks_off()
     ax.axhline(1.0, color="0.5", lw=0.5 * st.lw, ls=":")
     title = SHORT_ORIENTATION_TITLE if st.compact else ORIENTATION_TITLE
-    ax.set(ylabel="angle [°]" if st.compact else "angle [°], symlog", title=title)
+    ax.set(ylabel="angle [°]" if st.compact else "angle [°], log", title=title)
     _ticks(ax, st, "x")
     _time_axis(ax, _arr(logs[0], "t"), st)
