@@ -226,7 +226,10 @@ def test_one_length_unit_mm(runs: tuple[list[Path], dict]) -> None:
         labels = [ax.get_xlabel() for ax in fig.axes] + [ax.get_ylabel() for ax in fig.axes]
         labels += [ax.get_zlabel() for ax in fig.axes if hasattr(ax, "get_zlabel")]
         units = {u for text in labels for u in re.findall(r"\[([^\]]*)\]", text)}
-        assert units == {"mm", "s", "rad", "× limit"}, units
+        full = {"mm", "s", "rad", "× limit"}  # a compact figure has no joint speeds (f)
+        speeds = any(ax.get_title().startswith("(f)") for ax in fig.axes)
+        assert units == (full if speeds else full - {"× limit"}), units
+    assert any(ax.get_title().startswith("(f)") for ax in _figure(paths[:1]).axes)
     # expected: the arrays the synthetic run's messages were built from, in mm
     fig = _figure(paths[:1])
     (dist,) = [line for line in fig.axes[5].get_lines() if line.get_label() == "min distance"]
