@@ -429,3 +429,25 @@ def test_an_orientation_reference_gives_pose_stamped(tmp_path: Path) -> None:
     o = msgs[2][1].pose.orientation
     assert [o.x, o.y, o.z, o.w] == quat[2] and msgs[2][1].pose.position.x == 0.2
     assert msgs[1][1].header.stamp.nanosec == 20 and msgs[1][1].header.frame_id == "world"
+
+
+def test_an_oriented_run_exports_its_pose_reference_and_orientation_error(tmp_path: Path) -> None:
+    """A real run with the tool held down: /baornn/reference is PoseStamped with the logged
+    reference quaternion, /baornn/orientation_error the logged angle, and /tf carries the
+    Foxglove log's `reference` frame."""
+    from baornn_cli.runlog.reader import read_run
+
+    exp = prepare(load_run_config(None, {"traj": "circle-down", "duration": 0.3}))
+    log = tmp_path / "down.mcap"
+    record_run(exp, log, command_line=["test"])
+    _, msgs = export(log, tmp_path)
+    steps = read_run(log).steps
+    ref = msgs["/baornn/reference"]
+    assert len(ref) == len(steps) and type(ref[0][1]).__name__.endswith("PoseStamped")
+    got = [[m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z,
+            m.pose.orientation.w] for _, m in ref]  # fmt: skip
+    np.testing.assert_array_equal(got, np.array(steps["x_ref_quat"].to_list()))
+    angle = [m.data for _, m in msgs["/baornn/orientation_error"]]
+    np.testing.assert_array_equal(angle, steps["orientation_error"].to_numpy())
+    frames = {tf.child_frame_id for _, m in msgs["/tf"] for tf in m.transforms}
+    assert "reference" in frames

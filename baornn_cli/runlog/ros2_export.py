@@ -43,7 +43,7 @@ from baornn_cli.runlog.ros2_source import IDENTITY, FoxgloveReader, FoxgloveSide
 
 __all__ = ["METRIC_FIELDS", "ExportResult", "export_ros2", "step_rows", "tf_frame"]
 
-#: Scalar step fields exported as ``/baornn/<field>`` ``Float64`` topics, if the log has them.
+#: Scalar step fields exported as ``/baornn/<field>`` ``Float64`` topics, if the run logs them.
 METRIC_FIELDS = ("error", "min_distance", "orientation_error", "arm_distance")
 _TRIANGLE_LIST, _LINE_STRIP, _LINE_LIST = 11, 4, 5
 
@@ -180,9 +180,11 @@ def _write_topics(bag: BagWriter, log: RunLog, side: FoxgloveSide, rate_hz: floa
                       "velocity": qdot[i].tolist(), "effort": []}, ns)  # fmt: skip
     _write_reference(bag, steps, rows, stamps, parent)
     for name in METRIC_FIELDS:
-        if name in steps.columns and steps[name].null_count() == 0:
+        if name not in steps.columns or steps[name].null_count():
+            continue
+        values = steps[name].to_numpy()
+        if not np.isnan(values).all():  # NaN throughout: a field the run does not log
             write = bag.topic(f"/baornn/{name}", "std_msgs/Float64")
-            values = steps[name].to_numpy()
             for i, ns in zip(rows.tolist(), stamps, strict=True):
                 write({"data": float(values[i])}, ns)
     t = steps["t"].to_numpy()
