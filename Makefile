@@ -3,9 +3,12 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed-stamp
+DOCS_STAMP := $(VENV)/.docs-stamp
+# Material for MkDocs prints a banner about its successor on every build; the build is quiet.
+export NO_MKDOCS_2_WARNING := 1
 
 .DEFAULT_GOAL := help
-.PHONY: help install demo test lint bench clean
+.PHONY: help install demo test lint bench docs docs-serve docs-tables clean
 
 include paper.mk
 include compare.mk
@@ -40,5 +43,20 @@ lint: $(STAMP)  ## ruff + mypy
 bench: $(STAMP)  ## Control-loop benchmark: coal, coal+rec, fcl+rec, a plain loop on five worlds (~5 min)
 	$(BIN)/python scripts/bench.py
 
+$(DOCS_STAMP): $(STAMP)
+	$(BIN)/python -m pip install --quiet -e '.[dev,docs]'
+	touch $(DOCS_STAMP)
+
+docs: $(DOCS_STAMP)  ## Build the documentation site into site/ (strict: any warning fails; offline)
+	$(BIN)/python -m baornn_cli.cli.doc_tables --check
+	$(BIN)/mkdocs build --strict
+	$(BIN)/python scripts/check_site.py site
+
+docs-serve: $(DOCS_STAMP)  ## Preview the documentation site at http://127.0.0.1:8000 (live reload)
+	$(BIN)/mkdocs serve
+
+docs-tables: $(STAMP)  ## Rewrite the generated tables in docs/ (run options, report keys) from the code
+	$(BIN)/python -m baornn_cli.cli.doc_tables
+
 clean:  ## Remove the venv and build outputs
-	rm -rf $(VENV) build dist *.egg-info .pytest_cache .mypy_cache .ruff_cache
+	rm -rf $(VENV) build dist site *.egg-info .pytest_cache .mypy_cache .ruff_cache

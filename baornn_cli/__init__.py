@@ -1,6 +1,6 @@
 """baornn: batch experiments with the BAORNN controller for redundant manipulators.
 
-The Python API (README, "Python API"): :func:`run` an experiment and get its log and summary,
+The Python API (docs/api.md): :func:`run` an experiment and get its log and summary,
 :func:`read_steps` of a log into a ``polars.DataFrame``, and the loaders
 :func:`load_robot`, :func:`load_scene` and :func:`load_trajectory`. Each name is imported on
 first use, so ``import baornn_cli`` stays cheap (the command line imports only what it needs).

@@ -1,4 +1,4 @@
-"""The package's shape: no import cycles, and the README's layout lists every module."""
+"""The package's shape: no import cycles, and the code layout page lists every module."""
 
 import ast
 import re
@@ -83,9 +83,10 @@ def test_cycle_finder_finds_a_cycle() -> None:
     assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
 
 
-def test_readme_layout_lists_every_module() -> None:
-    readme = (ROOT / "README.md").read_text()
-    section = readme.split("### Layout", 1)[1].split("\n## ", 1)[0]
+def test_layout_page_lists_every_module() -> None:
+    """docs/layout.md names every module of the package, and no module that does not exist."""
+    page = (ROOT / "docs" / "layout.md").read_text()
+    section = page.split("\n## Layout\n", 1)[1].split("\n## ", 1)[0]
     listed = set()
     for bullet in re.split(r"\n- ", section)[1:]:  # "- `inputs/` ...: `config.py` ..."
         package = re.match(r"`([a-z_]+/)`", bullet)
@@ -93,5 +94,5 @@ def test_readme_layout_lists_every_module() -> None:
         listed |= {prefix + name for name in re.findall(r"`([a-z_/]+\.py)`", bullet)}
     files = {p.relative_to(PACKAGE).as_posix() for p in PACKAGE.rglob("*.py")}
     files = {f for f in files if not f.endswith("__init__.py") and f != "__main__.py"}
-    assert sorted(files - listed) == [], "modules missing from the README's layout"
-    assert sorted(listed - files) == [], "README lists modules that do not exist"
+    assert sorted(files - listed) == [], "modules missing from docs/layout.md"
+    assert sorted(listed - files) == [], "docs/layout.md lists modules that do not exist"

@@ -56,12 +56,11 @@ def one_line_error(proc: subprocess.CompletedProcess) -> str:
     return lines[0]
 
 
-def test_readme_command_runs_the_example_and_report_reads_its_log(tmp_path: Path) -> None:
-    """The README's 'Writing a controller' command runs the example; the log records the
+def test_controllers_page_command_runs_the_example_and_report_reads_its_log(tmp_path: Path) -> None:
+    """The command of docs/controllers.md runs the example; the log records the
     plugin as the controller, so `baornn report` names it; the same seed gives a run
     different from BAORNN's (the plugin, not the default, ran)."""
-    readme = (ROOT / "README.md").read_text()
-    section = readme.split("## Writing a controller", 1)[1].split("\n## ", 1)[0]
+    section = (ROOT / "docs" / "controllers.md").read_text()
     command = f"baornn run --traj circle --controller {EXAMPLE}"
     assert command in section
     out, ref = tmp_path / "greedy.mcap", tmp_path / "baornn.mcap"

@@ -372,11 +372,11 @@ def test_bad_format_and_group_by_are_config_errors(tmp_path: Path) -> None:
     assert "n runs" in out and "±" in out
 
 
-def test_readme_documents_every_json_key():
-    """The README's JSON key table is exactly the one generated from JSON_KEYS."""
-    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
-    start = readme.index("<!-- json-keys:start")
-    block = readme[readme.index("\n", start) + 1 : readme.index("<!-- json-keys:end -->")]
+def test_reports_page_documents_every_json_key():
+    """The JSON key table of docs/reports.md is exactly the one generated from JSON_KEYS."""
+    page = (Path(__file__).resolve().parents[1] / "docs" / "reports.md").read_text()
+    start = page.index("<!-- json-keys:start")
+    block = page[page.index("\n", start) + 1 : page.index("<!-- json-keys:end -->")]
     assert block.strip() == json_keys_markdown().strip()
 
 

@@ -1,4 +1,4 @@
-"""The README's bring-your-own-robot walk-through works as written."""
+"""The walk-through of docs/own-robot.md and the example of docs/api.md work as written."""
 
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ DATA = ROOT / "tests" / "data"
 
 def _walkthrough() -> tuple[dict[str, str], list[list[str]]]:
     """The section's files (by the name in their first comment) and its commands."""
-    text = (ROOT / "README.md").read_text()
+    text = (ROOT / "docs" / "own-robot.md").read_text()
     section = text.split("<!-- walkthrough:start")[1].split("<!-- walkthrough:end -->")[0]
     blocks = re.findall(r"((?:\n {4}.*)+)", section)
     files, commands = {}, []
@@ -30,7 +30,7 @@ def _walkthrough() -> tuple[dict[str, str], list[list[str]]]:
     return files, commands
 
 
-def test_readme_walkthrough_runs_as_written(tmp_path: Path) -> None:
+def test_own_robot_walkthrough_runs_as_written(tmp_path: Path) -> None:
     """Each command of the walk-through exits 0 in a directory holding its files; the arm
     gets its hand as end effector, 7 joints, converges, and the PDF is written."""
     files, commands = _walkthrough()
@@ -52,14 +52,14 @@ def test_readme_walkthrough_runs_as_written(tmp_path: Path) -> None:
 
 
 def _python_api_example() -> str:
-    """The README's "Python API" example, as written."""
-    text = (ROOT / "README.md").read_text()
+    """The example of docs/api.md, as written."""
+    text = (ROOT / "docs" / "api.md").read_text()
     block = text.split("<!-- python-api:start")[1].split("<!-- python-api:end -->")[0]
     lines = block.split("\n")[1:]  # after the marker's own line
     return "\n".join(line[4:] for line in lines) + "\n"
 
 
-def test_readme_python_api_example_runs_as_written(tmp_path: Path) -> None:
+def test_python_api_example_runs_as_written(tmp_path: Path) -> None:
     """The example runs in a fresh interpreter, and its first line prints what its comment
     says: the status, the step count and the log path."""
     code = _python_api_example()

@@ -3,7 +3,7 @@
 ``JSON_KEYS`` describes the metrics of :mod:`baornn_cli.analysis.metrics` (dtype, unit,
 section, meaning) and is the stable contract scripts rely on; the metrics build their
 table from it and the renderer (:mod:`baornn_cli.analysis.report`) labels cells with it.
-``json_keys_markdown`` is the README's generated key table.
+``json_keys_markdown`` is the generated key table of docs/reports.md (``make docs-tables``).
 """
 
 from __future__ import annotations

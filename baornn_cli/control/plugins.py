@@ -125,7 +125,7 @@ def _check_class(obj: Any, spec: str, where: str) -> type:
         what = f"a class without {_missing(obj)}" if isinstance(obj, type) else "not a class"
         raise ConfigError(
             f"{where}: {spec}: {what} (allowed: a controller class with step(q, x_ref, "
-            "xdot_ref) and a from_setup(setup) classmethod; see README, 'Writing a controller')"
+            "xdot_ref) and a from_setup(setup) classmethod; see docs/controllers.md)"
         )
     return obj
 

@@ -33,7 +33,7 @@ def inspect_model(
     t: float = 0.0,
     self_collision: bool = False,
 ) -> dict[str, Any]:
-    """Describe a robot and scene at configuration ``q`` (JSON-able dict; keys in the README).
+    """Describe a robot and scene at configuration ``q`` (a JSON-able dict: docs/own-robot.md).
 
     Args:
         urdf: Robot URDF (None: the shipped iiwa14).
