@@ -7,6 +7,8 @@ docs_dir: docs
 site_dir: site
 use_directory_urls: false  # site/*.html opens from the file system, no server needed
 strict: true
+hooks:
+  - scripts/mkdocs_hooks.py
 
 theme:
   name: material

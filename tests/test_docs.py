@@ -59,7 +59,7 @@ def test_the_options_table_has_every_run_option_and_its_key() -> None:
     assert [row.split("`")[1] for row in rows[-3:]] == ["--config FILE", "--force", "-q, --quiet"]
     lam = next(row for row in rows if row.startswith("| `--lambda L` |"))
     assert lam.endswith("[default: 0.005] |")
-    assert "`--engine coal\\|fcl`" in options_markdown()  # a | in a cell is escaped
+    assert "| `--engine coal|fcl` |" in options_markdown()  # a | in a code span stays
 
 
 def test_every_page_is_in_the_navigation_and_every_nav_entry_is_a_page() -> None:
@@ -110,3 +110,16 @@ def test_the_site_check_finds_what_a_browser_would_fetch(tmp_path: Path) -> None
     (tmp_path / "assets").mkdir()
     (tmp_path / "assets" / "a.css").write_text("@import url('https://x.example/f.css');")
     assert check.check_site(tmp_path) == ["assets/a.css: https://x.example/f.css"]
+
+
+def test_sphinx_roles_of_the_docstrings_render_as_plain_code() -> None:
+    """``:class:`~a.b.C``` rendered by mkdocstrings reads ``C``, ``:func:`run``` reads ``run``;
+    other code is left alone."""
+    spec = importlib.util.spec_from_file_location("hooks", ROOT / "scripts" / "mkdocs_hooks.py")
+    assert spec is not None and spec.loader is not None
+    hooks = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(hooks)
+    html = (
+        "a :class:<code>~baornn_cli.api.RunOutcome</code>, :func:<code>run</code> <code>x:y</code>"
+    )
+    assert hooks.plain_roles(html) == "a <code>RunOutcome</code>, <code>run</code> <code>x:y</code>"

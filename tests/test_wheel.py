@@ -69,3 +69,18 @@ def test_short_run_from_the_wheel(installed_wheel: Path, tmp_path: Path):
     )
     assert proc.returncode == 0, proc.stderr
     assert list((tmp_path / "runs").glob("circle-*.mcap"))
+
+
+def test_the_wheel_metadata_describes_the_package(installed_wheel: Path):
+    """What `pip show` and an index page show: the summary, the links to the documentation,
+    changelog and issues, the `docs` extra, and the README as the Markdown long description."""
+    (meta,) = installed_wheel.glob("baornn-*.dist-info/METADATA")
+    head, _, body = meta.read_text(encoding="utf-8").partition("\n\n")
+    fields = [line.split(": ", 1) for line in head.splitlines()]
+    urls = dict(value.split(", ", 1) for key, value in fields if key == "Project-URL")
+    assert set(urls) == {"Homepage", "Documentation", "Changelog", "Issues"}
+    assert all(url.startswith("https://") for url in urls.values())
+    assert ["Description-Content-Type", "text/markdown"] in fields
+    assert ["Provides-Extra", "docs"] in fields
+    assert any(key == "Summary" and "BAORNN" in value for key, value in fields)
+    assert body.strip() == (ROOT / "README.md").read_text(encoding="utf-8").strip()

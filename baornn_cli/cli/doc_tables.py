@@ -38,8 +38,9 @@ def options_markdown() -> str:
             continue
         flags, help_text = record[0], " ".join(record[1].split())
         key = next((key_of_flag[f] for f in param.opts if f in key_of_flag), "")
-        cells = [f"`{flags}`", f"`{key}`" if key else "", help_text]
-        rows.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+        # A | in a code span is no cell border to the site's Markdown; in the prose it is.
+        cells = [f"`{flags}`", f"`{key}`" if key else "", help_text.replace("|", "\\|")]
+        rows.append("| " + " | ".join(cells) + " |")
     return "\n".join(rows) + "\n"
 
 
