@@ -1,10 +1,13 @@
 """The README is a short front door whose every command runs as written and every link resolves.
 
 Commands are the lines of its code blocks that start with ``baornn`` or ``make``, and its
-inline code spans that do. A ``baornn`` line runs as written, in order, in a fresh directory
-(exit 0); a bare ``baornn COMMAND`` span names a command (``baornn COMMAND --help``, exit 0);
-a ``make`` target is too slow to run here (``make paper``, ``make test`` itself), so its
-dry run (``make -n``) must succeed: the target exists and its prerequisites can be made.
+inline code spans that do. A ``baornn`` line runs as written, in order (exit 0), as at the
+root of a checkout: in a fresh directory that links the repository's input folders
+(``trajectories/``, ``sweeps/``, ...), so what the commands write stays out of the checkout.
+Keep them to seconds; a long one belongs on a page or in a ``make`` target. A bare
+``baornn COMMAND`` span names a command (``baornn COMMAND --help``, exit 0). A ``make``
+target is too slow to run here (``make paper``, ``make test`` itself), so its dry run
+(``make -n``) must succeed: the target exists and its prerequisites can be made.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ from test_cli import baornn
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text(encoding="utf-8")
 MAX_LINES = 220  # "~200": the front door stays short; reference text goes to docs/
+INPUTS = ("trajectories", "meshes", "sweeps", "experiments", "examples", "tests")
 
 
 def _block_lines(text: str) -> list[str]:
@@ -57,8 +61,11 @@ def test_the_parsers_find_the_commands() -> None:
 
 
 def test_every_baornn_command_of_the_readme_runs_as_written(tmp_path: Path) -> None:
-    """Each ``baornn`` line of the code blocks exits 0, in order, in one fresh directory;
-    inline spans with arguments run as written, bare command names have a ``--help``."""
+    """Each ``baornn`` line of the code blocks exits 0, in order, in one fresh directory that
+    sees the input folders; inline spans with arguments run as written, bare command names
+    have a ``--help``."""
+    for name in INPUTS:
+        (tmp_path / name).symlink_to(ROOT / name, target_is_directory=True)
     runs, _ = _commands(README)
     spans = [shlex.split(s) for s in _spans(README) if s.startswith("baornn ")]
     for argv in runs + [s for s in spans if len(s) > 2]:
