@@ -44,7 +44,7 @@ def test_a_stale_table_is_found_and_rewritten(tmp_path: Path) -> None:
         shutil.copy(ROOT / page, tmp_path / page)
     options = tmp_path / "docs" / "options.md"
     before = options.read_text()
-    options.write_text(before.replace("| `--seed N` |", "| `--seed S` |"))
+    options.write_text(before.replace("<code>--seed N</code>", "<code>--seed S</code>"))
     assert regenerate(tmp_path, check=True) == ["run-options"]
     assert regenerate(tmp_path) == ["run-options"]
     assert options.read_text() == before and regenerate(tmp_path, check=True) == []
@@ -53,13 +53,14 @@ def test_a_stale_table_is_found_and_rewritten(tmp_path: Path) -> None:
 def test_the_options_table_has_every_run_option_and_its_key() -> None:
     """One row per run option, in the table's order, with its run-file key, then --config,
     --force and --quiet; defaults as --help shows them."""
-    rows = [line for line in options_markdown().splitlines() if line.startswith("| `-")]
+    rows = [line for line in options_markdown().splitlines() if line.startswith("| <code>-")]
     keys = [re.findall(r"`([^`]+)`", row.split(" | ")[1]) for row in rows]
     assert [k[0] for k in keys if k] == list(RUN_KEYS) == [o.key for o in RUN_OPTIONS]
-    assert [row.split("`")[1] for row in rows[-3:]] == ["--config FILE", "--force", "-q, --quiet"]
-    lam = next(row for row in rows if row.startswith("| `--lambda L` |"))
+    flags = [row.split("<code>")[1].split("</code>")[0] for row in rows]
+    assert flags[-3:] == ["--config FILE", "--force", "-q, --quiet"]
+    lam = next(row for row in rows if row.startswith("| <code>--lambda L</code> |"))
     assert lam.endswith("[default: 0.005] |")
-    assert "| `--engine coal|fcl` |" in options_markdown()  # a | in a code span stays
+    assert "| <code>--engine coal&#124;fcl</code> |" in options_markdown()  # | is no border
 
 
 def test_every_page_is_in_the_navigation_and_every_nav_entry_is_a_page() -> None:

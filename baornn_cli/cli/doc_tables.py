@@ -13,6 +13,7 @@ same, so a table never drifts from the code it describes:
 
 from __future__ import annotations
 
+import html
 import sys
 from collections.abc import Callable
 from pathlib import Path
@@ -38,8 +39,13 @@ def options_markdown() -> str:
             continue
         flags, help_text = record[0], " ".join(record[1].split())
         key = next((key_of_flag[f] for f in param.opts if f in key_of_flag), "")
-        # A | in a code span is no cell border to the site's Markdown; in the prose it is.
-        cells = [f"`{flags}`", f"`{key}`" if key else "", help_text.replace("|", "\\|")]
+        # Escaped for Markdown tables: <traj> is text, and | a cell border (in code too on GitHub).
+        code = html.escape(flags).replace("|", "&#124;")
+        cells = [
+            f"<code>{code}</code>",
+            f"`{key}`" if key else "",
+            html.escape(help_text, quote=False).replace("|", "\\|"),
+        ]
         rows.append("| " + " | ".join(cells) + " |")
     return "\n".join(rows) + "\n"
 
