@@ -64,6 +64,7 @@ nav:
       - Running, options, exit codes: options.md
       - Input files: inputs.md
       - Your own robot: own-robot.md
+      - MoveIt SRDF, hands and grippers: srdf.md
       - Worlds beyond the paper: beyond.md
       - The run log and Foxglove: runlog.md
       - Reports: reports.md
@@ -72,6 +73,7 @@ nav:
       - Baselines and make compare: baselines.md
       - Writing a controller: controllers.md
       - Python API: api.md
+      - ROS 2: ros2.md
   - Inside:
       - Engines and exactness: engines.md
       - Speed: speed.md

@@ -60,6 +60,31 @@ def test_expansion_is_the_grid_product_times_seeds(tmp_path: Path) -> None:
     assert names[0] == "circle-baornn-lambda0.0005-dmin0.01-seed0"
 
 
+def test_a_grid_key_the_controller_ignores_runs_its_cell_once_with_a_warning(
+    tmp_path: Path,
+) -> None:
+    """lambda x [baornn, qp] x 2 seeds: BAORNN runs every lambda, qp (which does not read
+    lambda) only the first, once per seed; one warning names the key and the controller."""
+    from baornn_cli.sweep.spec import ignored_warnings
+
+    spec = parse_sweep(
+        {"out": "o", "base": {"traj": "circle"}, "seeds": 2,
+         "grid": {"lambda": [0.0005, 0.005], "controller": ["baornn", "qp"]}},
+        tmp_path / "s.yaml",
+    )  # fmt: skip
+    runs = [(p.values["controller"], p.values["lambda"], p.values["seed"]) for p in expand(spec)]
+    assert sorted(runs) == sorted(
+        [("baornn", lam, s) for lam in (0.0005, 0.005) for s in (0, 1)]
+        + [("qp", 0.0005, 0), ("qp", 0.0005, 1)]
+    )
+    (line,) = ignored_warnings(spec)
+    assert line.startswith(f"{spec.path}: grid.lambda: controller qp does not read lambda")
+    assert "once, with lambda = 0.0005" in line
+    one = parse_sweep({"out": "o", "base": {"traj": "circle"}, "grid": {"lambda": [0.1]}},
+                      tmp_path / "t.yaml")  # fmt: skip
+    assert ignored_warnings(one) == []
+
+
 def test_run_names_are_stable_and_name_extra_grid_keys() -> None:
     """A name depends only on the values: traj, controller, Lambda, d_min, other grid keys, seed."""
     values = {
@@ -235,6 +260,27 @@ def test_tradeoff_plot_is_written(tmp_path: Path) -> None:
     out = plot_tradeoff(_synthetic_results(tmp_path), tmp_path / "fig" / "tradeoff.png")
     assert out.is_file() and out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert os.path.getsize(out) > 20_000
+
+
+def test_tradeoff_warns_of_unconverged_runs_and_minima_at_the_start(tmp_path: Path) -> None:
+    """Most runs never converged (no settled error): a warning says the x axis is then the
+    whole-run median; most minima at t = 0: a warning says they are the start pose's. A
+    sweep where every run converged and its minimum came later warns of nothing."""
+    from baornn_cli.sweep.plot import tradeoff_warnings
+
+    good = _synthetic_results(tmp_path).with_columns(t_min_distance_s=pl.lit(12.5))
+    assert tradeoff_warnings(good) == []
+    settled = pl.col("settled_error_rms_m")
+    bad = good.with_columns(
+        settled_error_rms_m=pl.when(pl.col("seed") > 0).then(None).otherwise(settled),
+        error_median_m=pl.lit(0.13),
+        t_min_distance_s=pl.lit(0.0),
+    )  # fmt: skip
+    never, start = tradeoff_warnings(bad)
+    assert never.startswith("3 of 5 complete runs never converged: the trade-off's x axis is")
+    assert start.startswith("the minimum distance of 5 of 5 complete runs is at t = 0")
+    out = plot_tradeoff(bad, tmp_path / "bad.png")
+    assert out.is_file()
 
 
 def test_shipped_sweeps_expand() -> None:

@@ -49,6 +49,14 @@ TS_DESIGN_RANGE: tuple[float, float] = (1e-5, 0.05)
 """Control periods Ts [s] the controllers are meant for; a run outside is warned about.
 BAORNN's gains are tuned for Ts = 1 ms (c1 ∝ Ts); 1 s is usually 1 ms typed as 1."""
 
+PENALTY_DESIGN_RANGE: tuple[float, float] = (1e-4, 10.0)
+"""The penalty Lambda / d^beta [m] at d = :data:`PENALTY_REF_D` a run is meant for: the
+tracking term it is weighed against runs from a settled millimetre to a path's metre, and
+a Lambda whose penalty lies outside this range (a decade beyond either end) is warned about
+(``--lambda 5``, 0.005 typed in thousandths: the penalty swamps tracking)."""
+PENALTY_REF_D = 0.1
+"""Clearance [m] at which :data:`PENALTY_DESIGN_RANGE` is checked (a typical one)."""
+
 DMIN_PLAUSIBLE = 1.0
 """Largest d_min [m] that is not taken for a unit slip (also capped by the arm's reach)."""
 
@@ -90,7 +98,11 @@ class RunConfig:
     Attributes:
         traj: Built-in trajectory name (``"circle"``) or path to a trajectory file.
         urdf: Robot URDF; None = the shipped iiwa14.
-        ee_link: End-effector link; None = the URDF's default.
+        ee_link: End-effector link; None = the SRDF group's, else the URDF's default.
+        srdf: MoveIt SRDF of the robot; None = one found beside the URDF (``find_srdf``).
+        group: SRDF group to control; None = the default group.
+        state: SRDF ``group_state`` to start from; None = ready, home or default.
+        find_srdf: Look for an SRDF beside the URDF when ``srdf`` is None.
         scene: Scene YAML; None = the shipped default scene.
         package_paths: Directories searched for ``package://`` meshes.
         controller: A controller of :mod:`baornn_cli.control.registry`: a built-in or
@@ -118,6 +130,10 @@ class RunConfig:
     traj: str
     urdf: Path | None = None
     ee_link: str | None = None
+    srdf: Path | None = None
+    group: str | None = None
+    state: str | None = None
+    find_srdf: bool = True
     scene: Path | None = None
     package_paths: tuple[Path, ...] = ()
     controller: str = "baornn"
