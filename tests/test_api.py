@@ -216,7 +216,7 @@ def test_summary_and_report_agree_on_an_interrupted_run(tmp_path: Path) -> None:
 
 def test_pandas_is_an_optional_extra_named_where_read_steps_is_documented() -> None:
     """read_steps gives a polars DataFrame; .to_pandas() needs pandas and pyarrow, which the
-    extra ``baornn[pandas]`` installs; the docstring and the README say so."""
+    extra ``baornn[pandas]`` installs; the docstring and the Python API page say so."""
     import tomllib
 
     root = Path(__file__).resolve().parents[1]
@@ -224,4 +224,4 @@ def test_pandas_is_an_optional_extra_named_where_read_steps_is_documented() -> N
     extra = [r.split(">")[0] for r in extras["optional-dependencies"]["pandas"]]
     assert extra == ["pandas", "pyarrow"]
     assert "baornn[pandas]" in (baornn_cli.read_steps.__doc__ or "")
-    assert "pip install 'baornn[pandas]'" in (root / "README.md").read_text()
+    assert "pip install 'baornn[pandas]'" in (root / "docs" / "api.md").read_text()
