@@ -65,6 +65,8 @@ nav:
       - Input files: inputs.md
       - Your own robot: own-robot.md
       - MoveIt SRDF, hands and grippers: srdf.md
+      - Joint velocity and acceleration limits: limits.md
+      - Tool orientation: orientation.md
       - Worlds beyond the paper: beyond.md
       - The run log and Foxglove: runlog.md
       - Reports: reports.md

@@ -4,7 +4,7 @@
 
 Every run is the first N control steps of ``baornn run --traj circle --lambda 0.005``
 (default 50,001: the whole 50 s path; about 3 s of convergence, where nearly every step is
-accepted, then steady tracking), defaults otherwise, on five worlds:
+accepted, then steady tracking), defaults otherwise, on six worlds:
 
 - ``default``: the shipped iiwa14 and default scene;
 - ``two-obstacles``: the iiwa14 and ``tests/data/two_obstacles.yaml`` (a box and a sphere);
@@ -15,8 +15,14 @@ accepted, then steady tracking), defaults otherwise, on five worlds:
 - ``many links``: PAL's TIAGo (``tests/data/robots/tiago``: 61 collision links, torso, arm
   and a five-finger hand held by the palm rule) on a 4 cm circle around its palm with a 3 cm
   ball beside it (``tests/data/tiago_circle.yaml``, ``tiago_scene.yaml``), from a bent-arm
-  start pose; its mean is also given relative to the default world's (``vs default``: the
-  median over repeats of the two means' ratio, each repeat running both worlds in turn).
+  start pose;
+- ``oriented``: the default world with the tool held down (``circle-down``: the circle with a
+  constant orientation): the cost of the orientation term, side by side with ``default``.
+
+Every world's mean is also given relative to the default world's: ``vs default`` is the
+median over repeats of the two means' ratio (each repeat runs every world in turn), ``cpu vs``
+the same for process CPU time, and ``late vs`` the ratio over the second half of the steps,
+where both runs track (an oriented run converges later, and accepted steps cost more).
 
 Variants, run interleaved in one process (one run of each per repeat and world):
 
@@ -27,6 +33,10 @@ Variants, run interleaved in one process (one run of each per repeat and world):
 - ``fcl+rec``: the same with ``engine: fcl`` (certified python-fcl); it runs only the first
   ``--fcl-steps`` steps (default 10,001), so more of its steps are convergence steps: its
   ratio is to the straightforward loop's mean over the same first steps;
+- ``coal+limits``, ``coal+rec+limits``: ``coal`` and ``coal+rec`` with the joint velocity
+  limits on (the default of ``baornn run``; the four variants above run with
+  ``velocity_limits: false``, the paper's setting, which the straightforward loop follows).
+  The cost of the limits is each one's mean over its variant without them (``limits on/off``);
 - ``straightforward``: Algorithm 1 written plainly below on the coal engine: every step
   ``g_k`` from scratch, two antennae, the candidate (four ``objective.state`` calls), no
   cache, no link distances, no recording (``engine.forget()`` before ``g_k``'s: the engine's
@@ -84,8 +94,11 @@ WORLDS: dict[str, dict[str, object]] = {
         "traj": str(DATA / "tiago_circle.yaml"),
         "q0": [0.15, 1.0, 0.3, -1.0, 1.6, 0.5, 0.5, 0.0],
     },
+    "oriented": {"traj": "circle-down"},
 }
-VARIANTS = ("coal", "coal+rec", "fcl+rec", "straightforward")
+VARIANTS = ("coal", "coal+rec", "fcl+rec", "coal+limits", "coal+rec+limits", "straightforward")
+LIMITS_PAIRS = {"coal": "coal+limits", "coal+rec": "coal+rec+limits"}
+"""Each variant without velocity limits -> the same with them (the cost of the limits)."""
 
 
 class TimingSink:
@@ -99,6 +112,7 @@ class TimingSink:
     def __init__(self, inner: StepSink) -> None:
         self.inner = inner
         self.write_step = inner.write_step
+        self.write_orientation = inner.write_orientation
         self._inner_due = inner.frame_due
         self.stamps: list[int] = []
         self._stamp, self._clock = self.stamps.append, time.perf_counter_ns
@@ -112,9 +126,13 @@ class TimingSink:
         return np.diff(np.array(self.stamps, dtype=np.int64)) * 1e-3
 
 
-def experiment(world: str, engine: str, steps: int) -> Experiment:
-    """The first ``steps`` steps of the circle with Lambda 0.005 in ``world`` on ``engine``."""
+def experiment(world: str, engine: str, steps: int, limits: bool = False) -> Experiment:
+    """The first ``steps`` steps of the circle with Lambda 0.005 in ``world`` on ``engine``.
+
+    ``limits``: with the joint velocity limits (``baornn run``'s default); else without.
+    """
     overrides = {"traj": "circle", "lambda": 0.005, "engine": engine, **WORLDS[world]}
+    overrides["velocity_limits"] = limits
     return prepare(load_run_config(None, {**overrides, "duration": (steps - 1) * 0.001}))
 
 
@@ -244,12 +262,21 @@ def measure(
     times: dict[str, dict[str, list[np.ndarray]]] = {w: {v: [] for v in VARIANTS} for w in worlds}
     cpu: dict[str, dict[str, list[float]]] = {w: {v: [] for v in VARIANTS} for w in worlds}
     dq: dict[str, float] = {}
-    exps = {w: (experiment(w, "coal", steps), experiment(w, "fcl", fcl_steps)) for w in worlds}
+    exps = {
+        w: (
+            experiment(w, "coal", steps),
+            experiment(w, "fcl", fcl_steps),
+            experiment(w, "coal", steps, limits=True),
+        )
+        for w in worlds
+    }
     for _ in range(repeats):
-        for world, (coal, fcl) in exps.items():
+        for world, (coal, fcl, limited) in exps.items():
             calls: dict[str, Callable[[], tuple[np.ndarray, np.ndarray]]] = {
                 "coal": partial(run_simulate, coal, None),
+                "coal+limits": partial(run_simulate, limited, None),
                 "coal+rec": partial(run_simulate, coal, tmp / "coal.mcap"),
+                "coal+rec+limits": partial(run_simulate, limited, tmp / "limits.mcap"),
                 "fcl+rec": partial(run_simulate, fcl, tmp / "fcl.mcap"),
                 "straightforward": partial(run_straightforward, coal),
             }
@@ -261,7 +288,7 @@ def measure(
                 times[world][name].append(runs[name][0])
             dq[world] = float(np.abs(runs["coal"][1] - runs["straightforward"][1]).max())
     summary = {
-        w: {v: stats(runs, by_variant["straightforward"]) for v, runs in by_variant.items()}
+        w: {v: stats(by_variant[v], by_variant["straightforward"]) for v in VARIANTS}
         for w, by_variant in times.items()
     }
     for w, by_variant in times.items():
@@ -271,8 +298,21 @@ def measure(
                 base = times["default"][v]
                 ratios = [a.mean() / b.mean() for a, b in zip(runs, base, strict=True)]
                 summary[w][v]["mean_vs_default"] = float(np.median(ratios))
+                # The second half: both runs tracking (an oriented run converges later, and
+                # accepted steps cost more), so the ratio is the per-step cost alone.
+                late = [
+                    a[len(a) // 2 :].mean() / b[len(b) // 2 :].mean()
+                    for a, b in zip(runs, base, strict=True)
+                ]
+                summary[w][v]["late_vs_default"] = float(np.median(late))
                 cpu_ratios = np.array(cpu[w][v]) / np.array(cpu["default"][v])
                 summary[w][v]["cpu_vs_default"] = float(np.median(cpu_ratios))
+    for w, by_variant in times.items():  # limits on / off: median of the per-repeat ratios
+        for off, on in LIMITS_PAIRS.items():
+            ratios = [
+                a.mean() / b.mean() for a, b in zip(by_variant[on], by_variant[off], strict=True)
+            ]
+            summary[w][on]["ratio_limits_on_off"] = float(np.median(ratios))
     return summary, dq
 
 
@@ -308,7 +348,8 @@ def main() -> None:
         f"BAORNN on the circle, Lambda 0.005: {args.steps} steps x {args.repeats} interleaved "
         "repeats (median over repeats).\nPer-step time = wall time between successive steps "
         "reaching the sink (controller, loop,\nrecorder); ratio = mean / the straightforward "
-        "loop's mean over the same steps."
+        "loop's mean over the same steps;\nlimits on/off = mean with the velocity limits / "
+        "the same variant without (median of the\nper-repeat ratios)."
     )
     if fcl_steps < args.steps:
         print(
@@ -319,18 +360,22 @@ def main() -> None:
         print(f"\n{world} (final q, straightforward vs coal: max |dq| = {dq[world]:.1e} rad)")
         print(
             f"  {'variant':<16}{'steps':>7}{'mean µs':>10}{'median µs':>11}{'p99 µs':>9}"
-            f"{'steps/s':>9}{'ratio':>8}{'cpu µs':>8}{'vs default':>12}{'cpu vs':>8}"
+            f"{'steps/s':>9}{'ratio':>8}{'cpu µs':>8}{'vs default':>12}{'cpu vs':>8}{'late vs':>9}"
+            f"{'limits on/off':>15}"
         )
         for name, s in variants.items():
+            cost = f"{s['ratio_limits_on_off']:>14.3f}x" if "ratio_limits_on_off" in s else ""
             print(
                 f"  {name:<16}{s['steps']:>7.0f}{s['mean_us']:>10.1f}{s['median_us']:>11.1f}"
                 f"{s['p99_us']:>9.1f}{s['steps_per_s']:>9.0f}{s['ratio_to_straightforward']:>7.2f}x"
                 + f"{s['cpu_us']:>8.1f}"
                 + (
                     f"{s['mean_vs_default']:>11.2f}x{s['cpu_vs_default']:>7.2f}x"
+                    f"{s['late_vs_default']:>8.2f}x"
                     if "mean_vs_default" in s
                     else ""
                 )
+                + cost
             )
     print("\nwhere the time goes (default world, coal, at the start pose; timeit, µs per call)")
     for label, us in parts.items():

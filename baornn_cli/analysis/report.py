@@ -38,15 +38,17 @@ def render_tables(
     settle_tol: float,
     group_keys: Sequence[str] = (),
     obstacles: pl.DataFrame | None = None,
+    joints: pl.DataFrame | None = None,
 ) -> str:
     """Return already computed report tables as text in format ``fmt`` (see FORMATS).
 
     ``obstacles``: the per-obstacle table (``metrics.obstacle_table``); None: none shown.
+    ``joints``: the per-joint motion table (``motion.joint_motion_table``); None: none shown.
     """
     if fmt not in FORMATS:
         raise ValueError(f"format: {fmt!r} (allowed: {', '.join(FORMATS)})")
     if fmt in ("table", "markdown"):
-        return render_text(table, links, fmt, group_keys, obstacles)
+        return render_text(table, links, fmt, group_keys, obstacles, joints)
     if fmt == "csv":
         return table.write_csv()
     doc: dict[str, Any] = {"schema": JSON_SCHEMA, "settle_tol_m": settle_tol}
@@ -65,6 +67,11 @@ def render_tables(
                 {k: _clean(v) for k, v in orow.items() if k != "run"}
                 for orow in (mine.iter_rows(named=True) if isinstance(mine, pl.DataFrame) else ())
             ]
+            if joints is not None:
+                r["joint_motion"] = [
+                    {k: _clean(v) for k, v in j.items() if k != "run"}
+                    for j in joints.filter(pl.col("run") == r["run"]).iter_rows(named=True)
+                ]
         doc["runs"] = rows
     return json.dumps(doc, indent=2, allow_nan=False) + "\n"
 
@@ -74,6 +81,7 @@ def render_report(
     fmt: str = "table",
     settle_tol: float = 0.003,
     group_by: str | None = None,
+    settle_tol_deg: float = 1.0,
 ) -> str:
     """Read run logs and return their report as text (the body of ``baornn report``).
 
@@ -83,6 +91,8 @@ def render_report(
         settle_tol: Convergence band [m] for ``t_converge_s`` and the settled statistics.
         group_by: Summarise runs sharing this column (e.g. ``Lambda``; ``config`` = every
             parameter but the seed) as mean ± std; None reports each run.
+        settle_tol_deg: Orientation band [degrees] that convergence also needs in a run
+            with an orientation task.
 
     Raises:
         RunLogError: A file is not an MCAP run log (from ``runlog.read_run``).
@@ -90,6 +100,7 @@ def render_report(
 
     """
     from baornn_cli.analysis import metrics as report
+    from baornn_cli.analysis.motion import joint_motion_table
     from baornn_cli.errors import ConfigError
     from baornn_cli.runlog.reader import read_run
 
@@ -97,7 +108,7 @@ def render_report(
         raise ConfigError(f"--format: {fmt!r} is not a format (allowed: {', '.join(FORMATS)})")
     logs = [read_run(Path(p)) for p in paths]
     names = _unique_names([Path(p) for p in paths])
-    table = report.report_table(logs, names, settle_tol)
+    table = report.report_table(logs, names, settle_tol, settle_tol_deg)
     links = report.link_table(logs, names)
     obstacles = report.obstacle_table(logs, names)
     keys: list[str] = []
@@ -116,7 +127,8 @@ def render_report(
             if group_by == report.GROUP_CONFIG
             else [group_by]
         )
-    return render_tables(table, links, fmt, settle_tol, keys, obstacles)
+    joints = joint_motion_table(logs, names)
+    return render_tables(table, links, fmt, settle_tol, keys, obstacles, joints)
 
 
 def _group_column(table: pl.DataFrame, logs: Sequence[Any], key: str) -> pl.DataFrame:

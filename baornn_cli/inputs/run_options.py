@@ -22,12 +22,15 @@ from baornn_cli.inputs.option_values import (
     NUMBER,
     STR,
     Parse,
+    as_accel,
     as_controller,
+    as_ee_offset,
     as_gains,
     as_path,
     as_paths,
     as_q0,
     as_traj,
+    as_velocity_scale,
 )
 
 __all__ = ["OPTION_OF_KEY", "RUN_OPTIONS", "RunOption", "flag_name"]
@@ -198,6 +201,32 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
         metavar="M",
     ),
     _opt(
+        "velocity_limits",
+        "velocity_limits",
+        BOOL,
+        "bool",
+        "Clip every executed step to the URDF's joint velocity limits (off: the paper's runs).",
+    ),
+    _opt(
+        "velocity_scale",
+        "velocity_scale",
+        as_velocity_scale,
+        "float",
+        "Fraction of the URDF's velocity limits enforced, in (0, 1].",
+        metavar="S",
+    ),
+    _opt(
+        "accel_limits",
+        "accel_limits",
+        as_accel,
+        "str",
+        "Joint acceleration limit [rad/s²], one for every joint or one per joint: bounds "
+        "|q_k+1 - 2 q_k + q_k-1| ≤ A Ts².",
+        flag="--accel-limit",
+        metavar="A|A1,A2,...",
+        none="none",
+    ),
+    _opt(
         "urdf",
         "urdf",
         as_path,
@@ -249,6 +278,25 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
         "bool",
         "Look for an SRDF beside the URDF (--no-srdf ignores one).",
         flag="--find-srdf/--no-srdf",
+    ),
+    _opt(
+        "ee_offset",
+        "ee_offset",
+        as_ee_offset,
+        "str",
+        "Tool point and frame in the end-effector link: x,y,z [m],roll,pitch,yaw [rad] "
+        "(the tracked point and, with an orientation, the tracked frame).",
+        metavar="X,Y,Z,R,P,Y",
+        none="the link frame itself",
+    ),
+    _opt(
+        "orientation_weight",
+        "orientation_weight",
+        NUMBER,
+        "float",
+        "Orientation weight w_o > 0 [m/rad] of a trajectory with an orientation "
+        "(the angle times w_o is the 6-D pose error's rotation part; 0.2: 1° weighs 3.5 mm).",
+        metavar="W",
     ),
     _opt(
         "scene",

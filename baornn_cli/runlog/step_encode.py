@@ -15,7 +15,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-__all__ = ["StepEncoder", "check_float64", "packed_len", "varint"]
+__all__ = ["StepEncoder", "check_float64", "orientation_fields", "packed_len", "varint"]
 
 
 def varint(value: int) -> bytes:
@@ -52,7 +52,9 @@ class StepEncoder:
 
     """
 
-    __slots__ = ("_len_l", "_len_o", "_len_q", "_pack", "n_joints", "n_links", "n_obstacles")
+    __slots__ = (
+        "_len_l", "_len_o", "_len_q", "_pack", "_qdot_head", "n_joints", "n_links", "n_obstacles"
+    )  # fmt: skip
 
     def __init__(self, n_joints: int, n_links: int, n_obstacles: int = 0) -> None:
         self.n_joints = n_joints
@@ -67,6 +69,15 @@ class StepEncoder:
             f"{obst} Bd"
         )
         self._pack = struct.Struct(fmt.replace(" ", "")).pack
+        self._qdot_head = b"\x82\x01" + varint(8 * n_joints)  # field 16, packed doubles
+
+    def qdot_field(self, qdot: np.ndarray) -> bytes:
+        """Return field 16 (``qdot``, float64, shape (m,)): appended to :meth:`encode`'s bytes.
+
+        The last field by number, so the message stays in the official serializer's order;
+        written only with velocity limits on (:mod:`baornn_cli.runlog.proto`).
+        """
+        return self._qdot_head + qdot.tobytes()
 
     def encode(
         self,
@@ -116,6 +127,21 @@ class StepEncoder:
             *((0x72, self._len_o, obstacle_distances.tobytes()) if self.n_obstacles else ()),  # type: ignore[union-attr]
             0x79, self_distance,
         )  # fmt: skip
+
+
+_ORIENTATION = struct.Struct("<BBB4dBBB4dBBd").pack
+
+
+def orientation_fields(
+    ref_quat: Sequence[float], ee_quat: Sequence[float], orientation_error: float
+) -> bytes:
+    """The wire bytes of fields 17-19 (``x_ref_quat``, ``x_ee_quat``, ``orientation_error``).
+
+    They follow a step's :meth:`StepEncoder.encode` bytes (field-number order), only in a
+    run with an orientation task. Quaternions ``[x, y, z, w]``, the error in rad.
+    """
+    return _ORIENTATION(0x8A, 0x01, 32, *ref_quat, 0x92, 0x01, 32, *ee_quat, 0x99, 0x01,
+                        orientation_error)  # fmt: skip
 
 
 def check_float64(**arrays: np.ndarray) -> None:

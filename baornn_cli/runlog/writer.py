@@ -49,6 +49,7 @@ from foxglove.messages import FrameTransforms, SceneUpdate
 
 from baornn_cli import __version__
 from baornn_cli.errors import OutputExistsError
+from baornn_cli.runlog.foxwire import TfEncoder
 from baornn_cli.runlog.outfile import GuardedFile, write_failure
 from baornn_cli.runlog.proto import (
     LIVE_TOPIC,
@@ -62,10 +63,12 @@ from baornn_cli.runlog.proto import (
     step_schema_data,
 )
 from baornn_cli.runlog.scene import SceneEncoder, StaticScene
-from baornn_cli.runlog.step_encode import StepEncoder, check_float64
+from baornn_cli.runlog.step_encode import StepEncoder, check_float64, orientation_fields
 
 __all__ = ["T0_NS", "Recorder", "StaticScene"]  # StaticScene: from runlog.scene, its input
 
+#: The ``/tf`` frame of the orientation reference (a run with an orientation task).
+REFERENCE_FRAME = "reference"
 T0_NS = 1_704_067_200_000_000_000  # 2024-01-01T00:00:00Z: fixed, so equal runs give equal logs
 STATUSES = ("complete", "interrupted", "failed")
 _FLUSH_CHECK = 64  # steps between wall-clock reads
@@ -88,6 +91,8 @@ class Recorder:
         t0_ns: Log time of step 0 [ns since the epoch].
         trail_s: Length of the executed end-effector trail [s of sim time].
         static_period_s: Sim time between re-sends of the static scene [s]; 0: never.
+        qdot_from: The start pose: write each step's joint velocity ``(q_k - q_{k-1}) / Ts``
+            (field 16) from it on; None: no such field (velocity limits off).
         overwrite: Replace an existing file (the default: the caller, e.g. ``runner``,
             enforces ``--force``); False raises ``OutputExistsError`` instead.
 
@@ -110,6 +115,7 @@ class Recorder:
         t0_ns: int = T0_NS,
         trail_s: float = 2.0,
         static_period_s: float = 0.0,
+        qdot_from: np.ndarray | None = None,
         overwrite: bool = True,
     ) -> None:
         self.path = Path(path)
@@ -127,6 +133,13 @@ class Recorder:
         self._flush_interval = flush_interval_s
         self._scene = SceneEncoder(static, round(trail_s * frame_rate_hz))
         self._encoder: StepEncoder | None = None
+        # A run with an orientation task: the next step's fields 17-19, and the reference
+        # frame for /tf (its quaternion; None: a position-only run writes no such frame).
+        self._orientation_tail = b""
+        self._reference_quat: Sequence[float] | None = None
+        self._tf_reference = TfEncoder([REFERENCE_FRAME], static.parent_frame)
+        self._q_prev = None if qdot_from is None else np.array(qdot_from, dtype=float)
+        self._qdot_rest = b""  # field 16 of a step that did not move (all zeros), made once
         self.steps = 0
         self._closed = False
         self._wall0 = time.perf_counter()
@@ -185,6 +198,21 @@ class Recorder:
     def frame_due(self, t: float) -> bool:
         """Return whether a step at sim time ``t`` [s] writes ``/tf`` and the live scene."""
         return t >= self._next_frame - 1e-9
+
+    def write_orientation(
+        self, ref_quat: Sequence[float], ee_quat: Sequence[float], orientation_error: float
+    ) -> None:
+        """Give the next :meth:`write_step` its orientation fields (runs with an orientation).
+
+        Args:
+            ref_quat: The reference frame's orientation, unit quaternion ``[x, y, z, w]``.
+            ee_quat: The end-effector frame's, likewise.
+            orientation_error: The angle between them [rad].
+
+        The reference frame also goes to ``/tf`` as frame ``reference`` (at ``x_ref``).
+        """
+        self._orientation_tail = orientation_fields(ref_quat, ee_quat, orientation_error)
+        self._reference_quat = ref_quat
 
     def write_step(
         self,
@@ -246,15 +274,21 @@ class Recorder:
             n_obst = 0 if obstacle_distances is None else len(obstacle_distances)
             enc = self._encoder = StepEncoder(len(q), len(link_distances), n_obst)
         ns = self.t0_ns + round(step * self._ts_ns)
-        self._log_step(
-            enc.encode(step, t, q, x_ref, x_ee, error, min_distance, link_distances, objective,
-                       accepted, antenna_length, step_size, compute_us, obstacle_distances,
-                       self_distance),
-            ns,
-        )  # fmt: skip
+        msg = enc.encode(step, t, q, x_ref, x_ee, error, min_distance, link_distances, objective,
+                         accepted, antenna_length, step_size, compute_us, obstacle_distances,
+                         self_distance)  # fmt: skip
+        if self._q_prev is not None:
+            msg += self._qdot(enc, q)
+        if self._orientation_tail:
+            msg += self._orientation_tail
+            self._orientation_tail = b""
+        self._log_step(msg, ns)
         self.steps += 1
         if transforms is not None and self.frame_due(t):
             self._write_frame(ns, t, transforms, x_ee, closest, min_distance, obstacle_transforms)
+            if self._reference_quat is not None:
+                pose = np.array([[*x_ref.tolist(), *self._reference_quat]])
+                self._log_tf(self._tf_reference.encode(ns, pose), ns)
         self._countdown -= 1
         if self._countdown <= 0:
             self._countdown = _FLUSH_CHECK
@@ -264,6 +298,19 @@ class Recorder:
                 self._next_flush = now + self._flush_interval
         if self._out.error is not None:
             self._stop()
+
+    def _qdot(self, enc: StepEncoder, q: np.ndarray) -> bytes:
+        """Field 16 of this step: ``(q - q_prev) / Ts``; a step that did not move reuses zeros.
+
+        ``q`` is the loop's array, never changed in place (a step that moves makes a new one),
+        so identity says whether it moved (~3/4 of BAORNN's steps do not).
+        """
+        prev, self._q_prev = self._q_prev, q
+        if q is prev:
+            if not self._qdot_rest:
+                self._qdot_rest = enc.qdot_field(np.zeros(len(q)))
+            return self._qdot_rest
+        return enc.qdot_field((q - prev) / self.ts)
 
     def _stop(self) -> None:
         """Close the log after a failed write and raise the one-line ``LogWriteError``."""

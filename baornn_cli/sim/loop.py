@@ -18,8 +18,11 @@ from typing import Protocol
 import numpy as np
 
 from baornn_cli.control.base import Controller
+from baornn_cli.control.limits import Limits, StepLimiter, applies_limits
 from baornn_cli.control.objective import Objective, ObjectiveParams
+from baornn_cli.control.oriented import OrientedObjective, make_objective
 from baornn_cli.control.registry import check_controller, make_controller
+from baornn_cli.control.tasks import Task
 from baornn_cli.geometry.engine import Engine, pose_transforms
 from baornn_cli.geometry.engines import make_engine
 from baornn_cli.inputs.config import RunConfig
@@ -31,6 +34,9 @@ from baornn_cli.robot.loader import load_robot
 from baornn_cli.robot.model import Robot
 from baornn_cli.robot.workspace import workspace
 from baornn_cli.sim.checks import check_start, start_configuration, unit_warnings
+from baornn_cli.sim.limit_checks import check_limits, limit_step
+from baornn_cli.sim.motion_stats import MotionStats
+from baornn_cli.sim.orientation_log import OrientationLog
 from baornn_cli.sim.runstats import RunStats
 
 #: Control steps whose reference is sampled at once (bounded memory on long runs).
@@ -75,12 +81,25 @@ class StepSink(Protocol):
         """
         ...
 
+    def write_orientation(
+        self, ref_quat: Sequence[float], ee_quat: Sequence[float], orientation_error: float
+    ) -> None:
+        """Give the next :meth:`write_step` its orientation fields (runs with an orientation).
+
+        Quaternions ``[x, y, z, w]`` of the reference and end-effector frames, the angle
+        between them [rad].
+        """
+        ...
+
 
 class NullSink:
     """A sink that records nothing (benchmarks, quick checks)."""
 
     def frame_due(self, t: float) -> bool:  # noqa: D102
         return False
+
+    def write_orientation(self, *args: object) -> None:  # noqa: D102
+        pass
 
     def write_step(self, *args: object, **fields: object) -> None:  # noqa: D102
         pass
@@ -111,13 +130,25 @@ class Experiment:
     times: np.ndarray
     warnings: tuple[str, ...] = ()
 
+    @property
+    def tasks(self) -> tuple[Task, ...]:
+        """What the objective tracks: one task, the trajectory of the robot's end effector."""
+        c = self.config
+        offset = c.ee_offset if c.ee_offset is not None else (0.0,) * 6
+        return (Task(self.trajectory, self.robot.ee_link, c.orientation_weight, offset),)
+
     def objective(self) -> Objective:
-        """The objective of this experiment: its engine and weights."""
+        """The objective of this experiment: its engine, weights and tasks."""
         p, c = self.config.params, self.config
         params = ObjectiveParams(
             p.Lambda, p.beta, p.dmin, p.dmin_constraint, c.self_collision, c.dself_min
         )
-        return Objective(self.engine, params)
+        return make_objective(self.engine, params, self.tasks)
+
+    def limits(self) -> Limits:
+        """The feasible set of this experiment's executed steps (robot limits, run options)."""
+        r = self.robot
+        return Limits.of_run(r.lower, r.upper, r.velocity, self.config)
 
 
 def prepare(config: RunConfig) -> Experiment:
@@ -133,7 +164,7 @@ def prepare(config: RunConfig) -> Experiment:
         InfeasibleError: The start pose collides or is closer than ``dmin`` (obstacles at
             t = 0), or with self-collision a self pair is closer than ``dself_min``.
     """
-    check_controller(config)  # names the key or flag that set a bad controller or gain
+    entry = check_controller(config)  # names the key or flag that set a bad controller or gain
     warnings: list[str] = []  # checks that do not stop the run append one line each
     robot = load_robot(
         config.urdf,
@@ -143,7 +174,9 @@ def prepare(config: RunConfig) -> Experiment:
         group=config.group,
         state=config.state,
         discover_srdf=config.find_srdf,
+        ee_offset=config.ee_offset,
     )
+    warnings += check_limits(config, robot, entry.applies_limits)
     scene = load_scene(config.scene)
     engine = make_engine(config.engine, robot, scene, self_collision=config.self_collision)
     trajectory = load_trajectory(config.traj)
@@ -178,6 +211,7 @@ class RunResult:
         wall_s: Wall time of the loop [s].
         stats: Streaming summary statistics.
         q_final: Last configuration, shape (m,).
+        motion: Peak joint speeds against the URDF's velocity limits.
     """
 
     status: str
@@ -185,6 +219,7 @@ class RunResult:
     wall_s: float
     stats: RunStats
     q_final: np.ndarray
+    motion: MotionStats | None = None
 
 
 def simulate(
@@ -209,11 +244,15 @@ def simulate(
     engine = exp.engine
     if controller is None:
         controller = make_controller(exp, objective)
+    limits = exp.limits()  # a controller that does not apply them has its steps clipped here
+    limiter = None if applies_limits(controller) or not limits.active else StepLimiter(limits)
     x_ref_all = xdot_ref_all = np.zeros((0, 3))
     t_all: list[float] = []
     x_list: list[list[float]] = []
     q = exp.q0.copy()
     stats = RunStats()
+    motion = MotionStats(exp.q0, exp.robot.velocity, exp.config.ts, REFERENCE_CHUNK)
+    q_rows = motion.buffer  # step k's q in row k % REFERENCE_CHUNK, reduced chunk by chunk
     total = len(exp.times)
     status = "complete"
     perf = time.perf_counter_ns
@@ -222,6 +261,11 @@ def simulate(
     self_on = exp.config.self_collision
     if moving:
         engine.set_time(float(exp.times[0]) if total else 0.0)
+    orient = (
+        OrientationLog(objective, exp.tasks[0])
+        if isinstance(objective, OrientedObjective)
+        else None
+    )
     moved = True  # the state's x_ee and distances are computed for the first step
     state = objective.state(q)
     n_links, n_obst = engine.n_links, len(exp.scene.obstacles)
@@ -231,10 +275,13 @@ def simulate(
     for k in range(total):
         i = k % REFERENCE_CHUNK
         if i == 0:  # sampled in chunks: memory does not grow with steps
+            motion.add(k - motion.steps)
             chunk = exp.times[k : k + REFERENCE_CHUNK]
             x_ref_all = exp.trajectory.sample(chunk)
             xdot_ref_all = exp.trajectory.velocity(chunk)
             t_all, x_list = chunk.tolist(), x_ref_all.tolist()
+            if orient is not None:
+                orient.chunk(chunk)
         if k % STOP_POLL == 0 and should_stop():
             status = "interrupted"
             break
@@ -242,9 +289,13 @@ def simulate(
         if moving:  # q_k's distances at t_k, now: the controller's first query (at q_k) reuses it
             engine.set_time(t)
             d_links, d_obst, link, d_min = _distances(engine, q, n_links, n_obst)
+        if orient is not None:  # the objective's orientation reference of this step
+            orient.step(i)
         c0 = perf()
         out = controller.step(q, x_ref, xdot_ref_all[i])
         compute_us = (perf() - c0) * 1e-3
+        if limiter is not None:
+            out = limit_step(limiter, q, out)
         if out.q is not q:  # a step that did not move keeps its state and distances
             q, moved = out.q, True
             state = out.state if out.state is not None else objective.state(q)
@@ -252,7 +303,12 @@ def simulate(
             moved = False
             d_links, d_obst, link, d_min = _distances(engine, q, n_links, n_obst)
             d_self = state.self_distance if self_on else math.inf
-        err = objective.tracking(state, x_list[i])
+        err = objective.position_error(state, x_list[i])
+        if orient is not None:
+            theta = orient.record(i, state)
+            sink.write_orientation(*theta)
+            stats.add_orientation(theta[2])
+        q_rows[i] = q
         transforms = closest = obstacle_transforms = None
         if sink.frame_due(t):
             transforms = engine.transforms(q)
@@ -270,7 +326,9 @@ def simulate(
             progress(k + 1, total)
     if progress is not None:
         progress(stats.steps, total)
-    return RunResult(status, stats.steps, time.perf_counter() - wall0, stats, q.copy())
+    wall = time.perf_counter() - wall0
+    motion.add(stats.steps - motion.steps)
+    return RunResult(status, stats.steps, wall, stats, q.copy(), motion)
 
 
 def _distances(

@@ -63,6 +63,8 @@ def run_metadata(exp: Experiment, command_line: Sequence[str]) -> dict[str, obje
         "joint_types": [j.type for j in r.joints],
         "joint_lower": r.lower.tolist(),
         "joint_upper": r.upper.tolist(),
+        "joint_velocity": [v if math.isfinite(v) else None for v in r.velocity.tolist()],
+        "velocity_limit": [v if math.isfinite(v) else None for v in exp.limits().velocity.tolist()],
         "link_names": [link.name for link in r.collision_links],
         "frame_names": list(r.frame_names),
         "ee_link": r.ee_link,
@@ -122,6 +124,7 @@ def open_recorder(
         run_metadata(exp, command_line),
         static_scene(exp),
         attachments(exp),
+        qdot_from=exp.q0 if exp.config.velocity_limits and exp.limits().active else None,
         overwrite=overwrite,
     )
 
@@ -158,6 +161,10 @@ def record_run(
         recorder.close("failed", {"error": f"{type(exc).__name__}: {exc}"})
         raise
     s = result.stats
+    oriented = {} if math.isnan(s.orientation_max) else {
+        "orientation_max_deg": math.degrees(s.orientation_max),
+        "last_orientation_error_deg": math.degrees(s.last_orientation_error),
+    }  # fmt: skip
     recorder.close(
         result.status,
         {
@@ -172,6 +179,7 @@ def record_run(
             "self_min_distance": s.self_min_distance,
             "collision_steps": s.collision_steps,
             "acceptance": s.acceptance,
+            **oriented,
         },
     )
     return result
