@@ -218,15 +218,17 @@ def test_prismatic_joint_on_its_own_axis_in_mm(mixed_run: Path) -> None:
 def test_one_length_unit_mm(runs: tuple[list[Path], dict]) -> None:
     """Every length in the figure is in mm: the 3-D and top views, positions, errors and
     distances (axis labels say [mm], never [m]; the data are scaled by 1000); the only
-    other units are s, rad and the joint speeds' fraction of their limits."""
+    other units are s, rad and, in a full figure's panel (f), the joint speeds' fraction of
+    their limits (a compact figure keeps the paper's panels (a)-(e) only)."""
     import re
 
     paths, a = runs
-    for fig in (_figure(paths[:1]), _figure(paths[:2], size=PAPER_COLUMN)):
+    full, compact = _figure(paths[:1]), _figure(paths[:2], size=PAPER_COLUMN)
+    for fig, speed in ((full, {"× limit"}), (compact, set())):
         labels = [ax.get_xlabel() for ax in fig.axes] + [ax.get_ylabel() for ax in fig.axes]
         labels += [ax.get_zlabel() for ax in fig.axes if hasattr(ax, "get_zlabel")]
         units = {u for text in labels for u in re.findall(r"\[([^\]]*)\]", text)}
-        assert units == {"mm", "s", "rad", "× limit"}, units
+        assert units == {"mm", "s", "rad"} | speed, units
     # expected: the arrays the synthetic run's messages were built from, in mm
     fig = _figure(paths[:1])
     (dist,) = [line for line in fig.axes[5].get_lines() if line.get_label() == "min distance"]
