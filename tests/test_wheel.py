@@ -69,3 +69,18 @@ def test_short_run_from_the_wheel(installed_wheel: Path, tmp_path: Path):
     )
     assert proc.returncode == 0, proc.stderr
     assert list((tmp_path / "runs").glob("circle-*.mcap"))
+
+
+def test_the_wheel_metadata_describes_the_package(installed_wheel: Path):
+    """What `pip show` and an index page show: the summary, the extras (`docs`, `pandas`,
+    `cluster`, `dev`), the README as the Markdown long description, and no project URLs (the
+    project has no public address, so none is made up)."""
+    (meta,) = installed_wheel.glob("baornn-*.dist-info/METADATA")
+    head, _, body = meta.read_text(encoding="utf-8").partition("\n\n")
+    fields = [line.split(": ", 1) for line in head.splitlines()]
+    assert not [value for key, value in fields if key in ("Project-URL", "Home-page")]
+    assert ["Description-Content-Type", "text/markdown"] in fields
+    extras = {value for key, value in fields if key == "Provides-Extra"}
+    assert extras == {"docs", "pandas", "cluster", "dev"}
+    assert any(key == "Summary" and "BAORNN" in value for key, value in fields)
+    assert body.strip() == (ROOT / "README.md").read_text(encoding="utf-8").strip()

@@ -38,7 +38,7 @@ def inspect_model(
     state: str | None = None,
     find_srdf: bool = True,
 ) -> dict[str, Any]:
-    """Describe a robot and scene at configuration ``q`` (JSON-able dict; keys in the README).
+    """Describe a robot and scene at configuration ``q`` (a JSON-able dict: docs/own-robot.md).
 
     Args:
         urdf: Robot URDF (None: the shipped iiwa14).
