@@ -114,6 +114,8 @@ class Engine(ABC):
             not adjacent (:func:`adjacent_links`) and apart (distance > 0) at
             ``robot.home``; empty when ``self_collision`` is off.
         time: The time of the obstacle poses [s].
+        arm_pairs: The arm–arm pairs ``(a, b)`` of a composed robot
+            (:mod:`baornn_cli.geometry.arm_pairs`); empty for one robot.
     """
 
     name: ClassVar[str]
@@ -131,6 +133,7 @@ class Engine(ABC):
         self._part_starts = np.searchsorted(self.part_obstacle, np.arange(self.n_obstacles))
         self.self_collision = bool(self_collision)
         self.self_pairs: list[tuple[int, int]] = []
+        self.arm_pairs: list[tuple[int, int]] = []
         self.time = 0.0
         self._moving = [i for i, o in enumerate(scene.obstacles) if o.moving]
         # The obstacles' poses at t = 0, and the moving ones' placements at ``time``.
@@ -196,6 +199,14 @@ class Engine(ABC):
             (``(inf, -1)`` without obstacles or links), and the smallest distance over
             :attr:`self_pairs` [m] (``inf`` when self-collision is off or there are no pairs).
         """
+
+    def arm_distance(self, q: np.ndarray) -> float:
+        """Minimum distance over :attr:`arm_pairs` at ``q`` [m] (+inf without pairs)."""
+        return math.inf
+
+    def arm_distances(self, q: np.ndarray) -> np.ndarray:
+        """Distance of each arm–arm pair (:attr:`arm_pairs` order) [m], shape (P,)."""
+        return np.zeros(0)
 
     @abstractmethod
     def distance_table(self, q: np.ndarray) -> np.ndarray:

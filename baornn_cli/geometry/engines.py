@@ -27,6 +27,11 @@ def make_engine(name: str, robot: Robot, scene: Scene, self_collision: bool = Fa
     Raises:
         ConfigError: Unknown engine name.
     """
+    if name in ENGINES and (robot.arm_of or robot.ee_frames):  # several arms or end effectors
+        from baornn_cli.geometry.arms_engine import ArmsCoalEngine, ArmsFclEngine
+
+        arms = ArmsCoalEngine if name == "coal" else ArmsFclEngine
+        return arms(robot, scene, self_collision)
     if name == "coal":
         from baornn_cli.geometry.coal_engine import CoalEngine
 

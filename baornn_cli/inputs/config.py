@@ -18,6 +18,7 @@ value parsers in :mod:`baornn_cli.inputs.option_values`. Controllers are listed 
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -26,6 +27,7 @@ from typing import Any
 
 from baornn_cli.errors import ConfigError
 from baornn_cli.inputs.config_fields import FieldError, validate_fields
+from baornn_cli.inputs.robots import RobotEntry, TaskEntry
 from baornn_cli.inputs.run_options import OPTION_OF_KEY, RUN_OPTIONS, flag_name
 from baornn_cli.inputs.userfiles import as_mapping, read_yaml
 
@@ -109,6 +111,10 @@ class RunConfig:
         engine: Geometry engine, one of :data:`ENGINES`.
         self_collision: Also keep the arm's non-adjacent links apart (link–link pairs).
         dself_min: Minimum link–link distance [m] with ``self_collision``, ≥ 0.
+        robots: Several robots in one run (:mod:`baornn_cli.inputs.robots`), composed into
+            one; empty = the one robot of ``urdf``.
+        tasks: End effectors and their paths; empty = one task, ``ee_link`` on ``traj``
+            (with ``robots``: each robot's end effector on ``traj`` in its base frame).
         origins: Where each value was set, by run-file key: the message prefix naming it
             (``"command line: --dmin"``, ``"run.yaml: dmin"``); keys left at their
             defaults are absent. Not part of the config's value (ignored by ``==``).
@@ -131,6 +137,8 @@ class RunConfig:
     engine: str = "coal"
     self_collision: bool = False
     dself_min: float = 0.005
+    robots: tuple[RobotEntry, ...] = ()
+    tasks: tuple[TaskEntry, ...] = ()
     origins: Mapping[str, str] = field(default_factory=dict, compare=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -175,7 +183,10 @@ class RunConfig:
             if isinstance(value, Path):
                 value = str(value)
             elif isinstance(value, tuple):
-                value = [str(v) if isinstance(v, Path) else v for v in value]
+                value = [
+                    str(v) if isinstance(v, Path) else v.to_dict() if hasattr(v, "to_dict") else v
+                    for v in value
+                ]
             elif isinstance(value, Mapping):
                 value = dict(value)
             out[key] = value
@@ -281,6 +292,10 @@ def run_command(config: RunConfig) -> list[str]:
             argv.append(opt.flags[0] if value else opt.flags[1])
         elif key == "gains":
             argv += [a for name, v in value.items() for a in (opt.flag, f"{name}={v!r}")]
+        elif key == "tasks":
+            argv += [a for t in value for a in (opt.flag, f"{t['ee_link']}={t['traj']}")]
+        elif key == "robots":
+            argv += [opt.flag, json.dumps(value)]
         elif key == "package_paths":
             argv += [a for p in value for a in (opt.flag, p)]
         elif key == "q0":

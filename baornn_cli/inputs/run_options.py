@@ -29,6 +29,7 @@ from baornn_cli.inputs.option_values import (
     as_q0,
     as_traj,
 )
+from baornn_cli.inputs.robots import as_robots, as_tasks
 
 __all__ = ["OPTION_OF_KEY", "RUN_OPTIONS", "RunOption", "flag_name"]
 
@@ -233,6 +234,26 @@ RUN_OPTIONS: tuple[RunOption, ...] = (
         flag="--package-path",
         metavar="DIR",
         none="none; the URDF's own directory is always searched",
+    ),
+    _opt(
+        "robots",
+        "robots",
+        as_robots,
+        "path",
+        "Several robots in one run: a YAML list of {name, urdf, base, q0, package_paths} "
+        "(a file, or the run-file key robots:).",
+        metavar="FILE",
+        none="one robot, --urdf",
+    ),
+    _opt(
+        "tasks",
+        "tasks",
+        as_tasks,
+        "strs",
+        "End effector EE_LINK follows path TRAJ (repeatable: one task per link).",
+        flag="--task",
+        metavar="EE_LINK=TRAJ",
+        none="--ee-link on --traj",
     ),
     _opt(
         "engine",

@@ -15,7 +15,7 @@ import numpy as np
 from baornn_cli.robot.kinematics import KinematicChain
 from baornn_cli.robot.link_geometry import LinkGeometry
 
-__all__ = ["Joint", "LinkGeometry", "Robot"]
+__all__ = ["Joint", "LinkGeometry", "Robot", "RobotPart"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -35,6 +35,27 @@ class Joint:
     lower: float
     upper: float
     velocity: float
+
+
+@dataclass(frozen=True, slots=True)
+class RobotPart:
+    """One robot of a composed model (a ``robots:`` entry), as placed in the world.
+
+    Attributes:
+        name: The robot's name: the prefix of its joint and link names (``left/joint_1``).
+        robot: The robot as loaded alone (its own names, its base at the origin).
+        base: Its base pose in the world, shape (4, 4).
+        joints: Its slice of the composed robot's joints (``q[joints]``).
+        frames: Its slice of the composed robot's frames.
+        links: Its slice of the composed robot's collision links.
+    """
+
+    name: str
+    robot: Robot
+    base: np.ndarray
+    joints: slice
+    frames: slice
+    links: slice
 
 
 @dataclass(frozen=True, slots=True)
@@ -67,6 +88,12 @@ class Robot:
         shoulder: World position of the first actuated joint at home [m], shape (3,).
         reach: Upper bound on ``||x_ee - shoulder||`` over all configurations [m].
         chain: The compiled kinematics.
+        parts: The robots composed into this one (:mod:`baornn_cli.robot.compose`), empty
+            for a robot loaded from one URDF.
+        arm_of: The arm (index into ``parts``) of each collision link, shape (L,); empty
+            for a robot from one URDF. Links of different arms form the arm–arm pairs.
+        ee_frames: Index into ``frame_names`` of every task's end effector (``ee_frame``
+            first), when the robot has several; empty for one end effector.
     """
 
     name: str
@@ -87,6 +114,9 @@ class Robot:
     shoulder: np.ndarray
     reach: float
     chain: KinematicChain
+    parts: tuple[RobotPart, ...] = ()
+    arm_of: tuple[int, ...] = ()
+    ee_frames: tuple[int, ...] = ()
 
     @property
     def n_joints(self) -> int:

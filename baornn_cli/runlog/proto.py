@@ -25,6 +25,14 @@ the official serializer leaves an empty packed field, when the scene has no obst
 is off** (the minimum over no pairs). Logs written before these fields decode with an empty
 ``obstacle_distances`` and a NaN ``self_distance``.
 
+Runs of several robots or tasks add, after these (absent otherwise)::
+
+    20 arm_distance double [m]: the arm–arm minimum (runs of several robots)
+    21 task_x_ref packed (3 T)   22 task_x_ee packed (3 T)   23 task_error packed (T)
+
+the per-task fields of runs of several tasks, task after task (``x_ref``, ``x_ee`` are
+then the first task's and ``error`` their sum, the objective's tracking term).
+
 Only this module, the step codec (:mod:`~baornn_cli.runlog.step_encode`,
 :mod:`~baornn_cli.runlog.step_decode`) and the recorder modules touch protobuf types.
 """
@@ -60,6 +68,10 @@ STEP_FIELDS: tuple[tuple[str, int, int, bool], ...] = (
     ("compute_us", 13, _D.TYPE_DOUBLE, False),
     ("obstacle_distances", 14, _D.TYPE_DOUBLE, True),
     ("self_distance", 15, _D.TYPE_DOUBLE, False),
+    ("arm_distance", 20, _D.TYPE_DOUBLE, False),
+    ("task_x_ref", 21, _D.TYPE_DOUBLE, True),
+    ("task_x_ee", 22, _D.TYPE_DOUBLE, True),
+    ("task_error", 23, _D.TYPE_DOUBLE, True),
 )
 
 

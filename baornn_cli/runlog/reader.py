@@ -186,7 +186,8 @@ def steps_frame(payloads: list[bytes]) -> pl.DataFrame:
     if payloads:
         first = cls.FromString(payloads[0])
         n = (len(first.q), len(first.link_distances), len(first.obstacle_distances))
-        cols = decode_steps(payloads, *n)
+        tail = (first.HasField("arm_distance"), len(first.task_error))
+        cols = decode_steps(payloads, *n, *tail)
     else:
         cols = decode_steps([], 0, 0)
     series = []

@@ -48,6 +48,7 @@ class StaticScene:
         obstacles: ``(name, vertices (V,3) [m], faces (F,3))``: vertices in the world
             frame, or for a name in ``moving_obstacles`` in that obstacle's own frame.
         reference_path: Sampled reference path, shape (N,3), world [m]; may be empty.
+        other_paths: The other tasks' reference paths of a run of several, each (N, 3).
         parent_frame: Fixed frame of every transform.
         moving_obstacles: Obstacles that move: each has a frame ``obstacle/<name>`` whose
             poses (rows of ``obstacle_transforms`` of :meth:`Recorder.write_step`, this order)
@@ -61,6 +62,7 @@ class StaticScene:
     reference_path: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     parent_frame: str = "world"
     moving_obstacles: tuple[str, ...] = ()
+    other_paths: tuple[np.ndarray, ...] = ()
 
 
 class SceneEncoder:
@@ -103,6 +105,9 @@ class SceneEncoder:
         if len(static.reference_path):
             ref = foxwire.ld(11, foxwire.line(static.reference_path, _REF_RGBA, 2.0))
             out.append((static.parent_frame, "reference_path", False, ref))
+        for k, path in enumerate(static.other_paths, start=2):
+            ref = foxwire.ld(11, foxwire.line(path, _REF_RGBA, 2.0))
+            out.append((static.parent_frame, f"reference_path/{k}", False, ref))
         return out
 
     def static_update(self, ns: int) -> bytes | None:

@@ -19,8 +19,18 @@ from baornn_cli.runlog.step_encode import packed_len
 __all__ = ["decode_steps"]
 
 
-def _body_dtype(n_joints: int, n_links: int, n_obstacles: int) -> tuple[np.dtype, dict[str, int]]:
-    """Return the packed dtype of a :class:`StepEncoder` body and its expected tag bytes."""
+#: Fields after ``self_distance`` (runs of several robots or tasks; absent otherwise).
+TAIL_FIELDS = ("arm_distance", "task_x_ref", "task_x_ee", "task_error")
+
+
+def _body_dtype(
+    n_joints: int, n_links: int, n_obstacles: int, arm: bool = False, n_tasks: int = 0
+) -> tuple[np.dtype, dict[str, int]]:
+    """Return the packed dtype of a :class:`StepEncoder` body and its expected tag bytes.
+
+    ``arm`` and ``n_tasks``: the tail of a run of several robots or tasks
+    (:func:`~baornn_cli.runlog.arm_fields.encode_tail`); two-byte tags are read as ``<u2``.
+    """
     lq = "u1" if 8 * n_joints < 0x80 else "<u2"
     ll = "u1" if 8 * n_links < 0x80 else "<u2"
     lo = "u1" if 8 * n_obstacles < 0x80 else "<u2"
@@ -39,8 +49,17 @@ def _body_dtype(n_joints: int, n_links: int, n_obstacles: int) -> tuple[np.dtype
         ("accepted", 0x50, "bool"), ("antenna_length", 0x59, None), ("step_size", 0x61, None),
         ("compute_us", 0x69, None), *obst, ("self_distance", 0x79, None),
     )  # fmt: skip
+    if arm:
+        layout += (("arm_distance", 0x01A1, None),)
+    if n_tasks:
+        _, len_x = packed_len(24 * n_tasks)
+        _, len_e = packed_len(8 * n_tasks)
+        lx = "u1" if 24 * n_tasks < 0x80 else "<u2"
+        layout += (("task_x_ref", 0x01AA, (lx, len_x, 3 * n_tasks)),
+                   ("task_x_ee", 0x01B2, (lx, len_x, 3 * n_tasks)),
+                   ("task_error", 0x01BA, ("u1", len_e, n_tasks)))  # fmt: skip
     for name, tag, kind in layout:
-        fields.append((f"tag_{name}", "u1"))
+        fields.append((f"tag_{name}", "u1" if tag < 0x100 else "<u2"))
         tags[f"tag_{name}"] = tag
         if kind is None:
             fields.append((name, "<f8"))
@@ -55,10 +74,10 @@ def _body_dtype(n_joints: int, n_links: int, n_obstacles: int) -> tuple[np.dtype
 
 
 def _decode_fixed(
-    payloads: list[bytes], n_joints: int, n_links: int, n_obstacles: int
+    payloads: list[bytes], n_joints: int, n_links: int, n_obstacles: int, arm: bool, n_tasks: int
 ) -> dict[str, np.ndarray] | None:
     """Vectorised decode of payloads in exactly the :class:`StepEncoder` layout, else None."""
-    dtype, tags = _body_dtype(n_joints, n_links, n_obstacles)
+    dtype, tags = _body_dtype(n_joints, n_links, n_obstacles, arm, n_tasks)
     n = len(payloads)
     lengths = np.fromiter(map(len, payloads), np.int64, n)
     rows = np.empty(n, dtype)
@@ -83,8 +102,9 @@ def _decode_fixed(
             return None
     if (rows["accepted"] > 1).any():
         return None
-    names = [f for f, *_ in STEP_FIELDS[1:] if n_obstacles or f != "obstacle_distances"]
+    names = [f for f in dtype.names or () if not f.startswith(("tag_", "len_"))]
     cols = {name: np.ascontiguousarray(rows[name]) for name in names}
+    _absent_tail(cols, n, arm, n_tasks)
     if not n_obstacles:
         cols["obstacle_distances"] = np.zeros((n, 0))
     cols["accepted"] = cols["accepted"].astype(np.bool_)
@@ -92,8 +112,22 @@ def _decode_fixed(
     return cols
 
 
+def _absent_tail(cols: dict[str, np.ndarray], n: int, arm: bool, n_tasks: int) -> None:
+    """The tail fields a log does not have: NaN ``arm_distance``, empty task fields."""
+    if not arm:
+        cols["arm_distance"] = np.full(n, math.nan)
+    if not n_tasks:
+        for name in TAIL_FIELDS[1:]:
+            cols[name] = np.zeros((n, 0))
+
+
 def decode_steps(
-    payloads: list[bytes], n_joints: int, n_links: int, n_obstacles: int = 0
+    payloads: list[bytes],
+    n_joints: int,
+    n_links: int,
+    n_obstacles: int = 0,
+    arm: bool = False,
+    n_tasks: int = 0,
 ) -> dict[str, np.ndarray]:
     """Decode ``baornn.Step`` payloads into column arrays.
 
@@ -107,14 +141,20 @@ def decode_steps(
         n_joints: Expected m; a message with another length raises ``ValueError``.
         n_links: Expected L; likewise.
         n_obstacles: Expected O; likewise (0 also for logs from before the field).
+        arm: Whether the messages carry ``arm_distance`` (runs of several robots).
+        n_tasks: T of the per-task fields (0: none, a run of one task).
 
     Returns:
         Columns by field name: scalars shape (N,), ``q`` (N, m), ``x_ref``/``x_ee``
         (N, 3), ``link_distances`` (N, L), ``obstacle_distances`` (N, O);
-        ``self_distance`` NaN where a message has none (a log from before the field).
+        ``self_distance`` NaN where a message has none (a log from before the field);
+        ``arm_distance`` NaN and ``task_x_ref``, ``task_x_ee`` (N, 3 T), ``task_error``
+        (N, T) with T = 0 in a run of one robot and task.
 
     """
-    fast = _decode_fixed(payloads, n_joints, n_links, n_obstacles) if payloads else None
+    fast = (
+        _decode_fixed(payloads, n_joints, n_links, n_obstacles, arm, n_tasks) if payloads else None
+    )
     if fast is not None:
         return fast
     cls = step_message_class()
@@ -127,6 +167,10 @@ def decode_steps(
         "x_ee": np.empty((n, 3)),
         "link_distances": np.empty((n, n_links)),
         "obstacle_distances": np.empty((n, n_obstacles)),
+        "arm_distance": np.full(n, math.nan),
+        "task_x_ref": np.empty((n, 3 * n_tasks)),
+        "task_x_ee": np.empty((n, 3 * n_tasks)),
+        "task_error": np.empty((n, n_tasks)),
     }
     scalars = ("t", "error", "min_distance", "objective", "antenna_length", "step_size",
                "compute_us", "self_distance")  # fmt: skip
@@ -148,6 +192,11 @@ def decode_steps(
         x_ee[i] = msg.x_ee
         link_d[i] = msg.link_distances
         obst_d[i] = msg.obstacle_distances
+        if arm and msg.HasField("arm_distance"):
+            cols["arm_distance"][i] = msg.arm_distance
+        if n_tasks:
+            cols["task_x_ref"][i], cols["task_x_ee"][i] = msg.task_x_ref, msg.task_x_ee
+            cols["task_error"][i] = msg.task_error
     for j, name in enumerate(scalars):
         cols[name] = flat[:, j].copy()
     return cols

@@ -50,6 +50,7 @@ from foxglove.messages import FrameTransforms, SceneUpdate
 from baornn_cli import __version__
 from baornn_cli.errors import OutputExistsError
 from baornn_cli.runlog.outfile import GuardedFile, write_failure
+from baornn_cli.runlog.arm_fields import encode_tail
 from baornn_cli.runlog.proto import (
     LIVE_TOPIC,
     RESULT_META,
@@ -206,6 +207,8 @@ class Recorder:
         obstacle_distances: np.ndarray | None = None,
         self_distance: float = math.inf,
         obstacle_transforms: np.ndarray | None = None,
+        arm_distance: float | None = None,
+        tasks: tuple[Sequence[float], Sequence[float]] | None = None,
     ) -> None:
         """Record control step ``step`` (state after the step) at sim time ``t`` [s].
 
@@ -236,6 +239,10 @@ class Recorder:
             self_distance: Minimum over the self pairs [m]; +inf with self-collision off.
             obstacle_transforms: The same for ``static.moving_obstacles``, shape (M, 7),
                 with ``transforms``; None writes no obstacle frame.
+            arm_distance: The arm–arm minimum [m] of a run of several robots; None: not
+                written (:mod:`baornn_cli.runlog.arm_fields`).
+            tasks: Every task's reference and end effector (``3 T`` floats each) of a run
+                of several tasks; None: not written.
 
         """
         enc = self._encoder
@@ -246,12 +253,12 @@ class Recorder:
             n_obst = 0 if obstacle_distances is None else len(obstacle_distances)
             enc = self._encoder = StepEncoder(len(q), len(link_distances), n_obst)
         ns = self.t0_ns + round(step * self._ts_ns)
-        self._log_step(
-            enc.encode(step, t, q, x_ref, x_ee, error, min_distance, link_distances, objective,
-                       accepted, antenna_length, step_size, compute_us, obstacle_distances,
-                       self_distance),
-            ns,
-        )  # fmt: skip
+        data = enc.encode(step, t, q, x_ref, x_ee, error, min_distance, link_distances, objective,
+                          accepted, antenna_length, step_size, compute_us, obstacle_distances,
+                          self_distance)  # fmt: skip
+        if arm_distance is not None or tasks is not None:
+            data += encode_tail(arm_distance, tasks)
+        self._log_step(data, ns)
         self.steps += 1
         if transforms is not None and self.frame_due(t):
             self._write_frame(ns, t, transforms, x_ee, closest, min_distance, obstacle_transforms)

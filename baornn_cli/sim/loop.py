@@ -20,6 +20,7 @@ import numpy as np
 from baornn_cli.control.base import Controller
 from baornn_cli.control.objective import Objective, ObjectiveParams
 from baornn_cli.control.registry import check_controller, make_controller
+from baornn_cli.control.tasks import Task, TaskObjective
 from baornn_cli.geometry.engine import Engine, pose_transforms
 from baornn_cli.geometry.engines import make_engine
 from baornn_cli.inputs.config import RunConfig
@@ -30,6 +31,8 @@ from baornn_cli.inputs.trajectory import Trajectory, load_trajectory
 from baornn_cli.robot.loader import load_robot
 from baornn_cli.robot.model import Robot
 from baornn_cli.robot.workspace import workspace
+from baornn_cli.sim.arms_checks import check_arms_start
+from baornn_cli.sim.assembly import assemble, is_multi
 from baornn_cli.sim.checks import check_start, start_configuration, unit_warnings
 from baornn_cli.sim.runstats import RunStats
 
@@ -66,8 +69,14 @@ class StepSink(Protocol):
         obstacle_distances: np.ndarray | None = None,
         self_distance: float = math.inf,
         obstacle_transforms: np.ndarray | None = None,
+        arm_distance: float | None = None,
+        tasks: tuple[np.ndarray, Sequence[float]] | None = None,
     ) -> None:
         """Record one control step (fields as in the ``/baornn/step`` message).
+
+        ``x_ref`` and ``x_ee`` are the first task's; a run of several robots also gives the
+        arm–arm minimum ``arm_distance``, one of several tasks every task's reference and
+        end effector as ``tasks`` (``3 T`` floats each); None: not written.
 
         ``transforms``: the robot frames' :meth:`Engine.transforms` (F, 7) on a frame step,
         else None; ``obstacle_transforms``: the moving obstacles' (``Scene.moving`` order),
@@ -100,6 +109,8 @@ class Experiment:
         times: Control-step times ``t_k = k * Ts`` [s], shape (K,).
         warnings: Things the user should know before the run starts (one line each, no
             "warning:" prefix): the run goes ahead; the command line prints them.
+        tasks: The tasks of a run of several end effectors (:mod:`baornn_cli.control.tasks`;
+            ``trajectory`` then samples them all); empty for one.
     """
 
     config: RunConfig
@@ -110,14 +121,15 @@ class Experiment:
     q0: np.ndarray
     times: np.ndarray
     warnings: tuple[str, ...] = ()
+    tasks: tuple[Task, ...] = ()
 
     def objective(self) -> Objective:
-        """The objective of this experiment: its engine and weights."""
+        """The objective of this experiment: its engine and weights (summed over its tasks)."""
         p, c = self.config.params, self.config
         params = ObjectiveParams(
             p.Lambda, p.beta, p.dmin, p.dmin_constraint, c.self_collision, c.dself_min
         )
-        return Objective(self.engine, params)
+        return (TaskObjective if self.tasks else Objective)(self.engine, params)
 
 
 def prepare(config: RunConfig) -> Experiment:
@@ -135,12 +147,19 @@ def prepare(config: RunConfig) -> Experiment:
     """
     check_controller(config)  # names the key or flag that set a bad controller or gain
     warnings: list[str] = []  # checks that do not stop the run append one line each
-    robot = load_robot(config.urdf, config.ee_link, config.package_paths)
+    asm = assemble(config) if is_multi(config) else None
+    if asm is not None:  # several robots or tasks: composed, each task's path checked
+        robot, config = asm.robot, asm.config
+    else:
+        robot = load_robot(config.urdf, config.ee_link, config.package_paths)
     scene = load_scene(config.scene)
     engine = make_engine(config.engine, robot, scene, self_collision=config.self_collision)
-    trajectory = load_trajectory(config.traj)
+    if asm is not None:
+        trajectory: Trajectory = asm.paths if len(asm.tasks) > 1 else asm.tasks[0].trajectory  # type: ignore[assignment]
+    else:
+        trajectory = load_trajectory(config.traj)
+        check_reach(trajectory, robot.shoulder, robot.reach, trajectory.source or config.traj)
     label = trajectory.source or config.traj
-    check_reach(trajectory, robot.shoulder, robot.reach, label)
     warnings += [f"{robot.urdf_path}: {w}" for w in robot.warnings]
     foreign = foreign_robot_scene(config.urdf, config.scene)
     if foreign is not None:
@@ -148,15 +167,17 @@ def prepare(config: RunConfig) -> Experiment:
     q0, start_warnings = start_configuration(config, robot)
     warnings += start_warnings
     duration = trajectory.duration if config.duration is None else config.duration
-    ws = workspace(robot)
+    ws = workspace(robot) if asm is None else None
     far = None if ws is None else check_workspace(trajectory, ws, duration, label)
     if far is not None:
         warnings.append(far)
     n_steps = math.floor(duration / config.ts + 1e-9) + 1
     times = np.arange(n_steps) * config.ts
     warnings += unit_warnings(config, robot, trajectory)
-    exp = Experiment(config, robot, scene, engine, trajectory, q0, times, tuple(warnings))
+    tasks = asm.tasks if asm is not None and len(asm.tasks) > 1 else ()
+    exp = Experiment(config, robot, scene, engine, trajectory, q0, times, tuple(warnings), tasks)
     check_start(exp)
+    check_arms_start(exp)
     return exp
 
 
@@ -212,6 +233,11 @@ def simulate(
     moving = engine.moving  # obstacles at t_k: every step's distances are new
     shown = [j for j, o in enumerate(exp.scene.obstacles) if o.moving]  # their /tf frames
     self_on = exp.config.self_collision
+    tasks, arms = bool(exp.tasks), bool(engine.arm_pairs)
+    multi = tasks or arms  # writes the arm-arm and per-task step fields
+    extra: dict[str, object] = {}
+    d_arm: float | None = None
+    moved_arm: np.ndarray | None = None
     if moving:
         engine.set_time(float(exp.times[0]) if total else 0.0)
     moved = True  # the state's x_ee and distances are computed for the first step
@@ -245,6 +271,17 @@ def simulate(
             d_links, d_obst, link, d_min = _distances(engine, q, n_links, n_obst)
             d_self = state.self_distance if self_on else math.inf
         err = objective.tracking(state, x_list[i])
+        if multi:  # several robots or tasks: the first task's fields, then everyone's
+            if d_arm is None or moved_arm is not q:
+                d_arm, moved_arm = engine.arm_distance(q), q
+            x_ee = state.x_ee
+            extra = {
+                "arm_distance": d_arm if arms else None,
+                "tasks": (x_ref, x_ee) if tasks else None,
+            }
+            x_ref, x_ee = x_ref_all[i, :3], x_ee[:3]
+        else:
+            x_ee = state.x_ee
         transforms = closest = obstacle_transforms = None
         if sink.frame_due(t):
             transforms = engine.transforms(q)
@@ -253,9 +290,9 @@ def simulate(
             if shown:
                 obstacle_transforms = pose_transforms(engine.obstacle_poses()[shown])
         sink.write_step(  # positional: 18 keyword arguments cost ~0.7 µs a call more
-            k, t, q, x_ref, state.x_ee, err, d_min, d_links, out.objective, out.accepted,
+            k, t, q, x_ref, x_ee, err, d_min, d_links, out.objective, out.accepted,
             out.antenna_length, out.step_size, compute_us, transforms, closest, d_obst, d_self,
-            obstacle_transforms,
+            obstacle_transforms, **extra,
         )  # fmt: skip
         stats.add(t, err, d_min, link, out.accepted, compute_us, d_self)
         if progress is not None and (k + 1) % progress_every == 0:

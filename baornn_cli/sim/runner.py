@@ -19,6 +19,7 @@ from baornn_cli.control.registry import short_name
 from baornn_cli.errors import OutputExistsError
 from baornn_cli.inputs.resources import is_default_scene, is_default_urdf
 from baornn_cli.runlog.writer import Recorder, StaticScene
+from baornn_cli.sim.arms_checks import arms_metadata
 from baornn_cli.sim.checks import pair_names
 from baornn_cli.sim.loop import Experiment, RunResult, simulate
 
@@ -77,6 +78,7 @@ def run_metadata(exp: Experiment, command_line: Sequence[str]) -> dict[str, obje
         "steps_planned": len(exp.times),
         "version": __version__,
         "command_line": list(command_line),
+        **arms_metadata(exp),
     }
 
 
@@ -91,12 +93,14 @@ def static_scene(exp: Experiment) -> StaticScene:
     for o in exp.scene.obstacles:
         R, p = o.pose[:3, :3], o.pose[:3, 3]
         obstacles.append((o.name, (o.vertices - p) @ R if o.moving else o.vertices, o.faces))
+    paths = exp.trajectory.sample(t).reshape(len(t), -1, 3).transpose(1, 0, 2)  # task by task
     return StaticScene(
         frame_names=tuple(r.frame_names),
         link_meshes=[(link.name, link.vertices, link.faces) for link in r.collision_links],
         obstacles=obstacles,
-        reference_path=exp.trajectory.sample(t),
+        reference_path=paths[0],
         moving_obstacles=tuple(o.name for o in exp.scene.obstacles if o.moving),
+        other_paths=tuple(paths[1:]),
     )
 
 
