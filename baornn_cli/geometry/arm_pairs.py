@@ -9,10 +9,13 @@ minimum (docs/method.md, "Two arms").
 :class:`BoundedMinimum` gives their exact minimum without computing every pair each time.
 From a reference configuration ``q_ref`` whose pair distances ``D`` are known, pair p is at
 least ``D_p - B_p @ |q - q_ref|`` away (:func:`~baornn_cli.geometry.self_pairs.pair_bounds`:
-``B_p`` bounds how fast each joint can close the pair). The pairs whose bound is not above
-the reference's closest pair's current distance are computed; when that takes more than
-:data:`STALE` pairs, every pair is computed and ``q`` becomes the reference. No pair is
-skipped that could be the minimum (tested against the exhaustive minimum).
+``B_p`` bounds how fast each joint can close the pair). The pair of the smallest bound is
+computed, then every pair whose bound is not above the best distance so far; when that
+takes more than :data:`STALE` pairs, every pair is computed and ``q`` becomes the reference.
+A caller that already has a distance (the link–obstacle minimum) passes it as a cap: pairs
+whose bound is above it are not computed (first by one bound for all pairs,
+``min D - max_p B_p @ |dq|``), since only the smaller of the two matters to the objective.
+No pair is skipped that could be the minimum (tested against the exhaustive minimum).
 """
 
 from __future__ import annotations
@@ -70,6 +73,8 @@ class BoundedMinimum:
         every: Callable[[], np.ndarray],
     ) -> None:
         self._B = pair_bounds(robot, list(pairs))
+        self._Bmax = self._B.max(axis=0, initial=0.0)
+        self._Dmin = math.inf
         self._one, self._every = one, every
         self._q_ref: np.ndarray | None = None
         self._D = np.zeros(len(pairs))
@@ -81,25 +86,37 @@ class BoundedMinimum:
         self._D = np.asarray(self._every(), dtype=float)
         self._q_ref = np.array(q, dtype=float)
         self._k = int(np.argmin(self._D)) if len(self._D) else -1
+        self._Dmin = float(self._D[self._k]) if self._k >= 0 else math.inf
         self.renewals += 1
-        return (float(self._D[self._k]), self._k) if self._k >= 0 else (math.inf, -1)
+        return self._Dmin, self._k
 
-    def minimum(self, q: np.ndarray) -> tuple[float, int]:
-        """``(d, p)``: the minimum pair distance at ``q`` [m] and its pair index (-1: none).
+    def minimum(self, q: np.ndarray, cap: float = math.inf) -> tuple[float, int]:
+        """``(d, p)``: the minimum pair distance at ``q`` [m] and its pair, or ``(cap, -1)``.
 
-        The current query must be at ``q`` (``one`` and ``every`` answer for it).
+        Args:
+            q: The configuration of the current query (``one`` and ``every`` answer for it).
+            cap: A distance the caller has already [m]: pairs that cannot come closer than
+                it are not computed, and when none does, ``(cap, -1)`` is returned.
         """
-        if not len(self._D):
-            return math.inf, -1
+        if not len(self._D) and self._q_ref is not None:
+            return cap, -1
         if self._q_ref is None:
-            return self.reset(q)
-        k = self._k
-        best, p = self._one(k), k
-        bound = self._D - self._B @ np.abs(q - self._q_ref)
-        bound[k] = math.inf
+            d, k = self.reset(q)
+            return (d, k) if d < cap else (cap, -1)
+        dq = np.abs(q - self._q_ref)
+        if self._Dmin - self._Bmax @ dq > cap + MARGIN:  # one bound for every pair
+            return cap, -1
+        bound = self._D - self._B @ dq
+        j0 = int(bound.argmin())  # the pair that could be closest
+        if bound[j0] > cap + MARGIN:
+            return cap, -1
+        d0 = self._one(j0)
+        best, p = (d0, j0) if d0 < cap else (cap, -1)
+        bound[j0] = math.inf
         near = np.flatnonzero(bound <= best + MARGIN)
-        if len(near) > STALE:
-            return self.reset(q)
+        if len(near) > STALE:  # the reference is far: every pair, and a new reference
+            d, k = self.reset(q)
+            return (d, k) if d < cap else (cap, -1)
         for j in near.tolist():
             d = self._one(j)
             if d < best:

@@ -111,9 +111,10 @@ class ArmsCoalEngine(CoalEngine):
 
     def evaluate(self, q: np.ndarray) -> tuple[tuple[float, ...], float, int, float]:  # noqa: D102
         _, d, link, d_self = super().evaluate(q)
-        d_arm, p = self.arm_minimum(q)
+        self._arm_place(q)
+        d_arm, p = self._arm_bound.minimum(q, d)  # only pairs that could come closer than d
         x_ee = tuple(v for x in self._arm_ee for v in x.tolist())
-        if d_arm < d:
+        if p >= 0 and d_arm < d:
             return x_ee, d_arm, self.arm_pairs[p][0], d_self
         return x_ee, d, link, d_self
 
