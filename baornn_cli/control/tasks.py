@@ -1,128 +1,151 @@
-"""Tasks: an end effector and its path; the objective sums their tracking terms.
+"""Tasks: what the objective's tracking term sums (an end effector, its path, how it is held).
 
-With several tasks ``g = Σ_j ||x_ref,j − f_j(q)|| + Λ / d^β`` (docs/method.md, "Two arms"),
-``d`` the minimum over the link–obstacle and the arm–arm pairs. A configuration's state
-carries every end effector (``3 T`` floats, task after task, from the engine) and a
-reference is ``3 T`` floats too (:class:`TaskPaths` samples every task's path at once), so
-the controllers, which see only an objective, need no change. One task is the run as
-before (:class:`~baornn_cli.control.objective.Objective` itself).
+A :class:`Task` is an end-effector frame, the trajectory it follows and, when the trajectory
+has one, its orientation reference with the weight ``w_o`` [m/rad] that turns the rotation
+angle into metres. Position-only is the task without orientation. The tracking term of ``g``
+is the sum over the run's tasks of::
 
-A task's orientation weight is carried for an orientation term; the position term is what
-is summed here.
+    ||x_ref - f(q)|| + w_o * theta(R_ref, R(q))
+
+``theta`` is the angle of the rotation between the reference and the actual frame, or for an
+``axis`` target the angle between the frame's axis and the target direction
+(:func:`rotation_angle`, :func:`axis_angle`). Both are computed from chords, which keeps them
+accurate near 0 (``arccos`` of a trace loses half the digits there):
+``||R_a - R_b||_F = 2 sqrt(2) sin(theta / 2)`` and ``||a - b|| = 2 sin(theta / 2)``.
+
+Rotations travel as nine floats, row-major (``R[0][0], R[0][1], ..., R[2][2]``), so an angle
+is one ``math.dist``; this module and :mod:`baornn_cli.inputs.orientation` are the only ones
+that know about SO(3).
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
-from baornn_cli.control.objective import Objective, State
+from baornn_cli.errors import ConfigError
+from baornn_cli.inputs.orientation import DEFAULT_ORIENTATION_WEIGHT, OrientationPath
 from baornn_cli.inputs.trajectory import Trajectory
 
-__all__ = ["Task", "TaskObjective", "TaskPaths", "in_frame"]
+__all__ = [
+    "DEFAULT_ORIENTATION_WEIGHT",
+    "Task",
+    "axis_angle",
+    "flat_quaternions",
+    "reference_frames",
+    "rotation_angle",
+]
+
+_CHORD_R = 1.0 / (2.0 * math.sqrt(2.0))
 
 
 @dataclass(frozen=True, slots=True)
 class Task:
-    """One end effector and the path it follows.
+    """One end effector's task.
 
     Attributes:
-        ee_link: The end-effector link (prefixed in a run of several robots).
-        ee_frame: Its index in the robot's ``frame_names``.
-        trajectory: Its path, in the world frame.
-        orientation_weight: Weight of an orientation term (0: position only).
-        reason: Why this link and path (given, or which default rule).
+        trajectory: The path of the end-effector point (and its orientation reference,
+            ``trajectory.orientation``; None: position-only).
+        ee_link: The end-effector link ("" for the robot's end effector).
+        orientation_weight: ``w_o`` [m/rad], finite > 0 (unused without orientation).
+        ee_offset: Tool point and frame in the end-effector link: ``x, y, z`` [m] and
+            ``roll, pitch, yaw`` [rad] (URDF convention); all zero: the link frame itself.
     """
 
-    ee_link: str
-    ee_frame: int
     trajectory: Trajectory
-    orientation_weight: float = 0.0
-    reason: str = "given"
+    ee_link: str = ""
+    orientation_weight: float = DEFAULT_ORIENTATION_WEIGHT
+    ee_offset: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
-
-@dataclass(frozen=True, slots=True)
-class _Placed:
-    """A curve moved by a rigid transform ``T`` (shape (4, 4)): ``R x(t) + p``."""
-
-    curve: object
-    T: np.ndarray
-
-    def position(self, t: np.ndarray) -> np.ndarray:
-        return self.curve.position(t) @ self.T[:3, :3].T + self.T[:3, 3]  # type: ignore[attr-defined]
-
-    def velocity(self, t: np.ndarray) -> np.ndarray:
-        return self.curve.velocity(t) @ self.T[:3, :3].T  # type: ignore[attr-defined]
-
-
-def in_frame(traj: Trajectory, T: np.ndarray, label: str) -> Trajectory:
-    """``traj`` given in a frame at world pose ``T`` (4, 4), as a world-frame path.
-
-    ``label`` names the frame in the path's name (``circle@right``).
-    """
-    if np.allclose(T, np.eye(4), rtol=0, atol=0):
-        return traj
-    return dataclasses.replace(traj, curve=_Placed(traj.curve, np.array(T, float)),
-                               name=f"{traj.name}@{label}")  # fmt: skip
-
-
-class TaskPaths:
-    """Every task's path sampled at once: positions of shape S + (3 T,), task after task.
-
-    Quacks like a :class:`~baornn_cli.inputs.trajectory.Trajectory` where the run loop and
-    the recorder use one (``sample``, ``velocity``, ``duration``, ``name``, ``source``).
-
-    Args:
-        tasks: The tasks (at least one).
-    """
-
-    def __init__(self, tasks: Sequence[Task]) -> None:
-        self.tasks = tuple(tasks)
-        trajs = [t.trajectory for t in self.tasks]
-        self.duration = max(tr.duration for tr in trajs)
-        self.name = " + ".join(tr.name for tr in trajs)
-        self.kind = "tasks"
-        self.source: Path | None = trajs[0].source
-        self.sources = [tr.source for tr in trajs]
-        self.knots = np.unique(np.concatenate([tr.knots for tr in trajs]))
+    def __post_init__(self) -> None:
+        w = self.orientation_weight
+        if not (math.isfinite(w) and w > 0):
+            raise ConfigError(f"orientation_weight: {w} is out of range (allowed: finite > 0)")
+        if len(self.ee_offset) != 6 or not all(math.isfinite(v) for v in self.ee_offset):
+            raise ConfigError(
+                f"ee_offset: {list(self.ee_offset)} "
+                "(allowed: six finite numbers x y z roll pitch yaw)"
+            )
 
     @property
-    def label(self) -> str:
-        """The paths in messages."""
-        return " + ".join(t.trajectory.label for t in self.tasks)
+    def orientation(self) -> OrientationPath | None:
+        """The orientation reference, or None for a position-only task."""
+        return self.trajectory.orientation
 
-    def sample(self, t: np.ndarray | float) -> np.ndarray:
-        """Every task's reference position at ``t`` [s], shape S + (3 T,) [m]."""
-        return np.concatenate([k.trajectory.sample(t) for k in self.tasks], axis=-1)
+    @property
+    def oriented(self) -> bool:
+        """Whether the task tracks an orientation too."""
+        return self.trajectory.orientation is not None
 
-    def velocity(self, t: np.ndarray | float) -> np.ndarray:
-        """Every task's reference velocity at ``t`` [s], shape S + (3 T,) [m/s]."""
-        return np.concatenate([k.trajectory.velocity(t) for k in self.tasks], axis=-1)
+    def orientation_references(self, t: np.ndarray) -> list[tuple[float, ...]]:
+        """The objective's orientation reference at each time ``t`` [s], shape (N,).
 
-    def x_ref(self, t: float) -> np.ndarray:
-        """:meth:`sample` at one time, shape (3 T,)."""
-        return self.sample(float(t))
+        Nine floats, row-major, per time (a rotation); for an ``axis`` target the three
+        floats of the world direction ``toward``. Empty for a position-only task.
+        """
+        o = self.orientation
+        if o is None:
+            return []
+        if o.kind == "axis":
+            assert o.toward is not None
+            return [tuple(o.toward.tolist())] * len(t)
+        return [tuple(r) for r in o.matrices(t).reshape(-1, 9).tolist()]
 
 
-def task_errors(x_ref: Sequence[float], x_ee: Sequence[float]) -> list[float]:
-    """Each task's tracking error ``||x_ref,j − f_j(q)||`` [m] from ``3 T`` floats each."""
-    return [math.dist(x_ref[i : i + 3], x_ee[i : i + 3]) for i in range(0, len(x_ee), 3)]
+def rotation_angle(R_a: Sequence[float], R_b: Sequence[float]) -> float:
+    """Angle of the rotation between two frames [rad], in [0, pi].
+
+    Args:
+        R_a: A rotation, nine floats, row-major.
+        R_b: Another, the same way.
+    """
+    return 2.0 * math.asin(min(1.0, math.dist(R_a, R_b) * _CHORD_R))
 
 
-class TaskObjective(Objective):
-    """The objective of several tasks: the sum of their tracking terms plus the penalty."""
+def axis_angle(R: Sequence[float], axis: Sequence[float], toward: Sequence[float]) -> float:
+    """Angle between the frame's ``axis`` (in the frame) and the world ``toward`` [rad].
 
-    @staticmethod
-    def tracking(state: State, x_ref: Sequence[float]) -> float:
-        """``Σ_j ||x_ref,j − f_j(q)||`` [m] (``x_ref``: ``3 T`` floats)."""
-        x = state.x_ee
-        return sum(math.dist(x_ref[i : i + 3], x[i : i + 3]) for i in range(0, len(x), 3))
+    Args:
+        R: The frame's rotation, nine floats, row-major.
+        axis: Unit axis in the frame, three floats.
+        toward: Unit world direction, three floats.
+    """
+    ax, ay, az = axis
+    a = (
+        R[0] * ax + R[1] * ay + R[2] * az,
+        R[3] * ax + R[4] * ay + R[5] * az,
+        R[6] * ax + R[7] * ay + R[8] * az,
+    )
+    return 2.0 * math.asin(min(1.0, 0.5 * math.dist(a, toward)))
 
-    def value(self, state: State, x_ref: Sequence[float]) -> float:
-        """``g``: the summed tracking terms plus the penalty."""
-        return self.tracking(state, x_ref) + state.penalty
+
+def flat_quaternions(R: np.ndarray) -> np.ndarray:
+    """Unit quaternions ``[x, y, z, w]``, shape (N, 4), of rotations ``R``, (N, 9) or (N, 3, 3)."""
+    return Rotation.from_matrix(np.asarray(R, float).reshape(-1, 3, 3)).as_quat()
+
+
+def reference_frames(R_ee: np.ndarray, axis: np.ndarray, toward: np.ndarray) -> np.ndarray:
+    """The ``axis`` target's reference frames: each ``R_ee`` turned the least to meet it.
+
+    ``R_align R_ee`` where ``R_align`` is the shortest rotation taking the frame's axis
+    (``R_ee axis``) to ``toward``: the frame the spin-free target is closest to.
+
+    Args:
+        R_ee: End-effector rotations, shape (N, 3, 3).
+        axis: Unit axis in the end-effector frame, shape (3,).
+        toward: Unit world direction, shape (3,).
+
+    Returns:
+        Rotations, shape (N, 3, 3).
+    """
+    a = np.asarray(R_ee, float) @ np.asarray(axis, float)
+    c = np.cross(a, toward)
+    s = np.linalg.norm(c, axis=1)
+    angle = np.arctan2(s, a @ toward)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        v = np.where(s[:, None] > 1e-12, c / s[:, None] * angle[:, None], 0.0)
+    return (Rotation.from_rotvec(v) * Rotation.from_matrix(R_ee)).as_matrix()

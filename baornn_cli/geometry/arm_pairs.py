@@ -3,7 +3,8 @@
 Arm–arm pairs are every collision link of one arm against every collision link of another
 (:attr:`Robot.arm_of`), less the pairs of which neither link moves (two bases: checked once,
 at the start) and, for arms of one URDF, the pairs self-collision leaves out too: links
-adjacent in the kinematic tree (:func:`~baornn_cli.geometry.self_pairs.adjacent_links`). They enter the objective as any link–obstacle pair: ``d > d_min`` and the penalty's
+adjacent in the kinematic tree (:func:`~baornn_cli.geometry.self_pairs.adjacent_links`).
+They enter the objective as any link–obstacle pair: ``d > d_min`` and the penalty's
 minimum (docs/method.md, "Two arms").
 
 :class:`BoundedMinimum` gives their exact minimum without computing every pair each time.

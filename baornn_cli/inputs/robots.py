@@ -35,7 +35,7 @@ __all__ = ["ROBOT_KEYS", "TASK_KEYS", "RobotEntry", "TaskEntry", "as_robots", "a
 _E = ConfigError
 ROBOT_KEYS = ("name", "urdf", "base", "q0", "package_paths")
 """Keys of a ``robots:`` entry read here; any other key is passed to the robot loader."""
-LOADER_KEYS = ("ee_link",)
+LOADER_KEYS = ("ee_link", "ee_offset")
 """Robot-loader keywords a ``robots:`` entry may set (the loader's own keyword arguments)."""
 TASK_KEYS = ("ee_link", "traj", "orientation_weight")
 _NAME = re.compile(r"^[A-Za-z0-9_.-]+$")

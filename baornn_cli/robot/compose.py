@@ -1,14 +1,14 @@
-"""Several robots as one: their compiled chains joined under a world root, names prefixed.
+"""Several robots as one: their compiled chains joined under a root frame, names prefixed.
 
 Each ``robots:`` entry (:class:`~baornn_cli.inputs.robots.RobotEntry`) is loaded alone by
 :func:`~baornn_cli.robot.loader.load_robot` (its end-effector rules, cache and any further
 loader keyword apply per robot); :func:`compose_robots` then joins them into one
-:class:`~baornn_cli.robot.model.Robot`: frame 0 is :data:`ROOT` at the world origin, each robot's root hangs from
-it by a fixed joint at its base pose, and every joint, frame and collision link is named
-``<robot>/<own name>``. Joints are stacked robot after robot (``q = [q_left, q_right]``), so
-after loading the rest of the code sees one robot, one engine and one ``q``. Each
-collision link remembers its robot (:attr:`Robot.arm_of`): links of different robots form
-the arm–arm pairs (:mod:`baornn_cli.geometry.arm_pairs`).
+:class:`~baornn_cli.robot.model.Robot`. Frame 0 is :data:`ROOT` at the world origin; each
+robot's root hangs from it by a fixed joint at its base pose; every joint, frame and
+collision link is named ``<robot>/<own name>``. Joints are stacked robot after robot
+(``q = [q_left, q_right]``), so after loading the rest of the code sees one robot, one engine
+and one ``q``. Each collision link remembers its robot (:attr:`Robot.arm_of`): links of
+different robots form the arm–arm pairs (:mod:`baornn_cli.geometry.arm_pairs`).
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ import numpy as np
 from baornn_cli.inputs.robots import RobotEntry
 from baornn_cli.robot.kinematics import KinematicChain
 from baornn_cli.robot.loader import load_robot
-from baornn_cli.robot.model import Robot, RobotPart
+from baornn_cli.robot.model import Joint, LinkGeometry, Robot, RobotPart
 
 __all__ = ["ROOT", "compose_robots", "load_parts"]
 
@@ -76,8 +76,12 @@ def compose_robots(loaded: Sequence[tuple[RobotEntry, Robot]]) -> Robot:
         ``shoulder`` and ``reach`` the first robot's (each task checks its own robot's).
     """
     chain = _chain([(r, e.base) for e, r in loaded])
-    names, joints, links, frames = [ROOT], [], [], []
-    held, warnings, parts, arm_of, ee_frames = [], [], [], [], []
+    names, frames, arm_of, ee_frames = [ROOT], [], [], []
+    joints: list[Joint] = []
+    links: list[LinkGeometry] = []
+    held: list[tuple[str, float]] = []
+    warnings: list[str] = []
+    parts: list[RobotPart] = []
     for arm, (e, r) in enumerate(loaded):
         p = f"{e.name}/"
         f0, j0, l0 = len(names), len(joints), len(links)

@@ -21,7 +21,7 @@ _TAG_ARM, _TAG_REF, _TAG_EE, _TAG_ERR = (varint((n << 3) | t) for n, t in
                                          ((20, 1), (21, 2), (22, 2), (23, 2)))  # fmt: skip
 
 
-def _packed(tag: bytes, values: Sequence[float]) -> bytes:
+def _packed(tag: bytes, values: Sequence[float] | np.ndarray) -> bytes:
     data = np.asarray(values, dtype="<f8").tobytes()
     return tag + varint(len(data)) + data
 

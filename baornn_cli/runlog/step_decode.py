@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from baornn_cli.runlog.proto import STEP_FIELDS, step_message_class
+from baornn_cli.runlog.proto import step_message_class
 from baornn_cli.runlog.step_encode import packed_len
 
 __all__ = ["decode_steps"]

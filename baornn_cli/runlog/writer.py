@@ -49,8 +49,8 @@ from foxglove.messages import FrameTransforms, SceneUpdate
 
 from baornn_cli import __version__
 from baornn_cli.errors import OutputExistsError
-from baornn_cli.runlog.outfile import GuardedFile, write_failure
 from baornn_cli.runlog.arm_fields import encode_tail
+from baornn_cli.runlog.outfile import GuardedFile, write_failure
 from baornn_cli.runlog.proto import (
     LIVE_TOPIC,
     RESULT_META,

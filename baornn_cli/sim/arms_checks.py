@@ -51,7 +51,7 @@ def arms_metadata(exp: Experiment) -> dict[str, object]:
 
     ``robots``: each robot's name, URDF, base pose (4 × 4, row-major) and its slices of
     ``joint_names``, ``frame_names`` and ``link_names``; ``arm_pairs``: the arm–arm pairs'
-    link names; ``tasks``: each task's ``ee_link``, path name and why.
+    link names; ``tasks``: each task's ``ee_link`` and path name.
     """
     out: dict[str, object] = {}
     r = exp.robot
@@ -68,9 +68,8 @@ def arms_metadata(exp: Experiment) -> dict[str, object]:
             for p in r.parts
         ]
         out["arm_pairs"] = [list(pair) for pair in arm_pair_names(exp)]
-    if exp.tasks:
+    if exp.task_set:
         out["tasks"] = [
-            {"ee_link": t.ee_link, "trajectory": t.trajectory.name, "reason": t.reason}
-            for t in exp.tasks
+            {"ee_link": t.ee_link, "trajectory": t.trajectory.name} for t in exp.task_set
         ]
     return out

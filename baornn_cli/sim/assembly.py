@@ -21,8 +21,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from baornn_cli.control.tasks import Task, TaskPaths, in_frame
-from baornn_cli.errors import ConfigError
+from baornn_cli.control.task_set import TaskPaths, in_frame
+from baornn_cli.control.tasks import DEFAULT_ORIENTATION_WEIGHT, Task
+from baornn_cli.errors import ConfigError, ModelError
 from baornn_cli.inputs.config import RunConfig
 from baornn_cli.inputs.reach import check_reach
 from baornn_cli.inputs.robots import RobotEntry
@@ -41,6 +42,7 @@ class Assembly:
     Attributes:
         robot: The composed robot (``ee_frames``: every task's end effector).
         tasks: The tasks, in the order of the log's per-task fields.
+        reasons: Why each task's end effector and path (given, or the default rule).
         paths: Every task's path, sampled at once.
         config: The run config, with ``q0`` the robots' own start poses stacked where any
             robot gives one (and the run's ``q0`` does not).
@@ -48,6 +50,7 @@ class Assembly:
 
     robot: Robot
     tasks: tuple[Task, ...]
+    reasons: tuple[str, ...]
     paths: TaskPaths
     config: RunConfig
 
@@ -117,9 +120,7 @@ def assemble(config: RunConfig) -> Assembly:
     ]
     try:
         loaded = load_parts(entries)
-    except ConfigError:
-        raise
-    except Exception as exc:  # noqa: BLE001 - a bad link name from a task: name the task
+    except ModelError as exc:  # a task's link the robot does not have: name the task
         if not own or "ee link" not in str(exc):
             raise
         robot = compose_robots(load_parts(config.robots))
@@ -130,29 +131,34 @@ def assemble(config: RunConfig) -> Assembly:
             f"{config.origin('tasks')}[{i}].ee_link", link, list(robot.frame_names)
         ) from None
     robot = compose_robots(loaded)
-    tasks = []
+    tasks, frames, reasons = [], [], []
     order = sorted(range(len(entries)), key=lambda k: own.get(entries[k].name, ("", k))[1])
     for k in order if config.tasks else range(len(entries)):
         e, r = loaded[k]
-        part = robot.parts[k]
-        frame = part.frames.start + r.ee_frame
+        frame = robot.parts[k].frames.start + r.ee_frame
         if config.tasks:
             spec = config.tasks[own[e.name][1]]
             traj, weight, reason = load_trajectory(spec.traj), spec.orientation_weight, "given"
         else:
-            base = load_trajectory(config.traj)
-            traj, weight = in_frame(base, e.base, e.name), 0.0
-            reason = f"{r.ee_reason}; the run's path in its base frame"
+            traj = in_frame(load_trajectory(config.traj), e.base, e.name)
+            weight, reason = 0.0, f"{r.ee_reason}; the run's path in its base frame"
         shoulder = e.base[:3, :3] @ r.shoulder + e.base[:3, 3]
         check_reach(traj, shoulder, r.reach, f"robot {e.name}: {traj.label}")
-        tasks.append(Task(robot.frame_names[frame], frame, traj, weight, reason))
+        tasks.append(Task(traj, robot.frame_names[frame], weight or DEFAULT_ORIENTATION_WEIGHT))
+        frames.append(frame)
+        reasons.append(reason)
+    oriented = [i for i, t in enumerate(tasks) if t.oriented]
+    if len(tasks) > 1 and oriented:
+        raise ConfigError(
+            f"{config.origin('tasks')}[{oriented[0]}].traj: {tasks[oriented[0]].trajectory.label} "
+            "has an orientation; several tasks track positions only (allowed: a path without "
+            "orientation)"
+        )
     robot = dataclasses.replace(
-        robot,
-        ee_frame=tasks[0].ee_frame,
-        ee_link=tasks[0].ee_link,
-        ee_frames=tuple(t.ee_frame for t in tasks),
+        robot, ee_frame=frames[0], ee_link=robot.frame_names[frames[0]], ee_frames=tuple(frames)
     )
-    return Assembly(robot, tuple(tasks), TaskPaths(tasks), _with_q0(config, loaded))
+    config = _with_q0(config, loaded)
+    return Assembly(robot, tuple(tasks), tuple(reasons), TaskPaths(tasks), config)
 
 
 def _with_q0(config: RunConfig, loaded: list[tuple[RobotEntry, Robot]]) -> RunConfig:
@@ -172,12 +178,12 @@ def _single(config: RunConfig) -> Assembly:
         )
     task = config.tasks[0]
     try:
-        robot = load_robot(config.urdf, task.ee_link, config.package_paths)
-    except Exception as exc:
+        robot = load_robot(config.urdf, task.ee_link, config.package_paths, config.ee_offset)
+    except ModelError as exc:
         if "ee link" not in str(exc):
             raise
         names = list(load_robot(config.urdf, None, config.package_paths).frame_names)
         raise _missing(f"{config.origin('tasks')}[0].ee_link", task.ee_link, names) from None
     traj = load_trajectory(task.traj)
-    t = Task(robot.ee_link, robot.ee_frame, traj, task.orientation_weight)
-    return Assembly(robot, (t,), TaskPaths([t]), config)
+    t = Task(traj, robot.ee_link, task.orientation_weight or DEFAULT_ORIENTATION_WEIGHT)
+    return Assembly(robot, (t,), ("given",), TaskPaths([t]), config)

@@ -13,14 +13,16 @@ import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 
 from baornn_cli.control.base import Controller
 from baornn_cli.control.objective import Objective, ObjectiveParams
+from baornn_cli.control.oriented import make_objective
 from baornn_cli.control.registry import check_controller, make_controller
-from baornn_cli.control.tasks import Task, TaskObjective
+from baornn_cli.control.task_set import TaskObjective
+from baornn_cli.control.tasks import Task
 from baornn_cli.geometry.engine import Engine, pose_transforms
 from baornn_cli.geometry.engines import make_engine
 from baornn_cli.inputs.config import RunConfig
@@ -70,7 +72,7 @@ class StepSink(Protocol):
         self_distance: float = math.inf,
         obstacle_transforms: np.ndarray | None = None,
         arm_distance: float | None = None,
-        tasks: tuple[np.ndarray, Sequence[float]] | None = None,
+        tasks: tuple[Sequence[float], Sequence[float]] | None = None,
     ) -> None:
         """Record one control step (fields as in the ``/baornn/step`` message).
 
@@ -109,8 +111,8 @@ class Experiment:
         times: Control-step times ``t_k = k * Ts`` [s], shape (K,).
         warnings: Things the user should know before the run starts (one line each, no
             "warning:" prefix): the run goes ahead; the command line prints them.
-        tasks: The tasks of a run of several end effectors (:mod:`baornn_cli.control.tasks`;
-            ``trajectory`` then samples them all); empty for one.
+        task_set: The tasks of a run of several end effectors (``trajectory`` then samples
+            them all, :class:`~baornn_cli.control.task_set.TaskPaths`); empty for one.
     """
 
     config: RunConfig
@@ -121,15 +123,26 @@ class Experiment:
     q0: np.ndarray
     times: np.ndarray
     warnings: tuple[str, ...] = ()
-    tasks: tuple[Task, ...] = ()
+    task_set: tuple[Task, ...] = ()
+
+    @property
+    def tasks(self) -> tuple[Task, ...]:
+        """What the objective tracks: :attr:`task_set`, else one task (the end effector's)."""
+        if self.task_set:
+            return self.task_set
+        c = self.config
+        offset = c.ee_offset if c.ee_offset is not None else (0.0,) * 6
+        return (Task(self.trajectory, self.robot.ee_link, c.orientation_weight, offset),)
 
     def objective(self) -> Objective:
-        """The objective of this experiment: its engine and weights (summed over its tasks)."""
+        """The objective of this experiment: its engine, weights and tasks (summed)."""
         p, c = self.config.params, self.config
         params = ObjectiveParams(
             p.Lambda, p.beta, p.dmin, p.dmin_constraint, c.self_collision, c.dself_min
         )
-        return (TaskObjective if self.tasks else Objective)(self.engine, params)
+        if self.task_set:  # several end effectors: the tracking terms summed
+            return TaskObjective(self.engine, params, self.task_set)
+        return make_objective(self.engine, params, self.tasks)
 
 
 def prepare(config: RunConfig) -> Experiment:
@@ -151,7 +164,7 @@ def prepare(config: RunConfig) -> Experiment:
     if asm is not None:  # several robots or tasks: composed, each task's path checked
         robot, config = asm.robot, asm.config
     else:
-        robot = load_robot(config.urdf, config.ee_link, config.package_paths)
+        robot = load_robot(config.urdf, config.ee_link, config.package_paths, config.ee_offset)
     scene = load_scene(config.scene)
     engine = make_engine(config.engine, robot, scene, self_collision=config.self_collision)
     if asm is not None:
@@ -174,8 +187,8 @@ def prepare(config: RunConfig) -> Experiment:
     n_steps = math.floor(duration / config.ts + 1e-9) + 1
     times = np.arange(n_steps) * config.ts
     warnings += unit_warnings(config, robot, trajectory)
-    tasks = asm.tasks if asm is not None and len(asm.tasks) > 1 else ()
-    exp = Experiment(config, robot, scene, engine, trajectory, q0, times, tuple(warnings), tasks)
+    task_set = asm.tasks if asm is not None and len(asm.tasks) > 1 else ()
+    exp = Experiment(config, robot, scene, engine, trajectory, q0, times, tuple(warnings), task_set)
     check_start(exp)
     check_arms_start(exp)
     return exp
@@ -233,9 +246,9 @@ def simulate(
     moving = engine.moving  # obstacles at t_k: every step's distances are new
     shown = [j for j, o in enumerate(exp.scene.obstacles) if o.moving]  # their /tf frames
     self_on = exp.config.self_collision
-    tasks, arms = bool(exp.tasks), bool(engine.arm_pairs)
+    tasks, arms = bool(exp.task_set), bool(engine.arm_pairs)
     multi = tasks or arms  # writes the arm-arm and per-task step fields
-    extra: dict[str, object] = {}
+    extra: dict[str, Any] = {}
     d_arm: float | None = None
     moved_arm: np.ndarray | None = None
     if moving:
