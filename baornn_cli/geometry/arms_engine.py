@@ -69,6 +69,7 @@ class ArmsCoalEngine(CoalEngine):
         self._arm_ee = [self._arm_data.oMg[g].translation for g in ees]  # live views
         self._arm_bound = BoundedMinimum(robot, self.arm_pairs, self._arm_one, self._arm_every)
         self._arm_q: bytes | None = None
+        self._arm_exact: tuple[bytes | None, float] = (None, math.inf)  # (q, its minimum)
 
     def _arm_one(self, p: int) -> float:
         return float(pin.computeDistance(self._arm_geom, self._arm_data, p).min_distance)
@@ -85,7 +86,7 @@ class ArmsCoalEngine(CoalEngine):
 
     def forget(self) -> None:  # noqa: D102
         super().forget()
-        self._arm_q = None
+        self._arm_q, self._arm_exact = None, (None, math.inf)
 
     def arm_minimum(self, q: np.ndarray) -> tuple[float, int]:
         """The arm–arm minimum distance at ``q`` [m] and its pair (index into ``arm_pairs``)."""
@@ -93,8 +94,19 @@ class ArmsCoalEngine(CoalEngine):
         return self._arm_bound.minimum(q)
 
     def arm_distance(self, q: np.ndarray) -> float:
-        """The arm–arm minimum distance at ``q`` [m] (+inf without pairs)."""
-        return self.arm_minimum(q)[0]
+        """The arm–arm minimum distance at ``q`` [m] (+inf without pairs).
+
+        Read from the last :meth:`evaluate` when that was at ``q`` and found it (the arms
+        closer than the obstacles): the accepted candidate's, in the run loop. ``q`` becomes
+        the reference of the pairs' bounds (the run loop asks at each configuration it
+        passes through).
+        """
+        if self._arm_exact[0] == q.tobytes():
+            d = self._arm_exact[1]
+        else:
+            d = self.arm_minimum(q)[0]
+        self._arm_bound.rebase(q)  # the run passes here: the bounds' reference
+        return d
 
     def arm_distances(self, q: np.ndarray) -> np.ndarray:
         """Every arm–arm pair's distance at ``q`` [m], shape (P,) (``arm_pairs`` order)."""
@@ -114,7 +126,8 @@ class ArmsCoalEngine(CoalEngine):
         self._arm_place(q)
         d_arm, p = self._arm_bound.minimum(q, d)  # only pairs that could come closer than d
         x_ee = tuple(v for x in self._arm_ee for v in x.tolist())
-        if p >= 0 and d_arm < d:
+        if p >= 0:  # found: the arms are closer than the obstacles
+            self._arm_exact = (self._arm_q, d_arm)
             return x_ee, d_arm, self.arm_pairs[p][0], d_self
         return x_ee, d, link, d_self
 
