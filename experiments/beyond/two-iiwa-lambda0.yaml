@@ -1,0 +1,9 @@
+# The two-iiwa world of two-iiwa.yaml with avoidance off (Lambda = 0, no d_min
+# constraint): each arm tracks its circle through the other, and the arms collide.
+traj: circle
+lambda: 0
+dmin_constraint: false
+robots:
+  - name: left
+  - name: right
+    base: {position: [0, 1.1, 0], rpy: [0, 0, 3.141592653589793]}

@@ -1,0 +1,219 @@
+"""Two arms in one run: composed robots, arm–arm distances, the log, and bad input."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+import yourdfpy
+from test_cli import baornn, one_line_error
+from test_collision import brute_distance
+
+from baornn_cli.geometry.arm_pairs import BoundedMinimum
+from baornn_cli.geometry.engines import make_engine
+from baornn_cli.inputs.config import load_run_config
+from baornn_cli.inputs.resources import default_urdf
+from baornn_cli.inputs.scene import Scene
+from baornn_cli.runlog.reader import read_run
+from baornn_cli.sim.loop import prepare
+from baornn_cli.sim.runner import record_run
+
+ROOT = Path(__file__).resolve().parents[1]
+WORLD = ROOT / "experiments" / "beyond" / "two-iiwa.yaml"
+FACING = {"position": [0, 1.1, 0], "rpy": [0, 0, np.pi]}
+ROBOTS = [{"name": "left"}, {"name": "right", "base": FACING}]
+
+
+def run_two(tmp_path: Path, name: str, **values: object) -> Path:
+    """Record the two-iiwa world with run-file overrides; return the log."""
+    out = tmp_path / f"{name}.mcap"
+    record_run(prepare(load_run_config(WORLD, values)), out, command_line=["baornn"])
+    return out
+
+
+def reference_link_hulls() -> dict[str, np.ndarray]:
+    """Each iiwa link's collision-mesh vertices in its frame, loaded by trimesh (not ours)."""
+    urdf = default_urdf()
+    robot = yourdfpy.URDF.load(str(urdf), load_meshes=False, build_scene_graph=False)
+    out = {}
+    for link in robot.robot.links:
+        for c in link.collisions:
+            mesh = trimesh.load(urdf.parent / c.geometry.mesh.filename, force="mesh")
+            out[link.name] = np.asarray(mesh.vertices, float)
+    return out
+
+
+def reference_arm_distances(q: np.ndarray, pairs: list[tuple[str, str]]) -> np.ndarray:
+    """Each pair's hull distance at ``q`` by yourdfpy's FK and a brute-force hull distance."""
+    hulls = reference_link_hulls()
+    bases = {"left": np.eye(4), "right": np.eye(4)}
+    bases["right"][:3, :3] = [[-1, 0, 0], [0, -1, 0], [0, 0, 1]]
+    bases["right"][:3, 3] = [0, 1.1, 0]
+    world = {}
+    for k, name in enumerate(("left", "right")):
+        urdf = yourdfpy.URDF.load(str(default_urdf()), load_meshes=False)
+        urdf.update_cfg(q[7 * k : 7 * k + 7])
+        for link, pts in hulls.items():
+            T = bases[name] @ urdf.get_transform(link, urdf.base_link)
+            world[f"{name}/{link}"] = pts @ T[:3, :3].T + T[:3, 3]
+    return np.array([brute_distance(world[a], world[b]) for a, b in pairs])
+
+
+def test_logged_arm_distances_equal_reference_hull_distances(tmp_path: Path) -> None:
+    """Two iiwas on bases facing each other for 3 s: the logged arm–arm distance of each step
+    is the minimum over every link of one arm against every link of the other, computed here
+    from the logged q by yourdfpy's FK and a brute-force hull distance, to 1e-9 m; it stays
+    above d_min."""
+    log = read_run(run_two(tmp_path, "two", duration=3.0))
+    s = log.steps
+    pairs = [tuple(p) for p in log.meta["arm_pairs"]]
+    assert len(pairs) == 8 * 8 - 1  # every link pair but base-base (neither moves)
+    arm = s["arm_distance"].to_numpy()
+    q = np.stack(s["q"].to_numpy())
+    for k in np.unique(np.r_[np.linspace(0, len(arm) - 1, 6).astype(int), arm.argmin()]):
+        ref = reference_arm_distances(q[k], pairs)
+        assert arm[k] == pytest.approx(ref.min(), abs=1e-9), k
+    assert arm.min() > 0.02
+
+
+def test_lambda0_arms_collide_and_baornn_keeps_them_apart(tmp_path: Path) -> None:
+    """Each arm tracking its circle through the other: with Lambda = 0 and no d_min
+    constraint the arms interpenetrate (a negative arm–arm distance); BAORNN keeps them, and
+    every link from the rock, beyond d_min."""
+    free = read_run(run_two(tmp_path, "free", duration=12.0, **{"lambda": 0.0},
+                            dmin_constraint=False)).steps  # fmt: skip
+    assert free["arm_distance"].min() < 0.0
+    kept = read_run(run_two(tmp_path, "kept", duration=12.0)).steps
+    assert kept["arm_distance"].min() > 0.02
+    assert kept["min_distance"].min() > 0.02
+
+
+@pytest.mark.parametrize("engine", ["coal", "fcl"])
+def test_culled_arm_minimum_is_the_exhaustive_minimum(engine: str) -> None:
+    """Along a random walk with jumps, the engines' arm–arm minimum (coal: culled by the
+    per-pair bounds) equals the minimum over every pair computed one by one; coal's capped
+    minimum (what evaluate asks, capped by the link–obstacle distance) is exact below its
+    cap and the cap above it."""
+    exp = prepare(load_run_config(None, {"traj": "circle", "robots": ROBOTS, "duration": 0}))
+    robot = exp.robot
+    eng = make_engine(engine, robot, Scene(()))
+    rng = np.random.default_rng(3)
+    q = robot.home.copy()
+    for step in range(300 if engine == "coal" else 30):
+        q = np.clip(q + rng.normal(0, 0.03 if step % 50 else 0.6, q.size), robot.lower, robot.upper)
+        every = eng.arm_distances(q)
+        if engine == "coal":
+            cap = float(rng.uniform(0.0, 1.0))
+            eng._arm_place(q)  # type: ignore[attr-defined]
+            d, _ = eng._arm_bound.minimum(q, cap)  # type: ignore[attr-defined]
+            assert d == pytest.approx(min(every.min(), cap), abs=1e-10)
+        assert eng.arm_distance(q) == pytest.approx(every.min(), abs=1e-10)
+
+
+def test_bounded_minimum_never_skips_the_closest_pair() -> None:
+    """The bound alone, on synthetic distances: a pair whose distance drops as fast as its
+    bound allows is still found."""
+    exp = prepare(load_run_config(None, {"traj": "circle", "robots": ROBOTS, "duration": 0}))
+    robot, pairs = exp.robot, exp.engine.arm_pairs
+    B = exp.engine._arm_bound._B  # type: ignore[attr-defined]
+    rng = np.random.default_rng(1)
+    D0 = rng.uniform(0.2, 1.0, len(pairs))
+    q0 = robot.home.copy()
+    state = {"q": q0}
+
+    def dist() -> np.ndarray:  # each pair closes at its bound's rate: the worst case
+        return D0 - B @ np.abs(state["q"] - q0)
+
+    bm = BoundedMinimum(robot, pairs, lambda p: float(dist()[p]), dist)
+    q = q0.copy()
+    for _ in range(200):
+        q = q + rng.normal(0, 2e-3, q.size)
+        state["q"] = q
+        assert bm.minimum(q)[0] == pytest.approx(dist().min(), abs=1e-12)
+        bm.rebase(q)
+
+
+def test_composed_robot_names_and_tf_frames(tmp_path: Path) -> None:
+    """Joints, links and /tf frames carry each robot's name; the run metadata lists the
+    robots with their bases and slices."""
+    log = read_run(run_two(tmp_path, "names", duration=0.05))
+    meta = log.meta
+    assert meta["joint_names"][:2] == ["left/joint_1", "left/joint_2"]
+    assert meta["joint_names"][7] == "right/joint_1"
+    assert "right/link_7" in meta["link_names"] and "left/flange" in meta["frame_names"]
+    assert [r["name"] for r in meta["robots"]] == ["left", "right"]
+    assert meta["robots"][1]["joints"] == [7, 14]
+    assert np.allclose(meta["robots"][1]["base"], [[-1, 0, 0, 0], [0, -1, 0, 1.1],
+                                                   [0, 0, 1, 0], [0, 0, 0, 1]], atol=1e-12)  # fmt: skip
+    assert len(log.steps["task_error"][0]) == 2
+
+
+def _yaml(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "run.yaml"
+    path.write_text(text)
+    return path
+
+
+RIGHT = "  - name: right\n    base: {position: [0, 1.1, 0], rpy: [0, 0, 3.141592653589793]}\n"
+
+
+@pytest.mark.parametrize(
+    ("body", "expected"),
+    [
+        ("robots:\n  - name: left\n  - name: left\n", "robots[1].name: duplicate robot name"),
+        (
+            "robots:\n  - name: left\n"
+            + RIGHT
+            + "tasks:\n  - {ee_link: right/link_77, traj: circle}\n",
+            "tasks[0].ee_link: 'right/link_77' is not a link of the robots (did you mean",
+        ),
+        (
+            "robots:\n  - name: left\n"
+            + RIGHT
+            + "tasks:\n  - {ee_link: left/link_7, traj: circle}\n"
+            "  - {ee_link: left/link_7, traj: rectangle}\n",
+            "tasks[1].ee_link: 'left/link_7' already has a task",
+        ),
+        (
+            "robots:\n  - name: left\n  - name: right\n    base: {position: [0.05, 0, 0]}\n",
+            "the arms collide at the start: links",
+        ),
+        (
+            "robots:\n  - name: left\n" + RIGHT + "tasks:\n  - {ee_link: left/link_7}\n",
+            "tasks[0].traj: missing (required: a trajectory name or file)",
+        ),
+    ],
+    ids=["duplicate-name", "missing-link", "same-link", "overlapping-bases", "no-traj"],
+)
+def test_bad_two_arm_input_is_one_line_exit_2(tmp_path: Path, body: str, expected: str) -> None:
+    """Each bad two-arm input fails before anything is written, with one line naming the
+    file and field."""
+    run = _yaml(tmp_path, "traj: circle\nduration: 0.1\n" + body)
+    line = one_line_error(baornn("run", "--config", str(run), "-o", str(tmp_path / "x.mcap")))
+    assert expected in line, line
+    assert str(run) in line or "robots" in line
+    assert not (tmp_path / "x.mcap").exists()
+
+
+def test_every_command_works_on_a_two_arm_log(tmp_path: Path) -> None:
+    """report (with --group-by), plot and repair read a two-arm log; a sweep runs over a
+    two-arm base config."""
+    log = run_two(tmp_path, "cmds", duration=0.3)
+    rep = baornn("report", str(log), "--format", "json")
+    assert rep.returncode == 0, rep.stderr
+    row = json.loads(rep.stdout)[0]
+    assert row["arm_distance_min_m"] > 0.02
+    assert "error_task2_mean_m" in row
+    assert baornn("plot", str(log), "-o", str(tmp_path / "p.png")).returncode == 0
+    fixed = baornn("repair", str(log), "-o", str(tmp_path / "r.mcap"))
+    assert fixed.returncode == 0, fixed.stderr
+    sweep = tmp_path / "sweep.yaml"
+    base = {"traj": "circle", "duration": 0.05, "robots": ROBOTS}
+    sweep.write_text(json.dumps({"base": base, "grid": {"lambda": [0.005, 0.01]}}))
+    done = baornn("sweep", str(sweep), "--out", str(tmp_path / "sw"), "--workers", "1")
+    assert done.returncode == 0, done.stderr
+    grouped = baornn("report", str(log), str(tmp_path / "r.mcap"), "--group-by", "lambda")
+    assert grouped.returncode == 0, grouped.stderr
