@@ -146,8 +146,8 @@ def test_composed_robot_names_and_tf_frames(tmp_path: Path) -> None:
     assert "right/link_7" in meta["link_names"] and "left/flange" in meta["frame_names"]
     assert [r["name"] for r in meta["robots"]] == ["left", "right"]
     assert meta["robots"][1]["joints"] == [7, 14]
-    assert np.allclose(meta["robots"][1]["base"], [[-1, 0, 0, 0], [0, -1, 0, 1.1],
-                                                   [0, 0, 1, 0], [0, 0, 0, 1]], atol=1e-12)  # fmt: skip
+    base = [[-1, 0, 0, 0], [0, -1, 0, 1.1], [0, 0, 1, 0], [0, 0, 0, 1]]
+    assert np.allclose(meta["robots"][1]["base"], base, atol=1e-12)
     assert len(log.steps["task_error"][0]) == 2
 
 
@@ -204,16 +204,18 @@ def test_every_command_works_on_a_two_arm_log(tmp_path: Path) -> None:
     log = run_two(tmp_path, "cmds", duration=0.3)
     rep = baornn("report", str(log), "--format", "json")
     assert rep.returncode == 0, rep.stderr
-    row = json.loads(rep.stdout)[0]
+    row = json.loads(rep.stdout)["runs"][0]
     assert row["arm_distance_min_m"] > 0.02
-    assert "error_task2_mean_m" in row
+    assert "task2_error_mean_m" in row
     assert baornn("plot", str(log), "-o", str(tmp_path / "p.png")).returncode == 0
     fixed = baornn("repair", str(log), "-o", str(tmp_path / "r.mcap"))
     assert fixed.returncode == 0, fixed.stderr
     sweep = tmp_path / "sweep.yaml"
     base = {"traj": "circle", "duration": 0.05, "robots": ROBOTS}
-    sweep.write_text(json.dumps({"base": base, "grid": {"lambda": [0.005, 0.01]}}))
-    done = baornn("sweep", str(sweep), "--out", str(tmp_path / "sw"), "--workers", "1")
+    spec = {"name": "two", "out": "sw", "base": base, "grid": {"lambda": [0.005, 0.01]}}
+    sweep.write_text(json.dumps(spec))
+    done = baornn("sweep", str(sweep), "--workers", "0")
     assert done.returncode == 0, done.stderr
+    assert len(list((tmp_path / "sw").glob("*.mcap"))) == 2
     grouped = baornn("report", str(log), str(tmp_path / "r.mcap"), "--group-by", "lambda")
     assert grouped.returncode == 0, grouped.stderr

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import polars as pl
 
+from baornn_cli.analysis.arm_metrics import arm_metrics, task_count, task_metrics
 from baornn_cli.analysis.per_run import (
     DEFAULT_SETTLE_TOL,
     distance_metrics,
@@ -26,7 +27,7 @@ from baornn_cli.analysis.per_run import (
     run_metrics,
     tracking_metrics,
 )
-from baornn_cli.analysis.report_keys import JSON_KEYS
+from baornn_cli.analysis.report_keys import JSON_KEYS, task_columns
 from baornn_cli.analysis.steps import (
     RunLogLike,
     episodes,
@@ -68,15 +69,21 @@ def run_row(log: RunLogLike, name: str, settle_tol: float = DEFAULT_SETTLE_TOL) 
     row.update(run_metrics(log))
     row.update(tracking_metrics(log, settle_tol))
     row.update(distance_metrics(log))
+    row.update(arm_metrics(log, row.get("d_min")))
+    row.update(task_metrics(log, settle_tol))
     return row
 
 
 def report_table(
     logs: Sequence[RunLogLike], names: Sequence[str], settle_tol: float = DEFAULT_SETTLE_TOL
 ) -> pl.DataFrame:
-    """Return one row per run with every metric (columns: ``JSON_KEYS``)."""
+    """Return one row per run with every metric.
+
+    Columns: ``JSON_KEYS``, then the per-task ``TASK_KEYS`` of the most tasks a log has.
+    """
     rows = [run_row(log, name, settle_tol) for log, name in zip(logs, names, strict=True)]
     schema = {k: spec[0] for k, spec in JSON_KEYS.items()}
+    schema.update(task_columns(max((task_count(log) for log in logs), default=0)))
     return pl.DataFrame(rows, schema=schema, orient="row")
 
 

@@ -196,7 +196,8 @@ def objective_values(log: RunLogLike) -> np.ndarray | None:
     ``g = error + Lambda / min_distance**beta`` (paper eq. 13, as
     ``control.objective.Objective``): ``+inf`` where ``min_distance <= 0`` with
     ``Lambda > 0`` (contact), ``g = error`` for ``Lambda = 0``; ``min_distance`` is the
-    logged minimum over the links' distances. None if the metadata has no ``Lambda``.
+    logged minimum over the links' distances (and the arm–arm distance in a run of several
+    robots). None if the metadata has no ``Lambda``.
     """
     lam, beta = penalty_params(log.meta)
     if lam is None:
@@ -205,6 +206,9 @@ def objective_values(log: RunLogLike) -> np.ndarray | None:
     if lam == 0.0:
         return e
     d = log.steps["min_distance"].to_numpy().astype(float)
+    if "arm_distance" in log.steps.columns:  # several robots: the objective's d sees both
+        arm = log.steps["arm_distance"].cast(float).fill_null(np.nan).to_numpy()
+        d = np.where(np.isnan(arm), d, np.fmin(d, arm))
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         penalty = np.where(d > 0.0, lam / np.where(d > 0.0, d, 1.0) ** beta, math.inf)
     return e + np.where(np.isnan(d), math.nan, penalty)

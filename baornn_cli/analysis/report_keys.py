@@ -12,7 +12,14 @@ from typing import Any
 
 import polars as pl
 
-__all__ = ["JSON_KEYS", "JSON_SCHEMA", "json_keys_markdown"]
+__all__ = [
+    "JSON_KEYS",
+    "JSON_SCHEMA",
+    "TASK_KEYS",
+    "json_keys_markdown",
+    "key_spec",
+    "task_columns",
+]
 
 JSON_SCHEMA = "baornn.report/1"
 """Value of the JSON report's ``schema`` key; bumped on any incompatible change."""
@@ -115,6 +122,16 @@ JSON_KEYS: dict[str, tuple[Any, str, str, str]] = {
     ),
     "joint_limit_joint": (pl.String, "", "distance", "joint of that closest approach"),
     "t_joint_limit_s": (pl.Float64, "s", "distance", "sim time of that closest approach"),
+    "arm_distance_min_m": (
+        pl.Float64,
+        "m",
+        "distance",
+        "smallest arm_distance over the run (minimum over the arm–arm link pairs of a run "
+        "of several robots; <= 0: the arms touch); null with one robot",
+    ),
+    "t_arm_distance_min_s": (pl.Float64, "s", "distance", "sim time of that minimum"),
+    "arm_steps_below_dmin": (pl.Int64, "", "distance", "steps with arm_distance < d_min"),
+    "arm_collision_steps": (pl.Int64, "", "distance", "steps with arm_distance <= 0"),
 }
 """Every key of a JSON report run object: (dtype, unit, section, description).
 
@@ -134,10 +151,68 @@ are never NaN or infinite in JSON (they become ``null``).
 """
 
 
+TASK_KEYS: dict[str, tuple[Any, str, str, str]] = {
+    "task<j>_ee_link": (pl.String, "", "tasks", "end-effector link of task j (1, 2, ...)"),
+    "task<j>_error_rms_m": (
+        pl.Float64,
+        "m",
+        "tasks",
+        "RMS of task j's error ‖x_ref,j − f_j(q)‖ over all steps",
+    ),
+    "task<j>_error_mean_m": (pl.Float64, "m", "tasks", "mean of task j's error"),
+    "task<j>_error_max_m": (pl.Float64, "m", "tasks", "maximum of task j's error"),
+    "task<j>_t_converge_s": (
+        pl.Float64,
+        "s",
+        "tasks",
+        "sim time from which task j's error <= settle_tol at every later step",
+    ),
+    "task<j>_late_error_rms_m": (
+        pl.Float64,
+        "m",
+        "tasks",
+        "RMS of task j's error over the second half of the run",
+    ),
+    "task<j>_late_error_max_m": (
+        pl.Float64,
+        "m",
+        "tasks",
+        "max of task j's error over the second half",
+    ),
+    "task<j>_time_above_tol_s": (
+        pl.Float64,
+        "s",
+        "tasks",
+        "time task j's error is above settle_tol: the tracking given up",
+    ),
+}
+"""Keys of each task j = 1..T of a run of several tasks (``tasks:``, or several robots):
+columns after :data:`JSON_KEYS`, present when a report has a log with several tasks."""
+
+
+def key_spec(key: str) -> tuple[Any, str, str, str] | None:
+    """The (dtype, unit, section, meaning) of a report key, task keys included; None if unknown."""
+    if key in JSON_KEYS:
+        return JSON_KEYS[key]
+    head, sep, rest = key.partition("_")
+    if sep and head.startswith("task") and head[4:].isdigit():
+        return TASK_KEYS.get(f"task<j>_{rest}")
+    return None
+
+
+def task_columns(n: int) -> dict[str, Any]:
+    """The per-task columns of ``n`` tasks and their dtypes, task after task."""
+    return {
+        key.replace("<j>", str(j)): spec[0]
+        for j in range(1, n + 1)
+        for key, spec in TASK_KEYS.items()
+    }
+
+
 def json_keys_markdown() -> str:
     """Return the JSON report keys as a markdown table (key, type, unit, meaning) for docs."""
     lines = ["| key | type | unit | meaning |", "|---|---|---|---|"]
-    for key, (dtype, unit, _section, text) in JSON_KEYS.items():
+    for key, (dtype, unit, _section, text) in {**JSON_KEYS, **TASK_KEYS}.items():
         kind = {pl.String: "string", pl.Int64: "integer", pl.Float64: "number"}.get(dtype, "?")
         lines.append(f"| `{key}` | {kind} | {unit} | {text} |")
     return "\n".join(lines) + "\n"

@@ -14,12 +14,13 @@ from typing import Any
 
 import polars as pl
 
-from baornn_cli.analysis.report_keys import JSON_KEYS
+from baornn_cli.analysis.report_keys import key_spec
 
 __all__ = ["markdown_table", "render_text"]
 
 _SECTIONS = (
     ("tracking", "Tracking error"),
+    ("tasks", "Tracking error per task"),
     ("distance", "Clearance and joint limits"),
     ("run", "Run"),
 )
@@ -34,7 +35,7 @@ def markdown_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
 
 def _label(key: str) -> str:
     """Return a display label with the display unit (lengths are shown in mm)."""
-    unit = JSON_KEYS[key][1] if key in JSON_KEYS else ""
+    unit = (key_spec(key) or ("", ""))[1]
     base = key.removesuffix("_m").removesuffix("_s").replace("_", " ")
     shown = {"m": "mm", "rad or m": "rad or m"}.get(unit, unit)
     return f"{base} [{shown}]" if shown else base
@@ -45,7 +46,7 @@ def _fmt(key: str, v: Any) -> str:
     if v is None or (isinstance(v, float) and math.isnan(v)):
         return "—"
     if isinstance(v, float):
-        if JSON_KEYS.get(key, ("", ""))[1] == "m":
+        if (key_spec(key) or ("", ""))[1] == "m":
             v *= 1e3
         return f"{v:.0f}" if abs(v) >= 1e4 else f"{v:.4g}"
     return str(v)
@@ -53,9 +54,7 @@ def _fmt(key: str, v: Any) -> str:
 
 def _rows_for(table: pl.DataFrame, section: str | None) -> list[tuple[str, list[str]]]:
     """Return (label, cells per run) for the keys of ``section`` (None: all columns)."""
-    keys = [
-        k for k in table.columns if section is None or JSON_KEYS.get(k, ("",) * 3)[2] == section
-    ]
+    keys = [k for k in table.columns if section is None or (key_spec(k) or ("",) * 3)[2] == section]
     out: list[tuple[str, list[str]]] = []
     for k in keys:
         if k == "run":
@@ -105,6 +104,7 @@ def render_text(
         sections.append(("Summary over runs", _rows_for(table.drop(skip), None)))
     else:
         sections += [(title, _rows_for(table, s)) for s, title in _SECTIONS]
+        sections = [(title, rows) for title, rows in sections if rows]  # no tasks: no block
         if links.height:
             runs = list(table["run"])
             by_link: dict[str, list[str]] = {}

@@ -114,11 +114,11 @@ class BoundedMinimum:
         if self._q_ref is None:  # the first query: every pair, exactly
             if not len(self._L):
                 return cap, -1
-            d = np.asarray(self._every(), dtype=float)
-            self._rebase(q, d)
-            self._last = (q.tobytes(), d)
-            k = int(d.argmin())
-            return (float(d[k]), k) if d[k] < cap else (cap, -1)
+            D = np.asarray(self._every(), dtype=float)
+            self._rebase(q, D)
+            self._last = (q.tobytes(), D)
+            k = int(D.argmin())
+            return (float(D[k]), k) if D[k] < cap else (cap, -1)
         dq = np.abs(q - self._q_ref)
         if self._Lmin - self._Bmax @ dq > cap + MARGIN:  # one bound for every pair
             return cap, -1

@@ -6,6 +6,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from baornn_cli.analysis.arm_metrics import task_count
 from baornn_cli.analysis.plots.legends import (
     _place_legend,
     _strip,
@@ -32,6 +33,7 @@ from baornn_cli.analysis.plots.style import (
     figure_style,
     parse_size,
 )
+from baornn_cli.analysis.plots.tasks import panel_task
 from baornn_cli.analysis.plots.timeplots import (
     _panel_b,
     _panel_c,
@@ -87,10 +89,15 @@ def _figure(
 
     pad = 1.0 / 72 * (2 if st.compact else 3)
     layout = ConstrainedLayoutEngine(w_pad=pad, h_pad=pad, wspace=0.03, hspace=0.02)
-    fig = Figure(figsize=st.size, dpi=st.dpi, layout=layout)
+    n_tasks = task_count(logs[0])  # several: a third row, one error panel per task
+    rows = 2 + -(-n_tasks // 3) if n_tasks > 1 else 2
+    size = (st.size[0], st.size[1] * rows / 2)
+    fig = Figure(figsize=size, dpi=st.dpi, layout=layout)
     canvas = FigureCanvasAgg(fig)
-    ax3 = fig.add_subplot(2, 3, 1, projection="3d")
-    axes = [ax3] + [fig.add_subplot(2, 3, i) for i in range(2, 7)]
+    ax3 = fig.add_subplot(rows, 3, 1, projection="3d")
+    axes = [ax3] + [fig.add_subplot(rows, 3, i) for i in range(2, 7)]
+    for j in range(n_tasks if n_tasks > 1 else 0):
+        panel_task(fig.add_subplot(rows, 3, 7 + j), logs[0], j, st)
     handles, names = _panel_a(ax3, axes[1], logs[0], frames, st, obstacles)
     xyz = _panel_b(axes[2], logs[0], st)
     c_axes, joint_title, joints, joint_order = _panel_c(axes[3], logs[0], st)

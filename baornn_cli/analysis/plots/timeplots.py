@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from baornn_cli.analysis.arm_metrics import task_count
 from baornn_cli.analysis.plots.obstacles import obstacle_names
 from baornn_cli.analysis.plots.series import (
     _arr,
@@ -31,6 +32,7 @@ from baornn_cli.analysis.plots.style import (
     _ticks,
     _title,
 )
+from baornn_cli.analysis.plots.tasks import arm_line
 from baornn_cli.analysis.steps import RunLogLike, list_width
 from baornn_cli.runlog.runparams import joint_limits, run_params
 
@@ -159,7 +161,9 @@ def _panel_d(ax: Any, logs: Sequence[RunLogLike], st: FigStyle) -> None:
     """Draw error components (single run) or the error norm of every run, in mm."""
     for k, log in enumerate(logs):
         t = _arr(log, "t")
-        if len(logs) == 1 and st.compact:
+        if len(logs) == 1 and task_count(log) > 1:  # several tasks: their sum (per task: below)
+            _line(ax, t, _arr(log, "error") * _MM, color="k", label=r"$\sum_j \|e_j\|$")
+        elif len(logs) == 1 and st.compact:
             _line(ax, t, _arr(log, "error") * _MM, color="k")  # the norm only: no legend
         elif len(logs) == 1:
             e = (_arr(log, "x_ref") - _arr(log, "x_ee")) * _MM
@@ -219,7 +223,8 @@ def _obstacle_lines(ax: Any, log: RunLogLike, t: np.ndarray, st: FigStyle) -> No
 def _panel_e(ax: Any, logs: Sequence[RunLogLike], st: FigStyle) -> None:
     """Draw the minimum link–obstacle distance of every run with its d_min and contact.
 
-    A single run with several obstacles also shows each obstacle's distance (dotted).
+    A single run with several obstacles also shows each obstacle's distance (dotted); a run
+    of several robots its arm–arm minimum (dashed).
     """
     dmins: list[float] = []
     finite = collided = False
@@ -231,6 +236,7 @@ def _panel_e(ax: Any, logs: Sequence[RunLogLike], st: FigStyle) -> None:
         _line(ax, t, d, color=c, label="min distance" if shown else None)
         if len(logs) == 1:
             _obstacle_lines(ax, log, t, st)
+        arm_line(ax, log, st, None if len(logs) == 1 else c)
         hit = d <= 0
         if hit.any():
             ax.fill_between(
