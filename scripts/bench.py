@@ -11,7 +11,10 @@ accepted, then steady tracking), defaults otherwise, on five worlds:
 - ``11-link arm``: ``tests/data/mypkg/urdf/snake11.urdf`` and ``tests/data/snake_scene.yaml``;
 - ``moving ball``: the iiwa14 and ``meshes/scenes/moving_ball.yaml`` (a ball crossing the
   circle's plane: obstacle poses set every step);
-- ``self-collision``: the default world with ``self_collision: true`` (21 self pairs).
+- ``self-collision``: the default world with ``self_collision: true`` (21 self pairs);
+- ``two iiwas``: ``experiments/beyond/two-iiwa.yaml``'s two iiwa 14s facing each other, each
+  on the circle in its own base frame, the rock (16 link–rock and 63 arm–arm pairs, 14 joints);
+  its ``coal`` mean is also given relative to the default world's.
 
 Variants, run interleaved in one process (one run of each per repeat and world):
 
@@ -68,6 +71,12 @@ WORLDS: dict[str, dict[str, object]] = {
     },
     "moving ball": {"scene": str(ROOT / "meshes" / "scenes" / "moving_ball.yaml")},
     "self-collision": {"self_collision": True},
+    "two iiwas": {
+        "robots": [
+            {"name": "left"},
+            {"name": "right", "base": {"position": [0, 1.1, 0], "rpy": [0, 0, math.pi]}},
+        ]
+    },
 }
 VARIANTS = ("coal", "coal+rec", "fcl+rec", "straightforward")
 
@@ -296,6 +305,9 @@ def main() -> None:
                 f"  {name:<16}{s['steps']:>7.0f}{s['mean_us']:>10.1f}{s['median_us']:>11.1f}"
                 f"{s['p99_us']:>9.1f}{s['steps_per_s']:>9.0f}{s['ratio_to_straightforward']:>7.2f}x"
             )
+    if "default" in worlds and "two iiwas" in worlds:
+        two = worlds["two iiwas"]["coal"]["mean_us"] / worlds["default"]["coal"]["mean_us"]
+        print(f"\ntwo iiwas / default, coal mean per step: {two:.2f}x")
     print("\nwhere the time goes (default world, coal, at the start pose; timeit, µs per call)")
     for label, us in parts.items():
         print(f"  {label:<52}{us:>8.2f}")

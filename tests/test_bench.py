@@ -25,6 +25,7 @@ def test_bench_runs_every_world_and_variant() -> None:
         "11-link arm",
         "moving ball",
         "self-collision",
+        "two iiwas",
     }
     for world, variants in worlds.items():
         assert set(variants) == {"coal", "coal+rec", "fcl+rec", "straightforward"}, world

@@ -40,6 +40,7 @@ def inspect(
         bool, typer.Option("--geometry", help="With --json: world-frame hull vertices.")
     ] = False,
     engine: shared_option("engine", none="coal") = None,  # type: ignore[valid-type]
+    robots: shared_option("robots") = None,  # type: ignore[valid-type]
 ) -> None:
     """Check a robot model and scene: joints, links, end effector and distances at q."""
     from baornn_cli.sim import inspection
@@ -56,6 +57,7 @@ def inspect(
         check_engine(engine),
         t=t,
         self_collision=self_collision,
+        robots=robots,
     )
     for line in info["warnings"]:  # also in the JSON, key "warnings"
         warn(line)

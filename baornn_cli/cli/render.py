@@ -196,17 +196,24 @@ def inspection_tables(info: dict[str, Any]) -> list[Table | str]:
         out.append(f"minimum distance {_num(info['min_distance'])} m")
     if info.get("self_collision"):
         out.append(_self_table(info))
+    if info.get("arm_pairs"):
+        out.append(_pair_table(info, "arm_pairs", "arm_distances", "arm–arm pairs"))
     return out
 
 
 def _self_table(info: dict[str, Any]) -> Table | str:
     """The link pairs checked for self-collision and their distances, closest first."""
-    pairs = info.get("self_pairs") or []
-    if not pairs:
+    if not info.get("self_pairs"):
         return "self-collision: no link pairs to check (every pair is adjacent)"
-    distances = info.get("self_distances", {})
+    return _pair_table(info, "self_pairs", "self_distances", "self-collision pairs")
+
+
+def _pair_table(info: dict[str, Any], key: str, dkey: str, title: str) -> Table:
+    """Link pairs ``info[key]`` and their distances ``info[dkey]``, closest first."""
+    pairs = info[key]
+    distances = info.get(dkey, {})
     rows = sorted(pairs, key=lambda p: distances.get(f"{p[0]}|{p[1]}", math.inf))
-    table = Table(title=f"self-collision pairs ({len(pairs)})", caption="closest first")
+    table = Table(title=f"{title} ({len(pairs)})", caption="closest first")
     for col in ("link A", "link B", "distance [m]"):
         table.add_column(escape(col), justify="right" if col.startswith("distance") else "left")
     for a, b in rows:

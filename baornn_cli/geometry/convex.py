@@ -247,6 +247,7 @@ def gjk_distance(
     )
     pa, pb = a[ia], b[ib]
     sa, sb = [pa], [pb]
+    last = np.inf  # the distance of the last iteration: GJK's decreases until rounding
     for _ in range(max_iter):
         wa, wb = np.array(sa), np.array(sb)
         lam, v = _nearest_on_simplex(wa - wb)
@@ -260,6 +261,9 @@ def gjk_distance(
         lower = float((a[ia] - b[ib]) @ v) / dist
         if dist - lower <= tol:
             return dist, pa, pb
+        if dist >= last:  # no progress: the gap left is rounding (near-parallel faces)
+            return dist, pa, pb
+        last = dist
         sa.append(a[ia])
         sb.append(b[ib])
     raise RuntimeError("gjk_distance did not converge")  # pragma: no cover

@@ -13,6 +13,8 @@ from baornn_cli.geometry.engine import Engine
 from baornn_cli.geometry.engines import make_engine
 from baornn_cli.inputs.resources import describe_scene, describe_urdf, foreign_robot_scene
 from baornn_cli.inputs.scene import load_scene
+from baornn_cli.inputs.robots import as_robots
+from baornn_cli.robot.compose import compose_robots, load_parts
 from baornn_cli.robot.loader import load_robot
 from baornn_cli.robot.workspace import workspace
 
@@ -32,6 +34,7 @@ def inspect_model(
     engine: str = "coal",
     t: float = 0.0,
     self_collision: bool = False,
+    robots: Any = None,
 ) -> dict[str, Any]:
     """Describe a robot and scene at configuration ``q`` (JSON-able dict; keys in the README).
 
@@ -45,8 +48,15 @@ def inspect_model(
         engine: Geometry engine that computes the distances (``coal`` or ``fcl``).
         t: Time [s] of the obstacle poses (moving obstacles; static ones do not care).
         self_collision: Also list the self-collision pairs and their distances.
+        robots: Several robots (a ``robots:`` list, or its YAML file): composed as a run
+            composes them (``urdf`` and ``ee_link`` are then per entry); their arm–arm pairs
+            are listed with their distances.
     """
-    robot = load_robot(urdf, ee_link, package_paths)
+    if robots is not None:
+        entries = as_robots(robots, "--robots", None)
+        robot = compose_robots(load_parts(entries))
+    else:
+        robot = load_robot(urdf, ee_link, package_paths)
     world_scene = load_scene(scene)
     eng = make_engine(engine, robot, world_scene, self_collision=self_collision)
     eng.set_time(t)
@@ -68,6 +78,8 @@ def inspect_model(
     hull_names = eng.obstacle_hull_names()
     pairs = [(names[a], names[b]) for a, b in eng.self_pairs]
     d_self = eng.self_distances(qv) if pairs else np.zeros(0)
+    arm = [(names[a], names[b]) for a, b in eng.arm_pairs]
+    d_arm = eng.arm_distances(qv) if arm else np.zeros(0)
     poses_t = eng.obstacle_poses()
     ws = workspace(robot)
     warnings = [f"{robot.urdf_path}: {w}" for w in robot.warnings]
@@ -121,6 +133,8 @@ def inspect_model(
         "self_collision": self_collision,
         "self_pairs": [list(pair) for pair in pairs],
         "self_distances": {f"{a}|{b}": float(v) for (a, b), v in zip(pairs, d_self, strict=True)},
+        "arm_pairs": [list(pair) for pair in arm],
+        "arm_distances": {f"{a}|{b}": float(v) for (a, b), v in zip(arm, d_arm, strict=True)},
         "scene": {
             "path": None if world_scene.path is None else str(world_scene.path),
             "default": scene is None,
