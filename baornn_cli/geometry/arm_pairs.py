@@ -2,8 +2,10 @@
 
 Arm–arm pairs are every collision link of one arm against every collision link of another
 (:attr:`Robot.arm_of`), less the pairs of which neither link moves (two bases: checked once,
-at the start) and, for arms of one URDF, the pairs self-collision leaves out too: links
-adjacent in the kinematic tree (:func:`~baornn_cli.geometry.self_pairs.adjacent_links`).
+at the start) and, for arms of one URDF (links below the branch, ``arm_of`` >= 0), the pairs
+self-collision leaves out too: links adjacent in the kinematic tree
+(:func:`~baornn_cli.geometry.self_pairs.adjacent_links`) and, in the engines, links touching
+at home.
 They enter the objective as any link–obstacle pair: ``d > d_min`` and the penalty's
 minimum (docs/method.md, "Two arms").
 
@@ -53,7 +55,10 @@ def arm_pairs(robot: Robot) -> list[tuple[int, int]]:
         (a, b)
         for a in range(n)
         for b in range(a + 1, n)
-        if arm[a] != arm[b] and (a, b) not in adjacent and (moving[a] or moving[b])
+        if arm[a] != arm[b]
+        and min(arm[a], arm[b]) >= 0
+        and (a, b) not in adjacent
+        and (moving[a] or moving[b])
     ]
 
 

@@ -43,6 +43,15 @@ class ArmsCoalEngine(CoalEngine):
     def __init__(self, robot: Robot, scene: Scene, self_collision: bool = False) -> None:
         super().__init__(robot, scene, self_collision)
         self.arm_pairs = arm_pairs(robot)
+        self._build_arms(robot)
+        if not robot.parts and self.arm_pairs:  # arms of one URDF: touching at home is left out
+            pin.forwardKinematics(self.model, self._data, robot.home)
+            d = self.arm_distances(robot.home)
+            self.arm_pairs = [p for p, di in zip(self.arm_pairs, d.tolist(), strict=True) if di > 0]
+            self._build_arms(robot)
+
+    def _build_arms(self, robot: Robot) -> None:
+        """The geometry model of the arm pairs and the end effectors (see module doc)."""
         _, joint, placement = build_model(robot)  # the same joints as self.model's
         geom = pin.GeometryModel()
         used = sorted({i for p in self.arm_pairs for i in p})
@@ -139,6 +148,9 @@ class ArmsFclEngine(FclEngine):
         super().__init__(robot, scene, self_collision)
         self.arm_pairs = arm_pairs(robot)
         self._ees = ee_frames(robot)
+        if not robot.parts and self.arm_pairs:  # arms of one URDF: touching at home is left out
+            d = self.arm_distances(robot.home)
+            self.arm_pairs = [p for p, di in zip(self.arm_pairs, d.tolist(), strict=True) if di > 0]
 
     def _posed(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         P = self.robot.chain.fk(q)

@@ -9,14 +9,17 @@
   ``ee_link``) follows the run's ``traj`` in that robot's base frame: what it would do
   alone.
 
-A run of one robot with ``tasks:`` has one task (several end effectors of one URDF are
-not composed here).
+A run of one robot with ``tasks:`` gives each task's link as an end effector: one is the
+run's ``ee_link``; several are compiled together (:mod:`baornn_cli.robot.several_ee`), their
+chains joined (a shared waist joint is one coordinate) and the links below the branch the
+arms.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import difflib
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,11 +29,14 @@ from baornn_cli.control.tasks import DEFAULT_ORIENTATION_WEIGHT, Task
 from baornn_cli.errors import ConfigError, ModelError
 from baornn_cli.inputs.config import RunConfig
 from baornn_cli.inputs.reach import check_reach
+from baornn_cli.inputs.resources import default_urdf
 from baornn_cli.inputs.robots import RobotEntry
 from baornn_cli.inputs.trajectory import load_trajectory
 from baornn_cli.robot.compose import compose_robots, load_parts
 from baornn_cli.robot.loader import load_robot
 from baornn_cli.robot.model import Robot
+from baornn_cli.robot.several_ee import compile_several
+from baornn_cli.robot.urdf import read_urdf
 
 __all__ = ["Assembly", "assemble", "is_multi"]
 
@@ -147,13 +153,7 @@ def assemble(config: RunConfig) -> Assembly:
         tasks.append(Task(traj, robot.frame_names[frame], weight or DEFAULT_ORIENTATION_WEIGHT))
         frames.append(frame)
         reasons.append(reason)
-    oriented = [i for i, t in enumerate(tasks) if t.oriented]
-    if len(tasks) > 1 and oriented:
-        raise ConfigError(
-            f"{config.origin('tasks')}[{oriented[0]}].traj: {tasks[oriented[0]].trajectory.label} "
-            "has an orientation; several tasks track positions only (allowed: a path without "
-            "orientation)"
-        )
+    _check_tasks(config, tasks)
     robot = dataclasses.replace(
         robot, ee_frame=frames[0], ee_link=robot.frame_names[frames[0]], ee_frames=tuple(frames)
     )
@@ -170,20 +170,33 @@ def _with_q0(config: RunConfig, loaded: list[tuple[RobotEntry, Robot]]) -> RunCo
 
 
 def _single(config: RunConfig) -> Assembly:
-    """One robot and ``tasks:`` of one entry (its ee_link and path)."""
-    if len(config.tasks) > 1:
+    """One robot: one task (its ee_link and path), or several end effectors of one URDF."""
+    names = list(load_robot(config.urdf, None, config.package_paths).frame_names)
+    for i, task in enumerate(config.tasks):
+        if task.ee_link not in names:
+            raise _missing(f"{config.origin('tasks')}[{i}].ee_link", task.ee_link, names)
+    links = [t.ee_link for t in config.tasks]
+    if len(links) == 1:
+        robot = load_robot(config.urdf, links[0], config.package_paths, config.ee_offset)
+        traj = load_trajectory(config.tasks[0].traj)
+        check_reach(traj, robot.shoulder, robot.reach, traj.source or config.tasks[0].traj)
+    else:
+        urdf = config.urdf if config.urdf is not None else default_urdf()
+        robot = compile_several(read_urdf(urdf), links, config.package_paths)
+    tasks = tuple(
+        Task(load_trajectory(t.traj), t.ee_link, t.orientation_weight or DEFAULT_ORIENTATION_WEIGHT)
+        for t in config.tasks
+    )
+    _check_tasks(config, tasks)
+    return Assembly(robot, tasks, ("given",) * len(tasks), TaskPaths(tasks), config)
+
+
+def _check_tasks(config: RunConfig, tasks: Sequence[Task]) -> None:
+    """Several tasks track positions only: refuse a path with an orientation."""
+    oriented = [i for i, t in enumerate(tasks) if t.oriented]
+    if len(tasks) > 1 and oriented:
         raise ConfigError(
-            f"{config.origin('tasks')}: {len(config.tasks)} tasks on one robot; several "
-            "end effectors need one robots: entry each"
+            f"{config.origin('tasks')}[{oriented[0]}].traj: {tasks[oriented[0]].trajectory.label} "
+            "has an orientation; several tasks track positions only (allowed: a path without "
+            "orientation)"
         )
-    task = config.tasks[0]
-    try:
-        robot = load_robot(config.urdf, task.ee_link, config.package_paths, config.ee_offset)
-    except ModelError as exc:
-        if "ee link" not in str(exc):
-            raise
-        names = list(load_robot(config.urdf, None, config.package_paths).frame_names)
-        raise _missing(f"{config.origin('tasks')}[0].ee_link", task.ee_link, names) from None
-    traj = load_trajectory(task.traj)
-    t = Task(traj, robot.ee_link, task.orientation_weight or DEFAULT_ORIENTATION_WEIGHT)
-    return Assembly(robot, (t,), ("given",), TaskPaths([t]), config)

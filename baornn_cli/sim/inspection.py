@@ -12,8 +12,8 @@ from baornn_cli.errors import ConfigError
 from baornn_cli.geometry.engine import Engine
 from baornn_cli.geometry.engines import make_engine
 from baornn_cli.inputs.resources import describe_scene, describe_urdf, foreign_robot_scene
-from baornn_cli.inputs.scene import load_scene
 from baornn_cli.inputs.robots import as_robots
+from baornn_cli.inputs.scene import load_scene
 from baornn_cli.robot.compose import compose_robots, load_parts
 from baornn_cli.robot.loader import load_robot
 from baornn_cli.robot.workspace import workspace
