@@ -11,6 +11,7 @@ import polars as pl
 import pytest
 
 from baornn_cli.analysis.beyond import beyond_report
+from baornn_cli.analysis.beyond_arms import ARM_COLUMNS
 from baornn_cli.analysis.beyond_claims import BLOCKED_ERROR_MIN_M, DEFAULT_RUN, RUNS, check_claims
 from baornn_cli.analysis.beyond_data import check_cost, self_distance_series
 from baornn_cli.analysis.paper import NOT_REPRODUCED, NOT_TESTED, REPRODUCED
@@ -45,6 +46,7 @@ def _row(run: str, **kw: Any) -> dict[str, Any]:
         "compute_us_mean": 150.0,
         "compute_us_mean_unpreempted": 30.0,
         "compute_us_median": 28.0,
+        **dict.fromkeys(ARM_COLUMNS),
     }
     row.update(kw)
     return row
@@ -85,6 +87,19 @@ def _table(**overrides: dict[str, Any]) -> pl.DataFrame:
             error_at_fold_m=0.033,
             compute_us_mean_unpreempted=45.0,
         ),
+        "two-iiwa": _row(
+            "two-iiwa",
+            arm_min_m=0.031,
+            min_distance_m=0.046,
+            conflict_s=6.2,
+            outside_tracked_fraction=0.97,
+            inside_error_max_m=0.085,
+            tasks=2,
+        ),
+        "two-iiwa-lambda0": _row("two-iiwa-lambda0", **off, arm_min_m=-0.06, tasks=2),
+        "dual-arm": _row(
+            "dual-arm", tasks=2, tasks_converge_s=6.5, tasks_late_rms_m=4e-4, waist_range_rad=0.2
+        ),
     }
     for run, kw in overrides.items():
         rows[run] = {**rows[run], **kw}
@@ -120,7 +135,7 @@ def test_all_claims_reproduced_on_a_beyond_like_table() -> None:
     the hull run says how it is blocked (the penalty, or the d_min constraint when its
     closest approach is near d_min; not the start check)."""
     claims = check_claims(_table(), _obstacles())
-    assert [c.verdict for c in claims] == [REPRODUCED] * 4
+    assert [c.verdict for c in claims] == [REPRODUCED] * 6
     assert any("62.00 mm" in e and "≥ d_min" in e for e in claims[0].evidence)
     assert any("-105.00 mm" in e and "hit" in e for e in claims[0].evidence)
     assert any("obstacle penalty Lambda/d^beta holds the arm" in e for e in claims[1].evidence)
@@ -130,6 +145,9 @@ def test_all_claims_reproduced_on_a_beyond_like_table() -> None:
     assert any("sphere 37.00 mm" in e and "box 37.20 mm" in e for e in claims[2].evidence)
     assert any("-35.00 mm (link_0|link_7" in e for e in claims[3].evidence)
     assert any("links 5.00 mm apart, tracking error 33.00 mm" in e for e in claims[3].evidence)
+    assert any("-60.00 mm (the arms collide)" in e for e in claims[4].evidence)
+    assert any("97.0 %" in e and "85.00 mm" in e for e in claims[4].evidence)
+    assert "0.200 rad" in claims[5].evidence[0]
 
 
 @pytest.mark.parametrize(
@@ -150,6 +168,14 @@ def test_all_claims_reproduced_on_a_beyond_like_table() -> None:
         ({"fold-self-collision": {"self_min_distance_m": 0.004}}, {}, 3),  # below dself_min
         ({"fold-self-collision": {"self_collision": False}}, {}, 3),  # the flag is not on
         ({"fold-free": {"self_min_distance_m": None}}, {}, 3),  # not measured
+        ({"two-iiwa-lambda0": {"arm_min_m": 0.01}}, {}, 4),  # the free arms never touch
+        ({"two-iiwa": {"arm_min_m": 0.015}}, {}, 4),  # the arms closer than d_min
+        ({"two-iiwa": {"min_distance_m": 0.015}}, {}, 4),  # the rock closer than d_min
+        ({"two-iiwa": {"outside_tracked_fraction": 0.5}}, {}, 4),  # not tracked between
+        ({"dual-arm": {"tasks_converge_s": None}}, {}, 5),  # a hand never settles
+        ({"dual-arm": {"tasks_late_rms_m": 0.002}}, {}, 5),
+        ({"dual-arm": {"waist_range_rad": 0.0}}, {}, 5),  # the waist does not serve them
+        ({"dual-arm": {"tasks": 1}}, {}, 5),
     ],
 )
 def test_each_claim_fails_on_its_counterexample(
@@ -157,7 +183,7 @@ def test_each_claim_fails_on_its_counterexample(
 ) -> None:
     """Each claim turns 'NOT reproduced' on the one number that contradicts it."""
     verdicts = [c.verdict for c in check_claims(_table(**table), _obstacles(**obstacles))]
-    expected = [REPRODUCED] * 4
+    expected = [REPRODUCED] * 6
     expected[index] = NOT_REPRODUCED
     assert verdicts == expected
 
@@ -179,6 +205,8 @@ def test_claims_without_their_runs_are_not_tested() -> None:
         ("arch-decomposed", 1),
         ("two-obstacles", 2),
         ("fold-self-collision", 3),
+        ("two-iiwa-lambda0", 4),
+        ("dual-arm", 5),
     ):
         t = _table().filter(pl.col("run") != drop)
         assert check_claims(t, _obstacles())[index].verdict == NOT_TESTED, drop

@@ -16,6 +16,8 @@ The claims:
 4. A path that folds the arm onto itself: without ``--self-collision`` links intersect,
    with it they stay ``>= dself_min`` apart (self distances measured alike for both runs,
    :func:`~baornn_cli.analysis.beyond_data.self_distance_series`).
+5. and 6. Two arms: two iiwas facing each other on overlapping circles, and one dual-arm
+   URDF with a shared waist (:mod:`baornn_cli.analysis.beyond_arms`).
 
 "Tracked" is the paper pack's criterion (:mod:`baornn_cli.analysis.paper`): the error settles
 in the report's 3 mm band within :data:`~baornn_cli.analysis.paper.CONVERGE_WITHIN_S` and its
@@ -30,6 +32,7 @@ from typing import Any
 
 import polars as pl
 
+from baornn_cli.analysis.beyond_arms import ARM_RUNS, arm_claims
 from baornn_cli.analysis.paper import (
     CONVERGE_WITHIN_S,
     STEADY_RMS_MAX_M,
@@ -69,6 +72,7 @@ RUNS: dict[str, str] = {
     "two-obstacles-lambda0": "a box and a sphere, circle, Lambda = 0, constraint off",
     "fold-free": "a path that folds the hand onto the base, no self-collision",
     "fold-self-collision": "the same path with `self_collision: true`",
+    **ARM_RUNS,
 }
 """The runs of ``make beyond`` by name (config stem) and what each is."""
 DEFAULT_RUN = "default-circle"
@@ -308,4 +312,5 @@ def check_claims(table: pl.DataFrame, obstacles: pl.DataFrame) -> list[Claim]:
         obstacles: Per-obstacle minimum distances, long format: ``run``, ``obstacle``,
             ``min_distance_m``, ``t_s``, ``link``.
     """
-    return [_ball(table, obstacles), _arch(table), _two(table, obstacles), _fold(table)]
+    claims = [_ball(table, obstacles), _arch(table), _two(table, obstacles), _fold(table)]
+    return claims + arm_claims(table)

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import polars as pl
 
+from baornn_cli.analysis.beyond_arms import ARM_COLUMNS, arm_rows
 from baornn_cli.analysis.beyond_claims import BLOCKED_ERROR_MIN_M, DEFAULT_RUN, row_of
 from baornn_cli.analysis.paper import CONVERGE_WITHIN_S, NOT_TESTED, Claim, verdict
 from baornn_cli.analysis.steps import step_period
@@ -127,11 +128,17 @@ def self_distance_series(log: Any, stride: int = SELF_STRIDE) -> SelfSeries:
     from baornn_cli.runlog.runparams import run_config
 
     cfg = run_config(log.meta)
-    robot = load_robot(
-        Path(cfg["urdf"]) if cfg.get("urdf") else None,
-        cfg.get("ee_link"),
-        tuple(Path(p) for p in cfg.get("package_paths") or ()),
-    )
+    if cfg.get("robots") or cfg.get("tasks"):  # several robots or tasks: composed as the run did
+        from baornn_cli.inputs.config import RunConfig
+        from baornn_cli.sim.assembly import assemble
+
+        robot = assemble(RunConfig.from_dict(cfg)).robot
+    else:
+        robot = load_robot(
+            Path(cfg["urdf"]) if cfg.get("urdf") else None,
+            cfg.get("ee_link"),
+            tuple(Path(p) for p in cfg.get("package_paths") or ()),
+        )
     engine = make_engine(cfg.get("engine") or "coal", robot, Scene(()), self_collision=True)
     names = [link.name for link in robot.collision_links]
     pairs = tuple((names[a], names[b]) for a, b in engine.self_pairs)
@@ -251,6 +258,12 @@ def beyond_table(mcaps: Sequence[Path]) -> BeyondData:
     logged = pl.col("self_min_distance_m").alias("self_min_logged_m")
     table = report.select(*cols, logged).join(
         pl.DataFrame(extra, schema=schema, orient="row"), on="run", how="left"
+    )
+    arms = arm_rows(dict(zip(names, logs, strict=True)))
+    table = table.join(
+        pl.DataFrame(arms, schema={"run": pl.String, **ARM_COLUMNS}, orient="row"),
+        on="run",
+        how="left",
     )
     return BeyondData(
         table,

@@ -184,7 +184,7 @@ def as_robots(value: Any, where: str, base: Path | None) -> tuple[RobotEntry, ..
             name.
     """
     if isinstance(value, list | tuple) and all(isinstance(v, RobotEntry) for v in value):
-        return tuple(value)
+        return tuple(value)  # also the empty list of a recorded config: one robot
     entries = tuple(
         _robot(item, f"{where}[{i}]", base) for i, item in enumerate(_list(value, where, base))
     )
@@ -226,12 +226,12 @@ def _task(item: Any, where: str, base: Path | None) -> TaskEntry:
 def as_tasks(value: Any, where: str, base: Path | None) -> tuple[TaskEntry, ...]:
     """The ``tasks:`` key: a list of ``{ee_link, traj}`` (or ``EE_LINK=TRAJ`` strings).
 
+    An empty list (a recorded config's) is no tasks: the run's ``ee_link`` on ``traj``.
+
     Raises:
         ConfigError: A bad entry, a missing ``traj`` or two tasks on one link.
     """
     items = value if isinstance(value, list | tuple) else [value]
-    if not items:
-        raise _E(f"{where}: expected a non-empty list of tasks")
     tasks = tuple(_task(item, f"{where}[{i}]", base) for i, item in enumerate(items))
     links = [t.ee_link for t in tasks]
     for i, link in enumerate(links):

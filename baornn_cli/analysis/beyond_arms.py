@@ -1,0 +1,179 @@
+"""The two-arm claims of ``make beyond``: their measures from the logs and their verdicts.
+
+5. Two iiwa 14s on bases 1.1 m apart, facing each other, each tracking the circle in its own
+   base frame (the circles overlap in the shared space): with Lambda = 0 (constraint off) the
+   arms collide; with BAORNN they keep ``>= d_min`` from each other and from the rock, and
+   both paths are tracked where they do not conflict. The conflict windows are the steps at
+   which the Lambda = 0 run's arms come within ``d_min`` (where following both circles
+   exactly needs the arms to meet); outside them, after the warm-up, each task's error is
+   in the 3 mm band at least :data:`TRACKED_FRACTION_MIN` of the time. Inside, what is given
+   up is reported: the time and each task's largest error.
+6. One dual-arm URDF (two iiwa arms on a torso with a shared waist): each hand tracks its
+   own circle (each task converges within the warm-up and its late RMS error is the
+   paper's ``<= 1 mm``), the waist joint one coordinate of both chains (it moves).
+
+:func:`arm_rows` measures the runs (``two-iiwa``, ``two-iiwa-lambda0``, ``dual-arm``);
+:func:`arm_claims` judges a table of those measures (tested on synthetic tables).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+import polars as pl
+
+from baornn_cli.analysis.arm_metrics import task_count
+from baornn_cli.analysis.paper import CONVERGE_WITHIN_S, STEADY_RMS_MAX_M, Claim, verdict
+from baornn_cli.analysis.steps import list_array
+
+__all__ = ["ARM_COLUMNS", "ARM_RUNS", "TRACKED_FRACTION_MIN", "arm_claims", "arm_rows"]
+
+TRACKED_FRACTION_MIN = 0.9
+"""Share of the time outside the conflict windows (after the warm-up) that each task's error
+must be in the 3 mm band for "tracked where they do not conflict"."""
+BAND_M = 0.003
+"""The report's convergence band [m]."""
+
+ARM_RUNS: dict[str, str] = {
+    "two-iiwa": "two iiwa 14s facing each other, each on the circle in its base frame, BAORNN",
+    "two-iiwa-lambda0": "the two iiwas with Lambda = 0, constraint off",
+    "dual-arm": "one dual-arm URDF (shared waist), each hand on its own circle",
+}
+ARM_COLUMNS: dict[str, Any] = {
+    "arm_min_m": pl.Float64,
+    "conflict_s": pl.Float64,
+    "outside_tracked_fraction": pl.Float64,
+    "inside_error_max_m": pl.Float64,
+    "tasks": pl.Int64,
+    "tasks_converge_s": pl.Float64,
+    "tasks_late_rms_m": pl.Float64,
+    "waist_range_rad": pl.Float64,
+}
+"""Columns :func:`arm_rows` adds to the beyond table (null where a run has no such thing)."""
+
+
+def _arm(log: Any) -> np.ndarray:
+    if "arm_distance" not in log.steps.columns:
+        return np.zeros(0)
+    return log.steps["arm_distance"].cast(float).fill_null(np.nan).to_numpy()
+
+
+def arm_rows(logs: Mapping[str, Any]) -> list[dict[str, Any]]:
+    """The two-arm measures of each run by name (see module doc): one row per log."""
+    conflict = None
+    free = logs.get("two-iiwa-lambda0")
+    if free is not None and free.steps.height:
+        dmin = float(free.meta.get("config", {}).get("dmin", 0.02))
+        conflict = _arm(free) < dmin
+    rows = []
+    for name, log in logs.items():
+        row: dict[str, Any] = {"run": name, **dict.fromkeys(ARM_COLUMNS)}
+        d = _arm(log)
+        if d.size and np.isfinite(d).any():
+            row["arm_min_m"] = float(np.nanmin(d))
+        n = task_count(log)
+        if n:
+            e = list_array(log.steps, "task_error", n)
+            t = log.steps["t"].to_numpy().astype(float)
+            row["tasks"] = n
+            late = t >= t[-1] / 2
+            row["tasks_late_rms_m"] = float(np.sqrt((e[late] ** 2).mean(axis=0)).max())
+            above = [np.flatnonzero(e[:, j] > BAND_M) for j in range(n)]
+            if all(not a.size or a[-1] < len(t) - 1 for a in above):  # every task settles
+                row["tasks_converge_s"] = max(float(t[a[-1] + 1]) if a.size else 0.0 for a in above)
+            if name == "two-iiwa" and conflict is not None and len(conflict) == len(t):
+                warm = t > CONVERGE_WITHIN_S
+                outside, inside = warm & ~conflict, warm & conflict
+                ts = float(t[1] - t[0]) if len(t) > 1 else 0.0
+                row["conflict_s"] = float(inside.sum() * ts)
+                if outside.any():
+                    within = (e[outside] <= BAND_M).mean(axis=0)
+                    row["outside_tracked_fraction"] = float(within.min())
+                if inside.any():
+                    row["inside_error_max_m"] = float(e[inside].max())
+        names = list(log.meta.get("joint_names") or [])
+        if "waist" in names and log.steps.height:
+            q = list_array(log.steps, "q")[:, names.index("waist")]
+            row["waist_range_rad"] = float(q.max() - q.min())
+        rows.append(row)
+    return rows
+
+
+def _mm(v: float | None) -> str:
+    return "—" if v is None else f"{v * 1e3:.2f} mm"
+
+
+def _row(table: pl.DataFrame, run: str) -> dict[str, Any] | None:
+    rows = table.filter(pl.col("run") == run)
+    return rows.row(0, named=True) if rows.height else None
+
+
+def _two_iiwa(table: pl.DataFrame) -> Claim:
+    ev: list[str] = []
+    ok: list[bool] = []
+    free, kept = _row(table, "two-iiwa-lambda0"), _row(table, "two-iiwa")
+    if free is not None and kept is not None:
+        hit = free["arm_min_m"] is not None and free["arm_min_m"] < 0.0
+        ok.append(hit)
+        ev.append(f"two-iiwa-lambda0: arm–arm minimum {_mm(free['arm_min_m'])}"
+                  f" ({'the arms collide' if hit else 'the arms never touch'})")  # fmt: skip
+        dmin = kept["d_min"]
+        apart = kept["arm_min_m"] is not None and kept["arm_min_m"] >= dmin
+        rock = kept["min_distance_m"] is not None and kept["min_distance_m"] >= dmin
+        frac = kept["outside_tracked_fraction"]
+        tracked = frac is not None and frac >= TRACKED_FRACTION_MIN
+        ok.append(apart and rock and tracked and kept["status"] == "complete")
+        ev.append(
+            f"two-iiwa: arm–arm minimum {_mm(kept['arm_min_m'])}, "
+            f"rock {_mm(kept['min_distance_m'])}"
+            f" ({'both ≥' if apart and rock else 'not both ≥'} d_min = {_mm(dmin)})"
+        )
+        share = "—" if frac is None else f"{100 * frac:.1f} %"
+        ev.append(
+            f"two-iiwa: outside the conflict windows (after {CONVERGE_WITHIN_S:g} s) each task is "
+            f"in the 3 mm band {share} of the time (needed ≥ {100 * TRACKED_FRACTION_MIN:g} %); "
+            f"given up inside them ({kept['conflict_s'] or 0:.1f} s, where the Lambda = 0 arms "
+            f"come within d_min): largest task error {_mm(kept['inside_error_max_m'])}"
+        )
+    return Claim(
+        "Two iiwas facing each other on overlapping circles: Lambda = 0 collides, BAORNN keeps "
+        "≥ d_min from each other and the rock and tracks both where they do not conflict",
+        verdict(ok),
+        tuple(ev),
+    )
+
+
+def _dual(table: pl.DataFrame) -> Claim:
+    r = _row(table, "dual-arm")
+    if r is None:
+        return Claim("One dual-arm URDF: each hand on its own path, the waist shared",
+                     verdict([]), ())  # fmt: skip
+    conv, rms, waist = r["tasks_converge_s"], r["tasks_late_rms_m"], r["waist_range_rad"]
+    ok = (
+        r["status"] == "complete"
+        and (r["tasks"] or 0) >= 2
+        and conv is not None
+        and conv <= CONVERGE_WITHIN_S
+        and rms is not None
+        and rms <= STEADY_RMS_MAX_M
+        and waist is not None
+        and waist > 1e-3
+    )
+    ev = (
+        f"dual-arm: {r['tasks']} tasks, every hand in the 3 mm band from t = "
+        f"{'—' if conv is None else f'{conv:.2f} s'} on (needed ≤ {CONVERGE_WITHIN_S:g} s), "
+        f"late RMS error ≤ {_mm(rms)} (needed ≤ {_mm(STEADY_RMS_MAX_M)}); the waist, one joint of "
+        f"both chains, moved over {'—' if waist is None else f'{waist:.3f} rad'}",
+    )
+    return Claim(
+        "One dual-arm URDF: each hand tracks its own path, the waist joint shared",
+        verdict([ok]),
+        ev,
+    )
+
+
+def arm_claims(table: pl.DataFrame) -> list[Claim]:
+    """The verdicts of claims 5 and 6 from the beyond table (with :data:`ARM_COLUMNS`)."""
+    return [_two_iiwa(table), _dual(table)]
