@@ -31,7 +31,7 @@ MOUNTS = (("left", 0.18, "-1.5707963267948966 0.7853981633974483 0"),
 
 def arm(prefix: str) -> str:
     """The iiwa's links and joints with names ``<prefix>_...`` and meshes one folder up."""
-    body = IIWA.read_text().split("<robot name=\"iiwa14\">", 1)[1].rsplit("</robot>", 1)[0]
+    body = IIWA.read_text().split('<robot name="iiwa14">', 1)[1].rsplit("</robot>", 1)[0]
     body = re.sub(r'name="(link_\d|flange|joint_\d|flange_joint)"', rf'name="{prefix}_\1"', body)
     body = re.sub(r'link="(link_\d|flange)"', rf'link="{prefix}_\1"', body)
     body = re.sub(r'filename="(link_\d\.stl)"', r'filename="../iiwa14/\1"', body)
