@@ -18,6 +18,7 @@ from baornn_cli.runlog.proto import LIVE_TOPIC, SCENE_TOPIC, STEP_TOPIC
 LAYOUT_FILE = Path(__file__).resolve().parents[1] / "foxglove-layout.json"
 JOINTS_PLOTTED = 7  # a series per joint; extra joints of another robot are simply absent
 OBSTACLES_PLOTTED = 3  # per-obstacle distances, metadata ``obstacle_names`` order; absent ones too
+TASKS_PLOTTED = 2  # per-task errors of a run of several tasks; absent in a run of one
 
 
 def _series(field: str, label: str) -> fl.PlotSeries:
@@ -40,7 +41,13 @@ def build_layout() -> fl.Layout:
     )
     error = fl.PlotPanel(
         title="tracking error [m]",
-        config=fl.PlotConfig(paths=[_series("error", "||x_ref - x_ee||")], show_legend=True),
+        config=fl.PlotConfig(
+            paths=[
+                _series("error", "||x_ref - x_ee|| (several tasks: their sum)"),
+                *(_series(f"task_error[{j}]", f"task {j + 1}") for j in range(TASKS_PLOTTED)),
+            ],
+            show_legend=True,
+        ),
     )
     distance = fl.PlotPanel(
         title="distances [m]",
@@ -52,6 +59,7 @@ def build_layout() -> fl.Layout:
                     for i in range(OBSTACLES_PLOTTED)
                 ),
                 _series("self_distance", "self distance (--self-collision)"),
+                _series("arm_distance", "arm-arm distance (several robots)"),
             ],
             show_legend=True,
         ),
