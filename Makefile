@@ -37,7 +37,7 @@ lint: $(STAMP)  ## ruff + mypy
 	$(BIN)/ruff format --check baornn_cli tests scripts examples
 	$(BIN)/mypy
 
-bench: $(STAMP)  ## Control-loop benchmark: coal, coal+rec, fcl+rec, a plain loop on five worlds (~5 min)
+bench: $(STAMP)  ## Control-loop benchmark: coal, coal+rec, fcl+rec, a plain loop on six worlds (~6 min)
 	$(BIN)/python scripts/bench.py
 
 clean:  ## Remove the venv and build outputs

@@ -5,6 +5,9 @@ traj: circle
 urdf: ../../meshes/dual_iiwa/dual_iiwa.urdf
 scene: scenes/empty.yaml
 lambda: 0.005
+# 15 joints: a random direction's share along the useful ones is smaller than on 7, so the
+# antenna gain is doubled (c1 = 0.004; the paper's 0.002 lags the hands by ~6 mm here).
+c1: 0.004
 # A start pose near the paths' start (the arms point sideways at home: converging from there
 # takes most of a turn); waist, then the left and the right arm.
 q0: [0.0, -0.63, 0.89, -0.12, -1.37, 0.07, 0.32, 0.04, 0.59, 0.9, 0.17, -1.31, -0.01, 0.51, -0.06]

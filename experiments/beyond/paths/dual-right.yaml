@@ -7,4 +7,4 @@ center: [0.55, -0.45, 0.85]
 axis_a: [1.0, 0.0, 0.0]
 axis_b: [0.0, 0.0, 1.0]
 radius: 0.15
-duration: 30.0
+duration: 60.0
