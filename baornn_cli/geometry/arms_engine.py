@@ -45,7 +45,6 @@ class ArmsCoalEngine(CoalEngine):
         self.arm_pairs = arm_pairs(robot)
         self._build_arms(robot)
         if not robot.parts and self.arm_pairs:  # arms of one URDF: touching at home is left out
-            pin.forwardKinematics(self.model, self._data, robot.home)
             d = self.arm_distances(robot.home)
             self.arm_pairs = [p for p, di in zip(self.arm_pairs, d.tolist(), strict=True) if di > 0]
             self._build_arms(robot)

@@ -73,7 +73,7 @@ class OrientationPath:
         if self.kind == "path":
             assert self.times is not None
             tt = np.clip(tt, self.times[0], self.times[-1])
-            return self.interp(tt)  # type: ignore[operator, no-any-return]
+            return self.interp(tt)  # type: ignore[operator]
         base = self.interp if self.kind == "constant" else _align(self.axis, self.toward)  # type: ignore[arg-type]
         assert isinstance(base, Rotation)
         return Rotation.from_quat(np.tile(base.as_quat(), (len(tt), 1)))

@@ -238,7 +238,11 @@ def load_robot(
         ]
         return compile_robot(spec, ee_link, package_paths, ee_offset), [path, *meshes]
 
-    args = (str(path.resolve()), ee_link, tuple(str(Path(p).resolve()) for p in package_paths))
+    args: tuple[object, ...] = (
+        str(path.resolve()),
+        ee_link,
+        tuple(str(Path(p).resolve()) for p in package_paths),
+    )
     if ee_offset is not None:
         args += (tuple(float(v) for v in ee_offset),)
     return dataclasses.replace(cached("robot", args, build), urdf_path=path)
