@@ -110,7 +110,7 @@ def test_fields_the_decoder_does_not_know_are_read_from_the_messages(monkeypatch
     generic = reader.steps_frame(payloads)
     assert generic.columns == full.columns
     for name in full.columns:
-        if name != "self_distance":  # unset in these messages: null here, NaN in decode_steps
+        if name not in ("self_distance", "arm_distance"):  # unset: null here, NaN in decode_steps
             assert generic[name].to_list() == full[name].to_list(), name
 
 

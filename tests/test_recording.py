@@ -374,8 +374,8 @@ def test_fast_decoder_matches_generic_decoder() -> None:
                       obstacle_distances=[1.0] * NO).SerializeToString()  # fmt: skip
     fast, slow = decode_steps(ours, M, L, NO), decode_steps(official, M, L, NO)
     for name in fast:
-        if name != "t":
-            assert np.array_equal(fast[name][1:], slow[name][1:]), name
+        if name != "t":  # arm_distance: absent in both (a run of one robot), NaN
+            assert np.array_equal(fast[name][1:], slow[name][1:], equal_nan=True), name
     assert fast["step"].tolist() == [0, 1, 127, 128, 16383, 16384, 70000]
     assert slow["t"][0] == 0.0 and slow["q"][0].tolist() == [0.0] * M
 

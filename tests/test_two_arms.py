@@ -219,3 +219,30 @@ def test_every_command_works_on_a_two_arm_log(tmp_path: Path) -> None:
     assert len(list((tmp_path / "sw").glob("*.mcap"))) == 2
     grouped = baornn("report", str(log), str(tmp_path / "r.mcap"), "--group-by", "lambda")
     assert grouped.returncode == 0, grouped.stderr
+
+
+def test_two_arm_step_fields_decode_as_the_official_parser_reads_them(tmp_path: Path) -> None:
+    """The hand-packed fields 20-23 of a two-arm log: the vectorised decoder's columns equal
+    the official protobuf parser's fields, message by message (and they are absent from a
+    one-robot log, see tests/test_log_golden.py)."""
+    from mcap.reader import make_reader
+
+    from baornn_cli.runlog.proto import STEP_TOPIC, step_message_class
+
+    log = run_two(tmp_path, "fields", duration=0.05)
+    steps = read_run(log).steps
+    cls = step_message_class()
+    with open(log, "rb") as f:
+        msgs = [
+            cls.FromString(m.data)
+            for _, ch, m in make_reader(f).iter_messages(topics=[STEP_TOPIC])
+            if ch.topic == STEP_TOPIC
+        ]
+    assert len(msgs) == steps.height
+    for k, m in enumerate(msgs):
+        assert m.HasField("arm_distance") and steps["arm_distance"][k] == m.arm_distance
+        assert steps["task_x_ref"][k].to_list() == list(m.task_x_ref)
+        assert steps["task_x_ee"][k].to_list() == list(m.task_x_ee)
+        assert steps["task_error"][k].to_list() == list(m.task_error)
+        assert list(m.x_ref) == list(m.task_x_ref)[:3]
+        assert m.error == pytest.approx(sum(m.task_error), abs=1e-15)
