@@ -5,36 +5,16 @@ from __future__ import annotations
 import json
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import default_world, write_file
+from conftest import BAORNN, baornn, default_world, one_line_error, write_file
 from mcap.reader import make_reader
 from mcap_protobuf.decoder import DecoderFactory
 
 from baornn_cli.runlog.reader import read_run
-
-BAORNN = [sys.executable, "-m", "baornn_cli"]
-
-
-def baornn(
-    *args: str, cwd: Path | None = None, timeout: float = 120
-) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [*BAORNN, *args], capture_output=True, text=True, cwd=cwd, timeout=timeout, check=False
-    )
-
-
-def one_line_error(proc: subprocess.CompletedProcess, code: int = 2) -> str:
-    """The process failed with `code` and printed exactly one line, no traceback."""
-    assert proc.returncode == code, (proc.returncode, proc.stdout, proc.stderr)
-    lines = [line for line in proc.stderr.splitlines() if line.strip()]
-    assert len(lines) == 1, proc.stderr
-    assert "Traceback" not in proc.stderr
-    return lines[0]
 
 
 def test_help_lists_commands():
@@ -97,6 +77,17 @@ def test_existing_output_needs_force(short_run: Path):
     )
     assert str(short_run) in line and "--force" in line
     assert short_run.read_bytes() == before
+
+
+def test_existing_output_is_refused_before_the_model_loads(short_run: Path, tmp_path: Path):
+    """An existing --out is refused first: with a URDF that cannot load, the one line (and
+    nothing else: no progress line, no warning) is the --out refusal, not the model error."""
+    bad = write_file(tmp_path, "broken.urdf", "<robot name='x'><link")
+    proc = baornn("run", "--traj", "circle", "--duration", "0.05", "--urdf", str(bad),
+                  "--out", str(short_run))  # fmt: skip
+    assert proc.returncode == 2
+    assert proc.stderr.strip().splitlines() == [one_line_error(proc)]
+    assert "exists already" in proc.stderr and "sim" not in proc.stderr
 
 
 def test_report_json_and_plot(short_run: Path, tmp_path: Path):
@@ -225,10 +216,7 @@ def test_signal_mid_run_gives_valid_interrupted_log(tmp_path: Path, sig: int):
         stderr=subprocess.PIPE,
         text=True,
     )
-    deadline = time.monotonic() + 60
-    while (not out.exists() or out.stat().st_size < 20_000) and time.monotonic() < deadline:
-        time.sleep(0.05)
-    time.sleep(0.3)
+    _wait_for_steps_on_disk(out, proc)  # the handlers are installed before the log opens
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
@@ -241,10 +229,23 @@ def test_signal_mid_run_gives_valid_interrupted_log(tmp_path: Path, sig: int):
     assert summary is not None and summary.statistics.message_count > 0
 
 
-def test_sigkill_then_repair(tmp_path: Path):
-    """A SIGKILLed run's torn log reads (truncated) and `repair` indexes what it holds.
+def _wait_for_steps_on_disk(out: Path, proc: subprocess.Popen, flushes: int = 1) -> None:
+    """Return once ``flushes`` writes of steps have reached ``out`` (its size grew that many
+    times after the first step was readable); fail if the run ends or 60 s pass first."""
+    deadline, seen, size = time.monotonic() + 60, 0, -1
+    while seen < flushes:
+        assert proc.poll() is None and time.monotonic() < deadline, "no steps on disk"
+        now = out.stat().st_size if out.exists() else -1
+        if now != size and now > 0 and (seen or read_run(out).steps.height > 0):
+            seen, size = seen + 1, now
+        time.sleep(0.01)
 
-    That a kill loses at most about 1 s of steps is measured in test_recording."""
+
+def test_sigkill_then_repair(tmp_path: Path):
+    """A SIGKILLed run's torn log reads (truncated) and `repair` indexes exactly its steps;
+    the last flush before the kill was at most about 1 s earlier (the file's own time), so
+    at most about a second of steps is lost. (test_recording measures it on the writer's
+    clock.)"""
     out = tmp_path / "killed.mcap"
     proc = subprocess.Popen(
         # 500,001 steps (~20 s): still running when it is killed.
@@ -252,18 +253,19 @@ def test_sigkill_then_repair(tmp_path: Path):
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
     )
-    deadline = time.monotonic() + 60
-    while not out.exists() and time.monotonic() < deadline:
-        time.sleep(0.02)
-    time.sleep(2.5)
+    _wait_for_steps_on_disk(out, proc, flushes=3)  # a few flushes: the periodic one runs
+    t_kill = time.time()
     proc.kill()
     proc.wait(timeout=30)
+    since_flush = t_kill - out.stat().st_mtime
+    assert since_flush <= 1.0 + 0.5, since_flush  # the flush interval, plus scheduling slack
+    torn = read_run(out)
     fixed = tmp_path / "fixed.mcap"
     proc2 = baornn("repair", str(out), "--out", str(fixed))
     assert proc2.returncode == 0, proc2.stderr
     log = read_run(fixed)
-    assert log.status == "truncated"
-    assert len(log.steps) > 0
+    assert log.status == "truncated" and torn.status == "truncated"
+    assert len(log.steps) > 0 and log.steps.equals(torn.steps)  # every torn step, no more
     assert baornn("report", str(out)).returncode == 0  # the torn file reads too
 
 

@@ -11,12 +11,12 @@ import json
 import math
 import os
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 from conftest import MemorySink
+from conftest import baornn as run_baornn
 from rich.console import Console
 
 from baornn_cli.cli.render import inspection_tables, summary_table
@@ -34,7 +34,6 @@ PANDA = DATA / "panda_like.urdf"
 PANDA_CIRCLE = DATA / "panda_circle.yaml"
 EMPTY = DATA / "empty_scene.yaml"
 ARM = [f"panda_joint{i}" for i in range(1, 8)]
-BAORNN = [sys.executable, "-m", "baornn_cli"]
 
 
 def panda_experiment(**overrides: object) -> Experiment:
@@ -64,10 +63,7 @@ def text_of(renderable: object) -> str:
 
 
 def baornn(*args: str) -> subprocess.CompletedProcess:
-    env = {**os.environ, "COLUMNS": "300"}  # long tmp paths on one line
-    return subprocess.run(
-        [*BAORNN, *args], capture_output=True, text=True, timeout=120, check=False, env=env
-    )
+    return run_baornn(*args, env={"COLUMNS": "300"})  # long tmp paths on one line
 
 
 # ---------------------------------------------------------------- end effector and joints
@@ -197,7 +193,7 @@ def test_point_outside_the_sampled_workspace_is_a_warning(tmp_path: Path) -> Non
     exp = panda_experiment(traj=str(path), duration=4.0)
     assert np.linalg.norm([1.0, 0, 0]) < exp.robot.reach  # inside the necessary condition
     (line,) = exp.warnings
-    assert line.startswith(f"{path}: points: point [")
+    assert line.startswith(f"{path}: path point [")
     ws = workspace(exp.robot)
     assert ws is not None
     t = float(line.split("at t = ")[1].split(" s")[0])
@@ -227,7 +223,7 @@ def test_point_in_an_unvisited_region_is_a_warning() -> None:
     tr = waypoints([0.0, 1.0], [[0.5, 0.5, 0.5], [-0.5, -0.5, -0.5]], name="hole")
     line = check_workspace(tr, ws)
     assert line is not None
-    assert line.startswith("hole: points: point [-0.000, -0.000, -0.000] at t = 0.500 s")
+    assert line.startswith("hole: path point [-0.000, -0.000, -0.000] at t = 0.500 s")
     assert "no sampled end-effector position came within about 2.00 m" in line
     assert check_workspace(tr, ws, until=0.4) is None
 
@@ -385,3 +381,34 @@ def test_inspect_tables_of_the_default_iiwa() -> None:
     text = text_of(inspection_tables(info)[0])
     assert text == "robot iiwa14: the shipped KUKA LBR iiwa 14 (meshes/iiwa14/iiwa14.urdf)"
     assert os.path.basename(info["scene"]["path"]) == "default.yaml"
+
+
+def test_inspect_tables_fold_long_names_at_80_columns() -> None:
+    """At 80 columns a UR5's joint names (``shoulder_pan_joint``) are folded onto two lines,
+    not cut with an ellipsis: every character is printed, in order, in the name column."""
+    from baornn_cli.sim.inspection import inspect_model
+
+    info = inspect_model(DATA / "ur5_like.urdf", DATA / "empty_scene.yaml", ee_link="tool0")
+    console = Console(file=io.StringIO(), width=80, record=True)
+    for renderable in inspection_tables(info):
+        console.print(renderable)
+    text = console.export_text()
+    assert "…" not in text
+    rows = [line.split("│")[1].strip() for line in text.splitlines() if line.startswith("│")]
+    names = "".join(rows)  # the name column's pieces, row after row
+    for joint in ("shoulder_pan_joint", "shoulder_lift_joint", "wrist_3_joint"):
+        assert joint in names
+
+
+def test_summary_header_names_lambda_only_for_a_controller_that_reads_it() -> None:
+    """The run summary's title shows Lambda for BAORNN, not for qp (which ignores it)."""
+    assert "· Lambda 0.005 ·" in run_summary(panda_experiment(duration=0.0))
+    qp = run_summary(panda_experiment(duration=0.0, controller="qp"))
+    assert "· qp · d_min 0.02 m ·" in qp and "Lambda" not in qp.split("robot")[0]
+
+
+def test_summary_has_no_max_error_after_convergence() -> None:
+    """The summary gives the RMS after convergence, not the max (≤ the 3 mm band by
+    definition: it would read the same for every run)."""
+    text = run_summary(panda_experiment(duration=5.0))
+    assert "RMS error after convergence" in text and "max error after convergence" not in text

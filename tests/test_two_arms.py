@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import trimesh
 import yourdfpy
-from test_cli import baornn, one_line_error
+from conftest import baornn, one_line_error
 from test_collision import brute_distance
 
 from baornn_cli.geometry.arm_pairs import BoundedMinimum
@@ -246,3 +246,53 @@ def test_two_arm_step_fields_decode_as_the_official_parser_reads_them(tmp_path: 
         assert steps["task_error"][k].to_list() == list(m.task_error)
         assert list(m.x_ref) == list(m.task_x_ref)[:3]
         assert m.error == pytest.approx(sum(m.task_error), abs=1e-15)
+
+
+def test_robots_entries_pass_srdf_group_state_to_their_loader(tmp_path: Path) -> None:
+    """A robots: entry's srdf, group, state and find_srdf reach its robot's loader: the
+    panda's SRDF (found beside its URDF) gives its start state and its disabled pairs, which
+    the composed robot keeps under the entry's prefix; find_srdf: false loads it without."""
+    from baornn_cli.inputs.robots import as_robots
+    from baornn_cli.robot.compose import compose_robots, load_parts
+
+    panda = ROOT / "tests" / "data" / "robots" / "panda"
+    entries = as_robots(
+        [
+            {"name": "a", "urdf": str(panda / "urdf" / "panda.urdf"), "group": "arm",
+             "state": "default", "srdf": str(panda / "srdf" / "panda.srdf")},
+            {"name": "b", "urdf": str(panda / "urdf" / "panda.urdf"), "find_srdf": False,
+             "base": {"position": [0, 1.2, 0]}},
+        ],
+        "robots",
+        None,
+    )  # fmt: skip
+    (ea, a), (eb, b) = load_parts(entries)
+    assert a.srdf is not None and a.srdf["group"] == "arm" and a.srdf["state"] == "default"
+    assert b.srdf is None and not b.disabled_pairs
+    robot = compose_robots([(ea, a), (eb, b)])
+    assert robot.disabled_pairs == {(f"a/{x}", f"a/{y}") for x, y in a.disabled_pairs}
+    assert len(robot.disabled_pairs) > 0
+    with pytest.raises(Exception, match="find_srdf"):
+        as_robots([{"name": "a", "find_srdf": "no"}], "robots", None)
+
+
+def test_srdf_disabled_pairs_leave_the_arm_pairs_of_one_urdf(tmp_path: Path) -> None:
+    """Two hands of one URDF: an arm-arm pair its SRDF disables is not an arm pair, the
+    others stay; without the SRDF (find_srdf: false) the pair is one."""
+    from baornn_cli.geometry.arm_pairs import arm_pairs
+    from baornn_cli.sim.assembly import assemble
+
+    srdf = tmp_path / "dual.srdf"
+    srdf.write_text('<robot name="dual_iiwa"><disable_collisions link1="right_link_7" '
+                 'link2="left_link_7" reason="Never"/></robot>')  # fmt: skip
+    world = ROOT / "experiments" / "beyond" / "dual-arm.yaml"
+
+    def pairs(**values: object) -> set[tuple[str, str]]:
+        robot = assemble(load_run_config(world, values)).robot
+        names = [g.name for g in robot.collision_links]
+        return {(names[a], names[b]) for a, b in arm_pairs(robot)}
+
+    without = pairs(find_srdf=False)
+    with_srdf = pairs(srdf=str(srdf))
+    assert ("left_link_7", "right_link_7") in without
+    assert without - with_srdf == {("left_link_7", "right_link_7")}

@@ -4,8 +4,8 @@ Arm–arm pairs are every collision link of one arm against every collision link
 (:attr:`Robot.arm_of`), less the pairs of which neither link moves (two bases: checked once,
 at the start) and, for arms of one URDF (links below the branch, ``arm_of`` >= 0), the pairs
 self-collision leaves out too: links adjacent in the kinematic tree
-(:func:`~baornn_cli.geometry.self_pairs.adjacent_links`) and, in the engines, links touching
-at home.
+(:func:`~baornn_cli.geometry.self_pairs.adjacent_links`), the pairs its SRDF disables
+(:attr:`Robot.disabled_pairs`) and, in the engines, links touching at home.
 They enter the objective as any link–obstacle pair: ``d > d_min`` and the penalty's
 minimum (docs/method.md, "Two arms").
 
@@ -30,7 +30,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from baornn_cli.geometry.self_pairs import adjacent_links, pair_bounds
+from baornn_cli.geometry.self_pairs import adjacent_links, disabled_links, pair_bounds
 from baornn_cli.robot.model import Robot
 
 __all__ = ["MARGIN", "STALE", "BoundedMinimum", "arm_pairs"]
@@ -47,7 +47,8 @@ def arm_pairs(robot: Robot) -> list[tuple[int, int]]:
     if not robot.arm_of:
         return []
     # Robots of their own: adjacency across robots means only "both on the world body".
-    adjacent = set() if robot.parts else adjacent_links(robot)
+    # An SRDF disables pairs of its own URDF only (within a robot, never across two).
+    adjacent = set() if robot.parts else adjacent_links(robot) | disabled_links(robot)
     moving = robot.chain.ancestors[robot.collision_frames].any(axis=1).tolist()
     arm = robot.arm_of
     n = len(arm)

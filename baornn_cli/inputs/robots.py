@@ -35,8 +35,9 @@ __all__ = ["ROBOT_KEYS", "TASK_KEYS", "RobotEntry", "TaskEntry", "as_robots", "a
 _E = ConfigError
 ROBOT_KEYS = ("name", "urdf", "base", "q0", "package_paths")
 """Keys of a ``robots:`` entry read here; any other key is passed to the robot loader."""
-LOADER_KEYS = ("ee_link", "ee_offset")
-"""Robot-loader keywords a ``robots:`` entry may set (the loader's own keyword arguments)."""
+LOADER_KEYS = ("ee_link", "ee_offset", "srdf", "group", "state", "find_srdf")
+"""Robot-loader keys a ``robots:`` entry may set, as the run's keys of those names (its SRDF,
+group and state, found beside its URDF unless ``find_srdf: false``)."""
 TASK_KEYS = ("ee_link", "traj", "orientation_weight")
 _NAME = re.compile(r"^[A-Za-z0-9_.-]+$")
 
@@ -172,8 +173,25 @@ def _robot(item: Any, where: str, base_dir: Path | None) -> RobotEntry:
         rotation=tuple(tuple(float(v) for v in row) for row in R),
         q0=None if q0 is None else as_q0(q0, f"{where}.q0", base_dir),
         package_paths=as_paths(data.get("package_paths", []), f"{where}.package_paths", base_dir),
-        loader={k: data[k] for k in LOADER_KEYS if k in data},
+        loader=_loader(data, where, base_dir),
     )
+
+
+def _loader(data: Mapping[str, Any], where: str, base_dir: Path | None) -> dict[str, Any]:
+    """The entry's robot-loader keyword arguments (:func:`~baornn_cli.robot.loader.load_robot`)."""
+    from baornn_cli.inputs.option_values import as_path
+
+    out = {k: data[k] for k in ("ee_link", "ee_offset") if k in data}
+    for k in ("group", "state"):
+        if k in data:
+            out[k] = as_str(data[k], f"{where}.{k}", _E)
+    if "srdf" in data:
+        out["srdf"] = as_path(data["srdf"], f"{where}.srdf", base_dir)
+    if "find_srdf" in data:
+        if not isinstance(data["find_srdf"], bool):
+            raise _E(f"{where}.find_srdf: {data['find_srdf']!r} (allowed: true, false)")
+        out["discover_srdf"] = data["find_srdf"]
+    return out
 
 
 def as_robots(value: Any, where: str, base: Path | None) -> tuple[RobotEntry, ...]:

@@ -80,6 +80,7 @@ def compose_robots(loaded: Sequence[tuple[RobotEntry, Robot]]) -> Robot:
     joints: list[Joint] = []
     links: list[LinkGeometry] = []
     held: list[tuple[str, float]] = []
+    disabled: set[tuple[str, str]] = set()
     warnings: list[str] = []
     parts: list[RobotPart] = []
     for arm, (e, r) in enumerate(loaded):
@@ -90,6 +91,7 @@ def compose_robots(loaded: Sequence[tuple[RobotEntry, Robot]]) -> Robot:
         links += [dataclasses.replace(g, name=p + g.name) for g in r.collision_links]
         frames += (f0 + r.collision_frames).tolist()
         held += [(p + n, v) for n, v in r.held]
+        disabled.update((p + x, p + y) for x, y in r.disabled_pairs)  # its SRDF's, within it
         warnings += [f"robot {e.name}: {w}" for w in r.warnings]
         arm_of += [arm] * len(r.collision_links)
         ee_frames.append(f0 + r.ee_frame)
@@ -127,4 +129,5 @@ def compose_robots(loaded: Sequence[tuple[RobotEntry, Robot]]) -> Robot:
         parts=tuple(parts),
         arm_of=tuple(arm_of),
         ee_frames=tuple(ee_frames),
+        disabled_pairs=frozenset(disabled),
     )

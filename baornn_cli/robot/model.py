@@ -7,6 +7,7 @@ chosen by :mod:`baornn_cli.robot.end_effector`.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -94,6 +95,13 @@ class Robot:
             for a robot from one URDF. Links of different arms form the arm–arm pairs.
         ee_frames: Index into ``frame_names`` of every task's end effector (``ee_frame``
             first), when the robot has several; empty for one end effector.
+        ee_rule: Which rule chose ``ee_link``: ``given``, ``srdf``, or a default rule of
+            :func:`~baornn_cli.robot.end_effector.choose_ee` (``last-revolute``, ``palm``,
+            ``tool``, ``tip``).
+        srdf: What was taken from an SRDF (file, group, state and why; the number of
+            disabled pairs), or None without one.
+        disabled_pairs: Link-name pairs (sorted per pair) whose collisions the SRDF
+            disables: never self pairs (nor arm-arm pairs).
     """
 
     name: str
@@ -117,6 +125,9 @@ class Robot:
     parts: tuple[RobotPart, ...] = ()
     arm_of: tuple[int, ...] = ()
     ee_frames: tuple[int, ...] = ()
+    ee_rule: str = "given"
+    srdf: Mapping[str, str] | None = None
+    disabled_pairs: frozenset[tuple[str, str]] = frozenset()
 
     @property
     def n_joints(self) -> int:

@@ -36,6 +36,7 @@ from baornn_cli.robot.compose import compose_robots, load_parts
 from baornn_cli.robot.loader import load_robot
 from baornn_cli.robot.model import Robot
 from baornn_cli.robot.several_ee import compile_several
+from baornn_cli.robot.srdf import find_srdf, read_srdf
 from baornn_cli.robot.urdf import read_urdf
 
 __all__ = ["Assembly", "assemble", "is_multi"]
@@ -177,18 +178,45 @@ def _single(config: RunConfig) -> Assembly:
             raise _missing(f"{config.origin('tasks')}[{i}].ee_link", task.ee_link, names)
     links = [t.ee_link for t in config.tasks]
     if len(links) == 1:
-        robot = load_robot(config.urdf, links[0], config.package_paths, config.ee_offset)
+        robot = load_robot(
+            config.urdf,
+            links[0],
+            config.package_paths,
+            config.ee_offset,
+            srdf=config.srdf,
+            group=config.group,
+            state=config.state,
+            discover_srdf=config.find_srdf,
+        )
         traj = load_trajectory(config.tasks[0].traj)
         check_reach(traj, robot.shoulder, robot.reach, traj.source or config.tasks[0].traj)
     else:
         urdf = config.urdf if config.urdf is not None else default_urdf()
-        robot = compile_several(read_urdf(urdf), links, config.package_paths)
+        robot = _srdf_pairs(compile_several(read_urdf(urdf), links, config.package_paths), config)
     tasks = tuple(
         Task(load_trajectory(t.traj), t.ee_link, t.orientation_weight or DEFAULT_ORIENTATION_WEIGHT)
         for t in config.tasks
     )
     _check_tasks(config, tasks)
     return Assembly(robot, tasks, ("given",) * len(tasks), TaskPaths(tasks), config)
+
+
+def _srdf_pairs(robot: Robot, config: RunConfig) -> Robot:
+    """``robot`` with its SRDF's disabled pairs (self and arm–arm pairs then leave them out).
+
+    Several end effectors of one URDF: the SRDF's group and state are not used (the tasks
+    choose the joints), only its disabled pairs whose links both exist.
+    """
+    srdf = config.srdf
+    if srdf is None and config.find_srdf and config.urdf is not None:
+        srdf = find_srdf(config.urdf)
+    if srdf is None:
+        return robot
+    links = set(robot.frame_names)
+    pairs = frozenset(
+        (min(a, b), max(a, b)) for a, b in read_srdf(srdf).disabled if a in links and b in links
+    )
+    return dataclasses.replace(robot, disabled_pairs=pairs)
 
 
 def _check_tasks(config: RunConfig, tasks: Sequence[Task]) -> None:

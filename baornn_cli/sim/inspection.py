@@ -35,6 +35,11 @@ def inspect_model(
     t: float = 0.0,
     self_collision: bool = False,
     robots: Any = None,
+    *,
+    srdf: Path | None = None,
+    group: str | None = None,
+    state: str | None = None,
+    find_srdf: bool = True,
 ) -> dict[str, Any]:
     """Describe a robot and scene at configuration ``q`` (JSON-able dict; keys in the README).
 
@@ -51,12 +56,24 @@ def inspect_model(
         robots: Several robots (a ``robots:`` list, or its YAML file): composed as a run
             composes them (``urdf`` and ``ee_link`` are then per entry); their arm–arm pairs
             are listed with their distances.
+        srdf: MoveIt SRDF (None: one found beside the URDF when ``find_srdf``).
+        group: SRDF group to control (None: the default group).
+        state: SRDF ``group_state`` for the start pose (None: ready, home or default).
+        find_srdf: Look for an SRDF beside the URDF.
     """
     if robots is not None:
         entries = as_robots(robots, "--robots", None)
         robot = compose_robots(load_parts(entries))
     else:
-        robot = load_robot(urdf, ee_link, package_paths)
+        robot = load_robot(
+            urdf,
+            ee_link,
+            package_paths,
+            srdf=srdf,
+            group=group,
+            state=state,
+            discover_srdf=find_srdf,
+        )
     world_scene = load_scene(scene)
     eng = make_engine(engine, robot, world_scene, self_collision=self_collision)
     eng.set_time(t)
@@ -107,6 +124,9 @@ def inspect_model(
         },
         "ee_link": robot.ee_link,
         "ee_reason": robot.ee_reason,
+        "ee_rule": robot.ee_rule,
+        "srdf": None if robot.srdf is None else dict(robot.srdf),
+        "disabled_pairs": sorted(list(p) for p in robot.disabled_pairs),
         "controlled_joints": [j.name for j in robot.joints],
         "held_joints": [{"name": n, "value": v} for n, v in robot.held],
         "start_pose": robot.home.tolist(),

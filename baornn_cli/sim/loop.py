@@ -164,7 +164,16 @@ def prepare(config: RunConfig) -> Experiment:
     if asm is not None:  # several robots or tasks: composed, each task's path checked
         robot, config = asm.robot, asm.config
     else:
-        robot = load_robot(config.urdf, config.ee_link, config.package_paths, config.ee_offset)
+        robot = load_robot(
+            config.urdf,
+            config.ee_link,
+            config.package_paths,
+            config.ee_offset,
+            srdf=config.srdf,
+            group=config.group,
+            state=config.state,
+            discover_srdf=config.find_srdf,
+        )
     scene = load_scene(config.scene)
     engine = make_engine(config.engine, robot, scene, self_collision=config.self_collision)
     if asm is not None:
