@@ -300,3 +300,18 @@ def test_beyond_report_writes_claims_cost_and_tables(tmp_path: Path) -> None:
     assert "| default-circle |" in text and "reference" in text
     assert [c.verdict for c in claims[:4]] == [NOT_TESTED] * 4
     assert (tmp_path / "beyond" / "beyond-fold.png").stat().st_size > 0
+
+
+def test_hold_off_is_where_the_penalty_pulls_as_hard_as_tracking() -> None:
+    """The conflict distance of the two-iiwa claim: where the penalty's slope
+    beta Lambda / d^(beta+1) is 1 (checked by a finite difference of Lambda / d^beta), or
+    d_min when that is larger, or d_min without a penalty."""
+    from baornn_cli.analysis.beyond_arms import hold_off
+
+    for lam, beta in ((0.005, 1.0), (0.002, 2.0)):
+        d = hold_off(lam, beta, 0.001)
+        h = 1e-7
+        slope = (lam / (d - h) ** beta - lam / (d + h) ** beta) / (2 * h)
+        assert slope == pytest.approx(1.0, rel=1e-6)
+    assert hold_off(0.005, 1.0, 0.1) == 0.1
+    assert hold_off(0.0, 1.0, 0.02) == 0.02

@@ -80,13 +80,13 @@ def test_logged_arm_distances_equal_reference_hull_distances(tmp_path: Path) -> 
 
 
 def test_lambda0_arms_collide_and_baornn_keeps_them_apart(tmp_path: Path) -> None:
-    """Each arm tracking its circle through the other: with Lambda = 0 and no d_min
-    constraint the arms interpenetrate (a negative arm–arm distance); BAORNN keeps them, and
-    every link from the rock, beyond d_min."""
-    free = read_run(run_two(tmp_path, "free", duration=12.0, **{"lambda": 0.0},
+    """Each arm tracking its circle through the other up to their meeting (t = 25 s): with
+    Lambda = 0 and no d_min constraint the arms interpenetrate (a negative arm–arm distance);
+    BAORNN keeps them, and every link from the rock, beyond d_min."""
+    free = read_run(run_two(tmp_path, "free", duration=26.0, **{"lambda": 0.0},
                             dmin_constraint=False)).steps  # fmt: skip
     assert free["arm_distance"].min() < 0.0
-    kept = read_run(run_two(tmp_path, "kept", duration=12.0)).steps
+    kept = read_run(run_two(tmp_path, "kept", duration=26.0)).steps
     assert kept["arm_distance"].min() > 0.02
     assert kept["min_distance"].min() > 0.02
 

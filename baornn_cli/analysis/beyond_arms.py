@@ -1,13 +1,16 @@
 """The two-arm claims of ``make beyond``: their measures from the logs and their verdicts.
 
-5. Two iiwa 14s on bases 1.1 m apart, facing each other, each tracking the circle in its own
-   base frame (the circles overlap in the shared space): with Lambda = 0 (constraint off) the
+5. Two iiwa 14s on bases 1.1 m apart, facing each other, each tracking a circle (the two
+   overlap in a lens in the shared space; the hands meet once): with Lambda = 0 (constraint off) the
    arms collide; with BAORNN they keep ``>= d_min`` from each other and from the rock, and
    both paths are tracked where they do not conflict. The conflict windows are the steps at
-   which the Lambda = 0 run's arms come within ``d_min`` (where following both circles
-   exactly needs the arms to meet); outside them, after the warm-up, each task's error is
-   in the 3 mm band at least :data:`TRACKED_FRACTION_MIN` of the time. Inside, what is given
-   up is reported: the time and each task's largest error.
+   which the Lambda = 0 run's arms come within :func:`hold_off` of each other: the distance
+   below which the penalty's pull ``beta Lambda / d^(beta+1)`` outweighs the tracking term's
+   (at most 1 per metre), so BAORNN holds the arms at least that far apart, or ``d_min`` if
+   larger; following both circles exactly there would bring them closer. Outside the
+   windows, after the warm-up, each task's error is in the 3 mm band at least
+   :data:`TRACKED_FRACTION_MIN` of the time. Inside, what is given up is reported: the time
+   and each task's largest error.
 6. One dual-arm URDF (two iiwa arms on a torso with a shared waist): each hand tracks its
    own circle (each task converges within the warm-up and its late RMS error is the
    paper's ``<= 1 mm``), the waist joint one coordinate of both chains (it moves).
@@ -28,7 +31,7 @@ from baornn_cli.analysis.arm_metrics import task_count
 from baornn_cli.analysis.paper import CONVERGE_WITHIN_S, STEADY_RMS_MAX_M, Claim, verdict
 from baornn_cli.analysis.steps import list_array
 
-__all__ = ["ARM_COLUMNS", "ARM_RUNS", "TRACKED_FRACTION_MIN", "arm_claims", "arm_rows"]
+__all__ = ["ARM_COLUMNS", "ARM_RUNS", "TRACKED_FRACTION_MIN", "arm_claims", "arm_rows", "hold_off"]
 
 TRACKED_FRACTION_MIN = 0.9
 """Share of the time outside the conflict windows (after the warm-up) that each task's error
@@ -37,13 +40,14 @@ BAND_M = 0.003
 """The report's convergence band [m]."""
 
 ARM_RUNS: dict[str, str] = {
-    "two-iiwa": "two iiwa 14s facing each other, each on the circle in its base frame, BAORNN",
+    "two-iiwa": "two iiwa 14s facing each other, circles overlapping in a lens, BAORNN",
     "two-iiwa-lambda0": "the two iiwas with Lambda = 0, constraint off",
     "dual-arm": "one dual-arm URDF (shared waist), each hand on its own circle",
 }
 ARM_COLUMNS: dict[str, Any] = {
     "arm_min_m": pl.Float64,
     "conflict_s": pl.Float64,
+    "conflict_d_m": pl.Float64,
     "outside_tracked_fraction": pl.Float64,
     "inside_error_max_m": pl.Float64,
     "tasks": pl.Int64,
@@ -60,13 +64,24 @@ def _arm(log: Any) -> np.ndarray:
     return log.steps["arm_distance"].cast(float).fill_null(np.nan).to_numpy()
 
 
+def hold_off(lam: float, beta: float, dmin: float) -> float:
+    """Distance [m] within which BAORNN holds two arms apart: ``max(d_min, d*)``.
+
+    ``d* = (beta Lambda)^(1/(beta+1))``: there the penalty's slope ``beta Lambda / d^(beta+1)``
+    is 1, the largest slope of a tracking term ``||x_ref - f(q)||`` per metre a link moves.
+    """
+    return max(dmin, (beta * lam) ** (1.0 / (beta + 1.0)) if lam > 0 else 0.0)
+
+
 def arm_rows(logs: Mapping[str, Any]) -> list[dict[str, Any]]:
     """The two-arm measures of each run by name (see module doc): one row per log."""
-    conflict = None
-    free = logs.get("two-iiwa-lambda0")
-    if free is not None and free.steps.height:
-        dmin = float(free.meta.get("config", {}).get("dmin", 0.02))
-        conflict = _arm(free) < dmin
+    conflict, reach = None, None
+    free, kept = logs.get("two-iiwa-lambda0"), logs.get("two-iiwa")
+    if free is not None and free.steps.height and kept is not None:
+        c = kept.meta.get("config", {})
+        reach = hold_off(float(c.get("lambda", 0.0)), float(c.get("beta", 1.0)),
+                         float(c.get("dmin", 0.02)))  # fmt: skip
+        conflict = _arm(free) < reach
     rows = []
     for name, log in logs.items():
         row: dict[str, Any] = {"run": name, **dict.fromkeys(ARM_COLUMNS)}
@@ -88,6 +103,7 @@ def arm_rows(logs: Mapping[str, Any]) -> list[dict[str, Any]]:
                 outside, inside = warm & ~conflict, warm & conflict
                 ts = float(t[1] - t[0]) if len(t) > 1 else 0.0
                 row["conflict_s"] = float(inside.sum() * ts)
+                row["conflict_d_m"] = reach
                 if outside.any():
                     within = (e[outside] <= BAND_M).mean(axis=0)
                     row["outside_tracked_fraction"] = float(within.min())
@@ -135,7 +151,8 @@ def _two_iiwa(table: pl.DataFrame) -> Claim:
             f"two-iiwa: outside the conflict windows (after {CONVERGE_WITHIN_S:g} s) each task is "
             f"in the 3 mm band {share} of the time (needed ≥ {100 * TRACKED_FRACTION_MIN:g} %); "
             f"given up inside them ({kept['conflict_s'] or 0:.1f} s, where the Lambda = 0 arms "
-            f"come within d_min): largest task error {_mm(kept['inside_error_max_m'])}"
+            f"come within {_mm(kept.get('conflict_d_m'))}, the distance BAORNN holds them "
+            f"apart at): largest task error {_mm(kept['inside_error_max_m'])}"
         )
     return Claim(
         "Two iiwas facing each other on overlapping circles: Lambda = 0 collides, BAORNN keeps "

@@ -8,5 +8,5 @@ robots:
   - name: right
     base: {position: [0, 1.1, 0], rpy: [0, 0, 3.141592653589793]}
 tasks:
-  - {ee_link: left/flange, traj: circle}
+  - {ee_link: left/flange, traj: paths/two-iiwa-left.yaml}
   - {ee_link: right/flange, traj: paths/two-iiwa-right.yaml}

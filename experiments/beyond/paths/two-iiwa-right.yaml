@@ -1,13 +1,13 @@
-# The right iiwa's path in the two-iiwa world: the paper's circle as that robot sees it from
-# its base (1.1 m from the left one's, facing it), half a turn behind the left one's. In the
-# world: centre 0.5 m from the left base, in a plane 0.1 m from the left circle's, the same
-# size, so the two overlap seen along y and the hands meet twice per turn (at mid-height).
-# Units: metres (world frame, the left robot's base at the origin) and seconds.
+# The right iiwa's path in the two-iiwa world (experiments/beyond/two-iiwa.yaml), world frame
+# (the left robot's base at the origin): the left path's circle moved 16 cm along +x and
+# 4 cm along +y (0.46 m from the right robot's base), 47.2° ahead of it; the hands meet once,
+# at t = 25 s (see two-iiwa-left.yaml). Each hand stays on its own side of the other's plane.
+# Units: metres and seconds.
 type: circle
 name: two-iiwa-right
-center: [0.0, 0.5, 0.5]
-axis_a: [-1.0, 0.0, 0.0]
+center: [0.08, 0.64, 0.5]
+axis_a: [1.0, 0.0, 0.0]
 axis_b: [0.0, 0.0, 1.0]
 radius: 0.2
 duration: 50.0
-phase: 3.141592653589793
+phase: -1.1592794807274085
