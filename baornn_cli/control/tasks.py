@@ -25,7 +25,6 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from baornn_cli.errors import ConfigError
 from baornn_cli.inputs.orientation import DEFAULT_ORIENTATION_WEIGHT, OrientationPath
@@ -125,6 +124,8 @@ def axis_angle(R: Sequence[float], axis: Sequence[float], toward: Sequence[float
 
 def flat_quaternions(R: np.ndarray) -> np.ndarray:
     """Unit quaternions ``[x, y, z, w]``, shape (N, 4), of rotations ``R``, (N, 9) or (N, 3, 3)."""
+    from scipy.spatial.transform import Rotation  # here: a position-only start needs no scipy
+
     return Rotation.from_matrix(np.asarray(R, float).reshape(-1, 3, 3)).as_quat()
 
 
@@ -142,6 +143,8 @@ def reference_frames(R_ee: np.ndarray, axis: np.ndarray, toward: np.ndarray) -> 
     Returns:
         Rotations, shape (N, 3, 3).
     """
+    from scipy.spatial.transform import Rotation
+
     a = np.asarray(R_ee, float) @ np.asarray(axis, float)
     c = np.cross(a, toward)
     s = np.linalg.norm(c, axis=1)

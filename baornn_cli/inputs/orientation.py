@@ -19,9 +19,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.spatial.transform import Rotation, RotationSpline, Slerp
+
+if TYPE_CHECKING:  # scipy is imported where used: a position-only start does not load it
+    from scipy.spatial.transform import Rotation
 
 __all__ = [
     "DEFAULT_ORIENTATION_WEIGHT",
@@ -69,6 +72,8 @@ class OrientationPath:
         ``axis`` kind: one representative of the targets, the shortest rotation taking
         ``axis`` to ``toward``.
         """
+        from scipy.spatial.transform import Rotation
+
         tt = np.clip(np.asarray(t, dtype=float).reshape(-1), 0.0, self.duration)
         if self.kind == "path":
             assert self.times is not None
@@ -100,6 +105,8 @@ class OrientationPath:
 
 def _align(a: np.ndarray, b: np.ndarray) -> Rotation:
     """The shortest rotation taking unit vector ``a`` to unit vector ``b``."""
+    from scipy.spatial.transform import Rotation
+
     c = np.cross(a, b)
     s, cos = float(np.linalg.norm(c)), float(a @ b)
     if s < 1e-12:
@@ -112,6 +119,8 @@ def _align(a: np.ndarray, b: np.ndarray) -> Rotation:
 
 def constant_path(quat: np.ndarray, duration: float) -> OrientationPath:
     """A constant orientation: unit quaternion ``[x, y, z, w]`` (checked by the parser)."""
+    from scipy.spatial.transform import Rotation
+
     return OrientationPath("constant", float(duration), interp=Rotation.from_quat(quat))
 
 
@@ -133,6 +142,8 @@ def waypoint_path(
         interpolation: ``"linear"`` or ``"cubic"``, as the positions.
         duration: The trajectory's duration [s].
     """
+    from scipy.spatial.transform import Rotation, RotationSpline, Slerp
+
     t = np.asarray(times, float).reshape(-1)
     r = Rotation.from_quat(np.asarray(quats, float).reshape(-1, 4))
     if len(t) == 1:

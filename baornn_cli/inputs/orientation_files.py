@@ -18,7 +18,6 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from baornn_cli.errors import InputError
 from baornn_cli.inputs.orientation import OrientationPath, axis_path, constant_path, waypoint_path
@@ -78,6 +77,8 @@ def rpy_quaternion(rpy: np.ndarray) -> np.ndarray:
 
     URDF's fixed-axis convention ``Rz(yaw) Ry(pitch) Rx(roll)``: scipy's extrinsic ``"xyz"``.
     """
+    from scipy.spatial.transform import Rotation  # here: a position-only start needs no scipy
+
     return Rotation.from_euler("xyz", np.asarray(rpy, float)).as_quat()
 
 

@@ -180,7 +180,8 @@ def _write_topics(bag: BagWriter, log: RunLog, side: FoxgloveSide, rate_hz: floa
                       "velocity": qdot[i].tolist(), "effort": []}, ns)  # fmt: skip
     _write_reference(bag, steps, rows, stamps, parent)
     for name in METRIC_FIELDS:
-        if name in steps.columns and steps[name].null_count() == 0:
+        col = steps[name] if name in steps.columns else None
+        if col is not None and col.null_count() == 0 and not col.is_nan().any():
             write = bag.topic(f"/baornn/{name}", "std_msgs/Float64")
             values = steps[name].to_numpy()
             for i, ns in zip(rows.tolist(), stamps, strict=True):

@@ -39,7 +39,7 @@ from baornn_cli.robot.several_ee import compile_several
 from baornn_cli.robot.srdf import find_srdf, read_srdf
 from baornn_cli.robot.urdf import read_urdf
 
-__all__ = ["Assembly", "assemble", "is_multi"]
+__all__ = ["Assembly", "assemble", "is_multi", "load_own_robot"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -178,16 +178,7 @@ def _single(config: RunConfig) -> Assembly:
             raise _missing(f"{config.origin('tasks')}[{i}].ee_link", task.ee_link, names)
     links = [t.ee_link for t in config.tasks]
     if len(links) == 1:
-        robot = load_robot(
-            config.urdf,
-            links[0],
-            config.package_paths,
-            config.ee_offset,
-            srdf=config.srdf,
-            group=config.group,
-            state=config.state,
-            discover_srdf=config.find_srdf,
-        )
+        robot = load_own_robot(config, links[0])
         traj = load_trajectory(config.tasks[0].traj)
         check_reach(traj, robot.shoulder, robot.reach, traj.source or config.tasks[0].traj)
     else:
@@ -199,6 +190,20 @@ def _single(config: RunConfig) -> Assembly:
     )
     _check_tasks(config, tasks)
     return Assembly(robot, tasks, ("given",) * len(tasks), TaskPaths(tasks), config)
+
+
+def load_own_robot(config: RunConfig, ee_link: str | None) -> Robot:
+    """The run's own robot (``urdf``, its SRDF keys, ``ee_offset``) with ``ee_link``."""
+    return load_robot(
+        config.urdf,
+        ee_link,
+        config.package_paths,
+        config.ee_offset,
+        srdf=config.srdf,
+        group=config.group,
+        state=config.state,
+        discover_srdf=config.find_srdf,
+    )
 
 
 def _srdf_pairs(robot: Robot, config: RunConfig) -> Robot:

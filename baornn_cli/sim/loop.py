@@ -30,11 +30,10 @@ from baornn_cli.inputs.reach import check_reach, check_workspace
 from baornn_cli.inputs.resources import foreign_robot_scene
 from baornn_cli.inputs.scene import Scene, load_scene
 from baornn_cli.inputs.trajectory import Trajectory, load_trajectory
-from baornn_cli.robot.loader import load_robot
 from baornn_cli.robot.model import Robot
 from baornn_cli.robot.workspace import workspace
 from baornn_cli.sim.arms_checks import check_arms_start
-from baornn_cli.sim.assembly import assemble, is_multi
+from baornn_cli.sim.assembly import assemble, is_multi, load_own_robot
 from baornn_cli.sim.checks import check_start, start_configuration, unit_warnings
 from baornn_cli.sim.runstats import RunStats
 
@@ -164,16 +163,7 @@ def prepare(config: RunConfig) -> Experiment:
     if asm is not None:  # several robots or tasks: composed, each task's path checked
         robot, config = asm.robot, asm.config
     else:
-        robot = load_robot(
-            config.urdf,
-            config.ee_link,
-            config.package_paths,
-            config.ee_offset,
-            srdf=config.srdf,
-            group=config.group,
-            state=config.state,
-            discover_srdf=config.find_srdf,
-        )
+        robot = load_own_robot(config, config.ee_link)
     scene = load_scene(config.scene)
     engine = make_engine(config.engine, robot, scene, self_collision=config.self_collision)
     if asm is not None:
