@@ -13,7 +13,8 @@ accepted, then steady tracking), defaults otherwise, on five worlds:
   circle's plane: obstacle poses set every step);
 - ``self-collision``: the default world with ``self_collision: true`` (21 self pairs);
 - ``two iiwas``: two iiwa 14s on ``experiments/beyond/two-iiwa.yaml``'s bases (facing each
-  other, 1.1 m apart), each on the paper's circle in its own base frame, the rock (16 link–rock and 63 arm–arm pairs, 14 joints);
+  other, 1.1 m apart), each on the paper's circle in its own base frame, the rock (16
+  link–rock and 63 arm–arm pairs, 14 joints);
   its mean is also given relative to the default world's (as ``many links``').
 - ``many links``: PAL's TIAGo (``tests/data/robots/tiago``: 61 collision links, torso, arm
   and a five-finger hand held by the palm rule) on a 4 cm circle around its palm with a 3 cm
