@@ -67,6 +67,7 @@ nav:
       - MoveIt SRDF, hands and grippers: srdf.md
       - Joint velocity and acceleration limits: limits.md
       - Tool orientation: orientation.md
+      - Two arms: two-arms.md
       - Worlds beyond the paper: beyond.md
       - The run log and Foxglove: runlog.md
       - Reports: reports.md

@@ -17,6 +17,8 @@ The claims:
    with it they stay ``>= dself_min`` apart (self distances measured alike for both runs,
    :func:`~baornn_cli.analysis.beyond_data.self_distance_series`).
 5. Motion a real arm can execute: :mod:`~baornn_cli.analysis.beyond_limits`.
+5. and 6. Two arms: two iiwas facing each other on overlapping circles, and one dual-arm
+   URDF with a shared waist (:mod:`baornn_cli.analysis.beyond_arms`).
 
 "Tracked" is the paper pack's criterion (:mod:`baornn_cli.analysis.paper`): the error settles
 in the report's 3 mm band within :data:`~baornn_cli.analysis.paper.CONVERGE_WITHIN_S` and its
@@ -31,6 +33,7 @@ from typing import Any
 
 import polars as pl
 
+from baornn_cli.analysis.beyond_arms import ARM_RUNS, arm_claims
 from baornn_cli.analysis.paper import (
     CONVERGE_WITHIN_S,
     STEADY_RMS_MAX_M,
@@ -74,6 +77,7 @@ RUNS: dict[str, str] = {
     "limits-accel": "default scene, circle, velocity limits and a 50 rad/s² acceleration limit",
     "down-circle": "circle with the tool held down (a constant orientation), BAORNN",
     "down-circle-lambda0": "circle with the tool held down, Lambda = 0, constraint off",
+    **ARM_RUNS,
 }
 """The runs of ``make beyond`` by name (config stem) and what each is (the tool-down claim's
 verdict: :mod:`~baornn_cli.analysis.beyond_orientation`)."""
@@ -314,4 +318,5 @@ def check_claims(table: pl.DataFrame, obstacles: pl.DataFrame) -> list[Claim]:
         obstacles: Per-obstacle minimum distances, long format: ``run``, ``obstacle``,
             ``min_distance_m``, ``t_s``, ``link``.
     """
-    return [_ball(table, obstacles), _arch(table), _two(table, obstacles), _fold(table)]
+    claims = [_ball(table, obstacles), _arch(table), _two(table, obstacles), _fold(table)]
+    return claims + arm_claims(table)

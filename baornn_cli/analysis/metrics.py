@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import polars as pl
 
+from baornn_cli.analysis.arm_metrics import arm_metrics, task_count, task_metrics
 from baornn_cli.analysis.motion import motion_metrics
 from baornn_cli.analysis.orientation_metrics import DEFAULT_SETTLE_TOL_DEG
 from baornn_cli.analysis.per_run import (
@@ -28,7 +29,7 @@ from baornn_cli.analysis.per_run import (
     run_metrics,
     tracking_metrics,
 )
-from baornn_cli.analysis.report_keys import JSON_KEYS
+from baornn_cli.analysis.report_keys import JSON_KEYS, task_columns
 from baornn_cli.analysis.steps import (
     RunLogLike,
     episodes,
@@ -76,6 +77,8 @@ def run_row(
     row.update(tracking_metrics(log, settle_tol, settle_tol_deg))
     row.update(distance_metrics(log))
     row.update(motion_metrics(log))
+    row.update(arm_metrics(log, row.get("d_min")))
+    row.update(task_metrics(log, settle_tol))
     return row
 
 
@@ -85,12 +88,16 @@ def report_table(
     settle_tol: float = DEFAULT_SETTLE_TOL,
     settle_tol_deg: float = DEFAULT_SETTLE_TOL_DEG,
 ) -> pl.DataFrame:
-    """Return one row per run with every metric (columns: ``JSON_KEYS``)."""
+    """Return one row per run with every metric.
+
+    Columns: ``JSON_KEYS``, then the per-task ``TASK_KEYS`` of the most tasks a log has.
+    """
     rows = [
         run_row(log, name, settle_tol, settle_tol_deg)
         for log, name in zip(logs, names, strict=True)
     ]
     schema = {k: spec[0] for k, spec in JSON_KEYS.items()}
+    schema.update(task_columns(max((task_count(log) for log in logs), default=0)))
     return pl.DataFrame(rows, schema=schema, orient="row")
 
 

@@ -14,13 +14,14 @@ from typing import Any
 
 import polars as pl
 
-from baornn_cli.analysis.report_keys import JSON_KEYS
+from baornn_cli.analysis.report_keys import key_spec
 
 __all__ = ["markdown_table", "render_text"]
 
 _SECTIONS = (
     ("tracking", "Tracking error"),
     ("orientation", "Orientation error"),  # shown only for runs with an orientation task
+    ("tasks", "Tracking error per task"),
     ("distance", "Clearance and joint limits"),
     ("motion", "Joint motion (against the URDF's velocity limits)"),
     ("run", "Run"),
@@ -36,7 +37,7 @@ def markdown_table(header: Sequence[str], rows: Sequence[Sequence[str]]) -> str:
 
 def _label(key: str) -> str:
     """Return a display label with the display unit (lengths are shown in mm)."""
-    unit = JSON_KEYS[key][1] if key in JSON_KEYS else ""
+    unit = (key_spec(key) or ("", ""))[1]
     for unit_suffix in ("_rad_s3", "_rad_s2", "_rad_s"):  # joint rates: the unit is shown
         key = key.removesuffix(unit_suffix)
     base = key.removesuffix("_m").removesuffix("_s").removesuffix("_deg").replace("_", " ")
@@ -49,7 +50,7 @@ def _fmt(key: str, v: Any) -> str:
     if v is None or (isinstance(v, float) and math.isnan(v)):
         return "—"
     if isinstance(v, float):
-        if JSON_KEYS.get(key, ("", ""))[1] == "m":
+        if (key_spec(key) or ("", ""))[1] == "m":
             v *= 1e3
         return f"{v:.0f}" if abs(v) >= 1e4 else f"{v:.4g}"
     return str(v)
@@ -57,9 +58,7 @@ def _fmt(key: str, v: Any) -> str:
 
 def _rows_for(table: pl.DataFrame, section: str | None) -> list[tuple[str, list[str]]]:
     """Return (label, cells per run) for the keys of ``section`` (None: all columns)."""
-    keys = [
-        k for k in table.columns if section is None or JSON_KEYS.get(k, ("",) * 3)[2] == section
-    ]
+    keys = [k for k in table.columns if section is None or (key_spec(k) or ("",) * 3)[2] == section]
     out: list[tuple[str, list[str]]] = []
     for k in keys:
         if k == "run":
@@ -114,6 +113,7 @@ def render_text(
             for s, title in _SECTIONS
             if s != "orientation" or table["settle_tol_deg"].is_not_null().any()
         ]
+        sections = [(title, rows) for title, rows in sections if rows]  # no tasks: no block
         if links.height:
             runs = list(table["run"])
             by_link: dict[str, list[str]] = {}

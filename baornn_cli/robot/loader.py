@@ -139,6 +139,7 @@ def compile_robot(
         spec: The parsed URDF.
         ee_link: End-effector link; None: the SRDF group's, else :func:`choose_ee`.
         package_paths: Extra directories searched for ``package://`` meshes.
+        ee_offset: A tool point and frame in the end-effector link (see :func:`load_robot`).
         semantics: The SRDF group to control (:func:`~baornn_cli.robot.semantics.resolve`):
             its joints upstream of the end effector are controlled, every other actuated
             joint is held (at its state value, else 0 clipped into its limits), its state

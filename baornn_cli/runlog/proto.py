@@ -37,6 +37,14 @@ them [rad] (for an ``axis`` target: between the axes; the reference frame is the
 effector's turned the least onto the target). All three are written only by a run whose
 trajectory has an orientation; position-only logs have none of them.
 
+Runs of several robots or tasks add, after these (absent otherwise)::
+
+    20 arm_distance double [m]: the arm–arm minimum (runs of several robots)
+    21 task_x_ref packed (3 T)   22 task_x_ee packed (3 T)   23 task_error packed (T)
+
+the per-task fields of runs of several tasks, task after task (``x_ref``, ``x_ee`` are
+then the first task's and ``error`` their sum, the objective's tracking term).
+
 Only this module, the step codec (:mod:`~baornn_cli.runlog.step_encode`,
 :mod:`~baornn_cli.runlog.step_decode`) and the recorder modules touch protobuf types.
 """
@@ -76,6 +84,10 @@ STEP_FIELDS: tuple[tuple[str, int, int, bool], ...] = (
     ("x_ref_quat", 17, _D.TYPE_DOUBLE, True),
     ("x_ee_quat", 18, _D.TYPE_DOUBLE, True),
     ("orientation_error", 19, _D.TYPE_DOUBLE, False),
+    ("arm_distance", 20, _D.TYPE_DOUBLE, False),
+    ("task_x_ref", 21, _D.TYPE_DOUBLE, True),
+    ("task_x_ee", 22, _D.TYPE_DOUBLE, True),
+    ("task_error", 23, _D.TYPE_DOUBLE, True),
 )
 
 

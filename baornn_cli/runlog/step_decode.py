@@ -13,26 +13,31 @@ from typing import Any
 
 import numpy as np
 
-from baornn_cli.runlog.proto import STEP_FIELDS, step_message_class
+from baornn_cli.runlog.proto import step_message_class
 from baornn_cli.runlog.step_encode import packed_len
 
 __all__ = ["decode_steps"]
 
 
-#: The orientation fields' layout (two-byte tags), after the body in a run with orientation.
-_ORIENTATION: tuple[tuple[str, tuple[int, int], int], ...] = (
-    ("x_ref_quat", (0x8A, 0x01), 4), ("x_ee_quat", (0x92, 0x01), 4),
-    ("orientation_error", (0x99, 0x01), 0),
-)  # fmt: skip
+#: Fields after ``self_distance``, each written only when used: 16 ``qdot`` (velocity limits
+#: on), 17-19 the orientation (a run with an orientation task), 20-23 several robots or tasks.
+TAIL_FIELDS = ("arm_distance", "task_x_ref", "task_x_ee", "task_error")
 
 
 def _body_dtype(
-    n_joints: int, n_links: int, n_obstacles: int, qdot: bool = False, oriented: bool = False
+    n_joints: int,
+    n_links: int,
+    n_obstacles: int,
+    qdot: bool = False,
+    oriented: bool = False,
+    arm: bool = False,
+    n_tasks: int = 0,
 ) -> tuple[np.dtype, dict[str, int]]:
     """Return the packed dtype of a :class:`StepEncoder` body and its expected tag bytes.
 
-    ``qdot``: the body ends with field 16 (two tag bytes), as with velocity limits on;
-    ``oriented``: then come the orientation fields 17-19 (a run with an orientation task).
+    ``qdot``: field 16 follows (velocity limits on); ``oriented``: fields 17-19 (an orientation
+    task); ``arm`` and ``n_tasks``: fields 20-23 of a run of several robots or tasks
+    (:func:`~baornn_cli.runlog.arm_fields.encode_tail`). Two-byte tags are read as ``<u2``.
     """
     lq = "u1" if 8 * n_joints < 0x80 else "<u2"
     ll = "u1" if 8 * n_links < 0x80 else "<u2"
@@ -51,8 +56,21 @@ def _body_dtype(
         ("link_distances", 0x42, (ll, len_l, n_links)), ("objective", 0x49, None),
         ("accepted", 0x50, "bool"), ("antenna_length", 0x59, None), ("step_size", 0x61, None),
         ("compute_us", 0x69, None), *obst, ("self_distance", 0x79, None),
-        *((("qdot", 0x0182, (lq, len_q, n_joints)),) if qdot else ()),
     )  # fmt: skip
+    if qdot:
+        layout += (("qdot", 0x0182, (lq, len_q, n_joints)),)
+    if oriented:
+        layout += (("x_ref_quat", 0x018A, ("u1", 32, 4)), ("x_ee_quat", 0x0192, ("u1", 32, 4)),
+                   ("orientation_error", 0x0199, None))  # fmt: skip
+    if arm:
+        layout += (("arm_distance", 0x01A1, None),)
+    if n_tasks:
+        _, len_x = packed_len(24 * n_tasks)
+        _, len_e = packed_len(8 * n_tasks)
+        lx = "u1" if 24 * n_tasks < 0x80 else "<u2"
+        layout += (("task_x_ref", 0x01AA, (lx, len_x, 3 * n_tasks)),
+                   ("task_x_ee", 0x01B2, (lx, len_x, 3 * n_tasks)),
+                   ("task_error", 0x01BA, ("u1", len_e, n_tasks)))  # fmt: skip
     for name, tag, kind in layout:
         fields.append((f"tag_{name}", "u1" if tag < 0x100 else "<u2"))
         tags[f"tag_{name}"] = tag
@@ -65,30 +83,18 @@ def _body_dtype(
             fields.append((f"len_{name}", code))
             tags[f"len_{name}"] = value
             fields.append((name, "<f8", (n,)))
-    for field, (tag1, tag2), width in _ORIENTATION if oriented else ():
-        fields += [(f"tag_{field}", "u1"), (f"tag2_{field}", "u1")]
-        tags[f"tag_{field}"], tags[f"tag2_{field}"] = tag1, tag2
-        if width:
-            fields += [(f"len_{field}", "u1"), (field, "<f8", (width,))]
-            tags[f"len_{field}"] = 8 * width
-        else:
-            fields.append((field, "<f8"))
     return np.dtype(fields), tags
 
 
 def _decode_fixed(
-    payloads: list[bytes],
-    n_joints: int,
-    n_links: int,
-    n_obstacles: int,
-    qdot: bool = False,
-    oriented: bool = False,
+    payloads: list[bytes], n_joints: int, n_links: int, n_obstacles: int, *layout: Any
 ) -> dict[str, np.ndarray] | None:
     """Vectorised decode of payloads in exactly the :class:`StepEncoder` layout, else None.
 
-    ``qdot``, ``oriented``: whether each payload carries field 16, and fields 17-19.
+    ``layout``: ``qdot, oriented, arm, n_tasks`` of :func:`_body_dtype`.
     """
-    dtype, tags = _body_dtype(n_joints, n_links, n_obstacles, qdot, oriented)
+    qdot, oriented, arm, n_tasks = layout
+    dtype, tags = _body_dtype(n_joints, n_links, n_obstacles, *layout)
     n = len(payloads)
     lengths = np.fromiter(map(len, payloads), np.int64, n)
     rows = np.empty(n, dtype)
@@ -113,8 +119,9 @@ def _decode_fixed(
             return None
     if (rows["accepted"] > 1).any():
         return None
-    names = [f for f, *_ in STEP_FIELDS[1:] if f in (dtype.names or ())]
+    names = [f for f in dtype.names or () if not f.startswith(("tag_", "len_"))]
     cols = {name: np.ascontiguousarray(rows[name]) for name in names}
+    _absent_tail(cols, n, arm, n_tasks)
     if not n_obstacles:
         cols["obstacle_distances"] = np.zeros((n, 0))
     if not qdot:
@@ -132,8 +139,22 @@ def _no_orientation(n: int) -> dict[str, np.ndarray]:
             "orientation_error": np.full(n, math.nan)}  # fmt: skip
 
 
+def _absent_tail(cols: dict[str, np.ndarray], n: int, arm: bool, n_tasks: int) -> None:
+    """The tail fields a log does not have: NaN ``arm_distance``, empty task fields."""
+    if not arm:
+        cols["arm_distance"] = np.full(n, math.nan)
+    if not n_tasks:
+        for name in TAIL_FIELDS[1:]:
+            cols[name] = np.zeros((n, 0))
+
+
 def decode_steps(
-    payloads: list[bytes], n_joints: int, n_links: int, n_obstacles: int = 0
+    payloads: list[bytes],
+    n_joints: int,
+    n_links: int,
+    n_obstacles: int = 0,
+    arm: bool = False,
+    n_tasks: int = 0,
 ) -> dict[str, np.ndarray]:
     """Decode ``baornn.Step`` payloads into column arrays.
 
@@ -147,6 +168,8 @@ def decode_steps(
         n_joints: Expected m; a message with another length raises ``ValueError``.
         n_links: Expected L; likewise.
         n_obstacles: Expected O; likewise (0 also for logs from before the field).
+        arm: Whether the messages carry ``arm_distance`` (runs of several robots).
+        n_tasks: T of the per-task fields (0: none, a run of one task).
 
     Returns:
         Columns by field name: scalars shape (N,), ``q`` (N, m), ``x_ref``/``x_ee``
@@ -154,14 +177,16 @@ def decode_steps(
         where every message has it, else (N, 0);
         ``self_distance`` NaN where a message has none (a log from before the field);
         ``x_ref_quat``/``x_ee_quat`` (N, 4) and ``orientation_error`` (N,) in a run with an
-        orientation task, else (N, 0) and NaN.
+        orientation task, else (N, 0) and NaN; ``arm_distance`` NaN and ``task_x_ref``,
+        ``task_x_ee`` (N, 3 T), ``task_error`` (N, T) with T = 0 in a run of one robot and task.
 
     """
     # Field 16 is written with velocity limits on (the default), 17-19 with an orientation.
     for with_qdot, oriented in ((True, False), (False, False), (True, True), (False, True)):
         if not payloads:
             break
-        fast = _decode_fixed(payloads, n_joints, n_links, n_obstacles, with_qdot, oriented)
+        layout = (with_qdot, oriented, arm, n_tasks)
+        fast = _decode_fixed(payloads, n_joints, n_links, n_obstacles, *layout)
         if fast is not None:
             return fast
     cls = step_message_class()
@@ -174,6 +199,10 @@ def decode_steps(
         "x_ee": np.empty((n, 3)),
         "link_distances": np.empty((n, n_links)),
         "obstacle_distances": np.empty((n, n_obstacles)),
+        "arm_distance": np.full(n, math.nan),
+        "task_x_ref": np.empty((n, 3 * n_tasks)),
+        "task_x_ee": np.empty((n, 3 * n_tasks)),
+        "task_error": np.empty((n, n_tasks)),
     }
     scalars = ("t", "error", "min_distance", "objective", "antenna_length", "step_size",
                "compute_us", "self_distance")  # fmt: skip
@@ -200,6 +229,11 @@ def decode_steps(
         qdot.append(msg.qdot)
         if msg.HasField("orientation_error"):
             quats.append((msg.x_ref_quat, msg.x_ee_quat, msg.orientation_error))
+        if arm and msg.HasField("arm_distance"):
+            cols["arm_distance"][i] = msg.arm_distance
+        if n_tasks:
+            cols["task_x_ref"][i], cols["task_x_ee"][i] = msg.task_x_ref, msg.task_x_ee
+            cols["task_error"][i] = msg.task_error
     whole = bool(qdot) and all(len(v) == n_joints for v in qdot)
     cols["qdot"] = np.array(qdot, dtype=float) if whole else np.zeros((n, 0))
     for j, name in enumerate(scalars):

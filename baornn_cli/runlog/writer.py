@@ -49,6 +49,7 @@ from foxglove.messages import FrameTransforms, SceneUpdate
 
 from baornn_cli import __version__
 from baornn_cli.errors import OutputExistsError
+from baornn_cli.runlog.arm_fields import encode_tail
 from baornn_cli.runlog.foxwire import TfEncoder
 from baornn_cli.runlog.outfile import GuardedFile, write_failure
 from baornn_cli.runlog.proto import (
@@ -234,6 +235,8 @@ class Recorder:
         obstacle_distances: np.ndarray | None = None,
         self_distance: float = math.inf,
         obstacle_transforms: np.ndarray | None = None,
+        arm_distance: float | None = None,
+        tasks: tuple[Sequence[float], Sequence[float]] | None = None,
     ) -> None:
         """Record control step ``step`` (state after the step) at sim time ``t`` [s].
 
@@ -264,6 +267,10 @@ class Recorder:
             self_distance: Minimum over the self pairs [m]; +inf with self-collision off.
             obstacle_transforms: The same for ``static.moving_obstacles``, shape (M, 7),
                 with ``transforms``; None writes no obstacle frame.
+            arm_distance: The arm–arm minimum [m] of a run of several robots; None: not
+                written (:mod:`baornn_cli.runlog.arm_fields`).
+            tasks: Every task's reference and end effector (``3 T`` floats each) of a run
+                of several tasks; None: not written.
 
         """
         enc = self._encoder
@@ -282,6 +289,8 @@ class Recorder:
         if self._orientation_tail:
             msg += self._orientation_tail
             self._orientation_tail = b""
+        if arm_distance is not None or tasks is not None:
+            msg += encode_tail(arm_distance, tasks)
         self._log_step(msg, ns)
         self.steps += 1
         if transforms is not None and self.frame_due(t):

@@ -13,7 +13,7 @@ import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 
@@ -22,6 +22,7 @@ from baornn_cli.control.limits import Limits, StepLimiter, applies_limits
 from baornn_cli.control.objective import Objective, ObjectiveParams
 from baornn_cli.control.oriented import OrientedObjective, make_objective
 from baornn_cli.control.registry import check_controller, make_controller
+from baornn_cli.control.task_set import TaskObjective
 from baornn_cli.control.tasks import Task
 from baornn_cli.geometry.engine import Engine, pose_transforms
 from baornn_cli.geometry.engines import make_engine
@@ -30,9 +31,10 @@ from baornn_cli.inputs.reach import check_reach, check_workspace
 from baornn_cli.inputs.resources import foreign_robot_scene
 from baornn_cli.inputs.scene import Scene, load_scene
 from baornn_cli.inputs.trajectory import Trajectory, load_trajectory
-from baornn_cli.robot.loader import load_robot
 from baornn_cli.robot.model import Robot
 from baornn_cli.robot.workspace import workspace
+from baornn_cli.sim.arms_checks import check_arms_start
+from baornn_cli.sim.assembly import assemble, is_multi, load_own_robot
 from baornn_cli.sim.checks import check_start, start_configuration, unit_warnings
 from baornn_cli.sim.limit_checks import check_limits, limit_step
 from baornn_cli.sim.motion_stats import MotionStats
@@ -72,8 +74,14 @@ class StepSink(Protocol):
         obstacle_distances: np.ndarray | None = None,
         self_distance: float = math.inf,
         obstacle_transforms: np.ndarray | None = None,
+        arm_distance: float | None = None,
+        tasks: tuple[Sequence[float], Sequence[float]] | None = None,
     ) -> None:
         """Record one control step (fields as in the ``/baornn/step`` message).
+
+        ``x_ref`` and ``x_ee`` are the first task's; a run of several robots also gives the
+        arm–arm minimum ``arm_distance``, one of several tasks every task's reference and
+        end effector as ``tasks`` (``3 T`` floats each); None: not written.
 
         ``transforms``: the robot frames' :meth:`Engine.transforms` (F, 7) on a frame step,
         else None; ``obstacle_transforms``: the moving obstacles' (``Scene.moving`` order),
@@ -119,6 +127,8 @@ class Experiment:
         times: Control-step times ``t_k = k * Ts`` [s], shape (K,).
         warnings: Things the user should know before the run starts (one line each, no
             "warning:" prefix): the run goes ahead; the command line prints them.
+        task_set: The tasks of a run of several end effectors (``trajectory`` then samples
+            them all, :class:`~baornn_cli.control.task_set.TaskPaths`); empty for one.
     """
 
     config: RunConfig
@@ -129,20 +139,25 @@ class Experiment:
     q0: np.ndarray
     times: np.ndarray
     warnings: tuple[str, ...] = ()
+    task_set: tuple[Task, ...] = ()
 
     @property
     def tasks(self) -> tuple[Task, ...]:
-        """What the objective tracks: one task, the trajectory of the robot's end effector."""
+        """What the objective tracks: :attr:`task_set`, else one task (the end effector's)."""
+        if self.task_set:
+            return self.task_set
         c = self.config
         offset = c.ee_offset if c.ee_offset is not None else (0.0,) * 6
         return (Task(self.trajectory, self.robot.ee_link, c.orientation_weight, offset),)
 
     def objective(self) -> Objective:
-        """The objective of this experiment: its engine, weights and tasks."""
+        """The objective of this experiment: its engine, weights and tasks (summed)."""
         p, c = self.config.params, self.config
         params = ObjectiveParams(
             p.Lambda, p.beta, p.dmin, p.dmin_constraint, c.self_collision, c.dself_min
         )
+        if self.task_set:  # several end effectors: the tracking terms summed
+            return TaskObjective(self.engine, params, self.task_set)
         return make_objective(self.engine, params, self.tasks)
 
     def limits(self) -> Limits:
@@ -166,22 +181,20 @@ def prepare(config: RunConfig) -> Experiment:
     """
     entry = check_controller(config)  # names the key or flag that set a bad controller or gain
     warnings: list[str] = []  # checks that do not stop the run append one line each
-    robot = load_robot(
-        config.urdf,
-        config.ee_link,
-        config.package_paths,
-        srdf=config.srdf,
-        group=config.group,
-        state=config.state,
-        discover_srdf=config.find_srdf,
-        ee_offset=config.ee_offset,
-    )
+    asm = assemble(config) if is_multi(config) else None
+    if asm is not None:  # several robots or tasks: composed, each task's path checked
+        robot, config = asm.robot, asm.config
+    else:
+        robot = load_own_robot(config, config.ee_link)
     warnings += check_limits(config, robot, entry.applies_limits)
     scene = load_scene(config.scene)
     engine = make_engine(config.engine, robot, scene, self_collision=config.self_collision)
-    trajectory = load_trajectory(config.traj)
+    if asm is not None:
+        trajectory: Trajectory = asm.paths if len(asm.tasks) > 1 else asm.tasks[0].trajectory  # type: ignore[assignment]
+    else:
+        trajectory = load_trajectory(config.traj)
+        check_reach(trajectory, robot.shoulder, robot.reach, trajectory.source or config.traj)
     label = trajectory.source or config.traj
-    check_reach(trajectory, robot.shoulder, robot.reach, label)
     warnings += [f"{robot.urdf_path}: {w}" for w in robot.warnings]
     foreign = foreign_robot_scene(config.urdf, config.scene)
     if foreign is not None:
@@ -189,15 +202,17 @@ def prepare(config: RunConfig) -> Experiment:
     q0, start_warnings = start_configuration(config, robot)
     warnings += start_warnings
     duration = trajectory.duration if config.duration is None else config.duration
-    ws = workspace(robot)
+    ws = workspace(robot) if asm is None else None
     far = None if ws is None else check_workspace(trajectory, ws, duration, label)
     if far is not None:
         warnings.append(far)
     n_steps = math.floor(duration / config.ts + 1e-9) + 1
     times = np.arange(n_steps) * config.ts
     warnings += unit_warnings(config, robot, trajectory)
-    exp = Experiment(config, robot, scene, engine, trajectory, q0, times, tuple(warnings))
+    task_set = asm.tasks if asm is not None and len(asm.tasks) > 1 else ()
+    exp = Experiment(config, robot, scene, engine, trajectory, q0, times, tuple(warnings), task_set)
     check_start(exp)
+    check_arms_start(exp)
     return exp
 
 
@@ -259,6 +274,11 @@ def simulate(
     moving = engine.moving  # obstacles at t_k: every step's distances are new
     shown = [j for j, o in enumerate(exp.scene.obstacles) if o.moving]  # their /tf frames
     self_on = exp.config.self_collision
+    tasks, arms = bool(exp.task_set), bool(engine.arm_pairs)
+    multi = tasks or arms  # writes the arm-arm and per-task step fields
+    extra: dict[str, Any] = {}
+    d_arm: float | None = None
+    moved_arm: np.ndarray | None = None
     if moving:
         engine.set_time(float(exp.times[0]) if total else 0.0)
     orient = (
@@ -309,6 +329,17 @@ def simulate(
             sink.write_orientation(*theta)
             stats.add_orientation(theta[2])
         q_rows[i] = q
+        if multi:  # several robots or tasks: the first task's fields, then everyone's
+            if d_arm is None or moved_arm is not q:
+                d_arm, moved_arm = engine.arm_distance(q), q
+            x_ee = state.x_ee
+            extra = {
+                "arm_distance": d_arm if arms else None,
+                "tasks": (x_ref, x_ee) if tasks else None,
+            }
+            x_ref, x_ee = x_ref_all[i, :3], x_ee[:3]
+        else:
+            x_ee = state.x_ee
         transforms = closest = obstacle_transforms = None
         if sink.frame_due(t):
             transforms = engine.transforms(q)
@@ -317,9 +348,9 @@ def simulate(
             if shown:
                 obstacle_transforms = pose_transforms(engine.obstacle_poses()[shown])
         sink.write_step(  # positional: 18 keyword arguments cost ~0.7 µs a call more
-            k, t, q, x_ref, state.x_ee, err, d_min, d_links, out.objective, out.accepted,
+            k, t, q, x_ref, x_ee, err, d_min, d_links, out.objective, out.accepted,
             out.antenna_length, out.step_size, compute_us, transforms, closest, d_obst, d_self,
-            obstacle_transforms,
+            obstacle_transforms, **extra,
         )  # fmt: skip
         stats.add(t, err, d_min, link, out.accepted, compute_us, d_self)
         if progress is not None and (k + 1) % progress_every == 0:

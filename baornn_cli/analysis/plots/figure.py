@@ -6,6 +6,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from baornn_cli.analysis.arm_metrics import task_count
 from baornn_cli.analysis.plots.legends import (
     _place_legend,
     _strip,
@@ -33,6 +34,7 @@ from baornn_cli.analysis.plots.style import (
     figure_style,
     parse_size,
 )
+from baornn_cli.analysis.plots.tasks import panel_task
 from baornn_cli.analysis.plots.timeplots import (
     _panel_b,
     _panel_c,
@@ -89,26 +91,32 @@ def _figure(
 
     pad = 1.0 / 72 * (4 if st.compact else 3)  # tick labels at the edges stay clear of it
     layout = ConstrainedLayoutEngine(w_pad=pad, h_pad=pad, wspace=0.03, hspace=0.02)
-    fig = Figure(figsize=st.size, dpi=st.dpi, layout=layout)
+    n_tasks = task_count(logs[0])  # several: rows of error panels, three a row, one per task
+    task_rows = -(-n_tasks // 3) if n_tasks > 1 else 0
+    size = (st.size[0], st.size[1] * (2 + task_rows) / 2)
+    fig = Figure(figsize=size, dpi=st.dpi, layout=layout)
     canvas = FigureCanvasAgg(fig)
-    # (f) below, full width; beside it on the right, for an oriented run, (g): a fourth row
-    # would leave the panels too short for their legends at paper sizes. A compact (column-wide)
-    # figure keeps the paper's panels (a)-(e) only: a third row leaves them no height there.
+    # (f) at the bottom, full width; beside it on the right, for an oriented run, (g): a row
+    # more would leave the panels too short for their legends at paper sizes. A compact
+    # (column-wide) figure keeps the paper's panels (a)-(e) only: a third row leaves them no
+    # height there. Several tasks: their error panels in rows above (f).
     oriented = has_orientation(logs) and not st.compact
-    grid = fig.add_gridspec(
-        2 if st.compact else 3, 3, height_ratios=(1.0, 1.0, 0.5)[: 3 - st.compact]
-    )
+    heights = (1.0, 1.0, *(1.0,) * task_rows, *(() if st.compact else (0.5,)))
+    grid = fig.add_gridspec(len(heights), 3, height_ratios=heights)
+    last = len(heights) - 1
     ax3 = fig.add_subplot(grid[0, 0], projection="3d")
     axes = [ax3] + [fig.add_subplot(grid[(i - 1) // 3, (i - 1) % 3]) for i in range(2, 7)]
+    for j in range(n_tasks if n_tasks > 1 else 0):
+        panel_task(fig.add_subplot(grid[2 + j // 3, j % 3]), logs[0], j, st)
     if oriented:
-        panel_g(fig.add_subplot(grid[2, 2]), logs, st)
+        panel_g(fig.add_subplot(grid[last, 2]), logs, st)
     handles, names = _panel_a(ax3, axes[1], logs[0], frames, st, obstacles)
     xyz = _panel_b(axes[2], logs[0], st)
     c_axes, joint_title, joints, joint_order = _panel_c(axes[3], logs[0], st)
     _panel_d(axes[4], logs, st)
     _panel_e(axes[5], logs, st)
     if not st.compact:  # after (c)'s twin axis: the panels keep their index
-        axes.append(fig.add_subplot(grid[2, :2] if oriented else grid[2, :]))
+        axes.append(fig.add_subplot(grid[last, :2] if oriented else grid[last, :]))
         panel_f(axes[6], logs[0], st, joint_order)
     if st.compact:  # no room in the panels: one legend for the figure
         for entries in (
