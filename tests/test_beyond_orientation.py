@@ -75,3 +75,14 @@ def test_hand_range_is_the_largest_turn_between_two_samples() -> None:
     q[t >= 15.0, 6] = np.linspace(0.0, 0.8, int((t >= 15.0).sum()))
     log = SimpleNamespace(steps=pl.DataFrame({"t": t, "q": q.tolist()}), meta={"config": {}})
     assert hand_range_deg(log, after_s=15.0, stride=1) == pytest.approx(np.degrees(0.8))
+
+
+def test_hand_range_is_none_for_runs_of_several_robots_or_tasks() -> None:
+    """The beyond table measures one hand's orientation range: a two-arm log (15 joints of a
+    composed robot) has no one frame to measure, and must not be read as the run's single
+    robot (whose chain has fewer joints)."""
+    q = np.zeros((3, 15))
+    steps = pl.DataFrame({"t": [0.0, 15.0, 30.0], "q": q.tolist()})
+    for key in ("robots", "tasks"):
+        log = SimpleNamespace(steps=steps, meta={"config": {key: [{"name": "a"}]}})
+        assert hand_range_deg(log) is None

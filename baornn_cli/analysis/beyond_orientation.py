@@ -46,16 +46,17 @@ def hand_range_deg(
 
     The frames come from the run's robot (its config: URDF, end effector, ``ee_offset``) at
     the logged ``q`` of every ``stride``-th step from ``after_s`` on and the last; the angle
-    between two unit quaternions is ``2 arccos |q_a . q_b|``. None for a run without steps.
+    between two unit quaternions is ``2 arccos |q_a . q_b|``. None for a run without steps,
+    and for a run of several robots or tasks (several hands: no one frame to measure).
     """
     from baornn_cli.robot.loader import load_robot_of
     from baornn_cli.runlog.runparams import run_config
 
     n = log.steps.height
-    if not n:
+    cfg = run_config(log.meta)
+    if not n or cfg.get("robots") or cfg.get("tasks"):
         return None
     start = int(np.searchsorted(log.steps["t"].to_numpy(), after_s - 1e-9))
-    cfg = run_config(log.meta)
     robot = load_robot_of(cfg)
     idx = np.unique(np.r_[np.arange(min(start, n - 1), n, max(1, stride)), n - 1])
     q = np.asarray(log.steps["q"].to_list(), dtype=float)[idx]

@@ -9,3 +9,6 @@ dmin: 0.02
 dmin_constraint: true
 duration: 30
 seed: 0
+# The setting this claim was stated and measured in (the paper's: no joint velocity limits;
+# claim 5 measures what the limits change).
+velocity_limits: false

@@ -14,3 +14,6 @@ q0: [0.0, -0.63, 0.89, -0.12, -1.37, 0.07, 0.32, 0.04, 0.59, 0.9, 0.17, -1.31, -
 tasks:
   - {ee_link: left_flange, traj: paths/dual-left.yaml}
   - {ee_link: right_flange, traj: paths/dual-right.yaml}
+# The setting this claim was stated and measured in (the paper's: no joint velocity limits;
+# claim 5 measures what the limits change).
+velocity_limits: false

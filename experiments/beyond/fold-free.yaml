@@ -5,3 +5,6 @@ traj: paths/fold.yaml
 scene: scenes/empty.yaml
 self_collision: false
 seed: 0
+# The setting this claim was stated and measured in (the paper's: no joint velocity limits;
+# claim 5 measures what the limits change).
+velocity_limits: false

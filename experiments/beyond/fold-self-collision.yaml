@@ -6,3 +6,6 @@ scene: scenes/empty.yaml
 self_collision: true
 dself_min: 0.005
 seed: 0
+# The setting this claim was stated and measured in (the paper's: no joint velocity limits;
+# claim 5 measures what the limits change).
+velocity_limits: false

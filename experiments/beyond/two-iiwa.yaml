@@ -14,3 +14,6 @@ robots:
 tasks:
   - {ee_link: left/flange, traj: paths/two-iiwa-left.yaml}
   - {ee_link: right/flange, traj: paths/two-iiwa-right.yaml}
+# The setting this claim was stated and measured in (the paper's: no joint velocity limits;
+# claim 5 measures what the limits change).
+velocity_limits: false

@@ -8,3 +8,6 @@ dmin: 0.02
 dmin_constraint: false
 duration: 30
 seed: 0
+# The setting this claim was stated and measured in (the paper's: no joint velocity limits;
+# claim 5 measures what the limits change).
+velocity_limits: false
