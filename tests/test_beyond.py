@@ -217,7 +217,7 @@ def test_claims_without_their_runs_are_not_tested() -> None:
 
 def test_cost_ratios_against_the_default_run() -> None:
     """Ratios of the unpreempted means to the default run; 1.5× for obstacle worlds, 2× with
-    self-collision; no default run: not tested."""
+    self-collision and for the two-arm worlds; no default run: not tested."""
     claim, cost = check_cost(_table())
     assert claim.verdict == REPRODUCED
     row = cost.filter(pl.col("run") == "fold-self-collision").row(0, named=True)
@@ -231,6 +231,10 @@ def test_cost_ratios_against_the_default_run() -> None:
     assert check_cost(self_ok)[0].verdict == REPRODUCED  # 1.96× ≤ 2×
     no_ref = _table().filter(pl.col("run") != DEFAULT_RUN)
     assert check_cost(no_ref)[0].verdict == NOT_TESTED
+    arms = _table(**{"two-iiwa": {"compute_us_mean_unpreempted": 53.0}})
+    claim, cost = check_cost(arms)  # two arms: 53 / 27 = 1.96 ≤ 2
+    assert claim.verdict == REPRODUCED
+    assert cost.filter(pl.col("run") == "two-iiwa")["limit"].item() == 2.0
 
 
 def test_every_pack_config_loads_and_prepares() -> None:

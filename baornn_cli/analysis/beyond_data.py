@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 import polars as pl
 
-from baornn_cli.analysis.beyond_arms import ARM_COLUMNS, arm_rows
+from baornn_cli.analysis.beyond_arms import ARM_COLUMNS, ARM_RUNS, arm_rows
 from baornn_cli.analysis.beyond_claims import BLOCKED_ERROR_MIN_M, DEFAULT_RUN, row_of
 from baornn_cli.analysis.beyond_orientation import hand_range_deg
 from baornn_cli.analysis.paper import CONVERGE_WITHIN_S, NOT_TESTED, Claim, verdict
@@ -39,6 +39,9 @@ COST_MAX_RATIO = 1.5
 """A beyond world's mean control step may cost at most this times the default scene's."""
 COST_MAX_RATIO_SELF = 2.0
 """... and at most this with self-collision on (21 more pairs on the iiwa)."""
+COST_MAX_RATIO_ARMS = 2.0
+"""... and at most this for the two-arm worlds (:data:`ARM_RUNS`: two 7-link arms, 49 and more
+arm–arm pairs, 14 or 15 joints)."""
 SELF_STRIDE = 10
 """Self distances are recomputed from the logged q on every this-many-th step (and the last)."""
 PREEMPTED_FACTOR = 10.0
@@ -52,7 +55,8 @@ def check_cost(table: pl.DataFrame) -> tuple[Claim, pl.DataFrame]:
 
     Every run but the reference is held to :data:`COST_MAX_RATIO` times the reference's mean
     ``compute_us`` without preempted steps (``compute_us_mean_unpreempted``, see
-    :data:`PREEMPTED_FACTOR`; :data:`COST_MAX_RATIO_SELF` with self-collision on).
+    :data:`PREEMPTED_FACTOR`; :data:`COST_MAX_RATIO_SELF` with self-collision on,
+    :data:`COST_MAX_RATIO_ARMS` for the two-arm worlds).
 
     Args:
         table: Needs ``run``, ``compute_us_mean``, ``compute_us_mean_unpreempted``,
@@ -69,13 +73,14 @@ def check_cost(table: pl.DataFrame) -> tuple[Claim, pl.DataFrame]:
               "ok": pl.Boolean}  # fmt: skip
     title = (
         f"Each world's mean control step ≤ {COST_MAX_RATIO:g}× the default scene's "
-        f"(self-collision ≤ {COST_MAX_RATIO_SELF:g}×)"
+        f"(self-collision ≤ {COST_MAX_RATIO_SELF:g}×, two arms ≤ {COST_MAX_RATIO_ARMS:g}×)"
     )
     if ref is None or not ref["compute_us_mean_unpreempted"]:
         return Claim(title, NOT_TESTED, (f"no {DEFAULT_RUN} run",)), pl.DataFrame(schema=schema)
     rows, ev, ok = [], [], []
     for r in table.filter(pl.col("run") != DEFAULT_RUN).iter_rows(named=True):
         limit = COST_MAX_RATIO_SELF if r["self_collision"] else COST_MAX_RATIO
+        limit = COST_MAX_RATIO_ARMS if r["run"] in ARM_RUNS else limit
         ratio = r["compute_us_mean_unpreempted"] / ref["compute_us_mean_unpreempted"]
         ratio_median = r["compute_us_median"] / ref["compute_us_median"]
         rows.append({"run": r["run"], "compute_us_mean": r["compute_us_mean"],
