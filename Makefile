@@ -40,7 +40,7 @@ lint: $(STAMP)  ## ruff + mypy
 	$(BIN)/ruff format --check baornn_cli tests scripts examples
 	$(BIN)/mypy
 
-bench: $(STAMP)  ## Control-loop benchmark: coal, coal+rec, fcl+rec, a plain loop on six worlds (~6 min)
+bench: $(STAMP)  ## Control-loop benchmark: coal, coal+rec, fcl+rec, with and without limits, a plain loop on eight worlds
 	$(BIN)/python scripts/bench.py
 
 $(DOCS_STAMP): $(STAMP)

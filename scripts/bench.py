@@ -1,10 +1,10 @@
-"""Control-loop benchmark: BAORNN step time on six worlds along the paper's circle.
+"""Control-loop benchmark: BAORNN step time on eight worlds along the paper's circle.
 
     .venv/bin/python scripts/bench.py [--steps N] [--fcl-steps N] [--repeats R] [--json]
 
 Every run is the first N control steps of ``baornn run --traj circle --lambda 0.005``
 (default 50,001: the whole 50 s path; about 3 s of convergence, where nearly every step is
-accepted, then steady tracking), defaults otherwise, on six worlds:
+accepted, then steady tracking), defaults otherwise, on eight worlds:
 
 - ``default``: the shipped iiwa14 and default scene;
 - ``two-obstacles``: the iiwa14 and ``tests/data/two_obstacles.yaml`` (a box and a sphere);
