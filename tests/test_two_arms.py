@@ -296,3 +296,21 @@ def test_srdf_disabled_pairs_leave_the_arm_pairs_of_one_urdf(tmp_path: Path) -> 
     with_srdf = pairs(srdf=str(srdf))
     assert ("left_link_7", "right_link_7") in without
     assert without - with_srdf == {("left_link_7", "right_link_7")}
+
+
+def test_task_panels_use_the_error_panels_log_axis_with_its_floor(tmp_path: Path) -> None:
+    """Each task's error panel is on panel (d)'s log axis, its norm the logged task error
+    floored at 0.01 mm (no symlog sliver that hides the settled errors)."""
+    from baornn_cli.analysis.plots import figure_runs
+    from baornn_cli.analysis.plots.timeplots import ERROR_FLOOR_MM
+    from baornn_cli.runlog.reader import read_run
+
+    log = read_run(run_two(tmp_path, "panels", duration=0.3))
+    fig = figure_runs([log], ["two"], size=(7.16, 4.0))
+    panels = [ax for ax in fig.axes if ax.get_title().startswith("task ")]
+    assert len(panels) == 2
+    want = np.array(log.steps["task_error"].to_list()) * 1e3
+    for j, ax in enumerate(panels):
+        assert ax.get_yscale() == "log"
+        (norm,) = [line for line in ax.get_lines() if line.get_label() == r"$\|e\|$"]
+        np.testing.assert_allclose(norm.get_ydata(), np.maximum(want[:, j], ERROR_FLOOR_MM))

@@ -16,16 +16,24 @@ _ARM_COLOR = "tab:purple"
 
 
 def panel_task(ax: Any, log: RunLogLike, j: int, st: FigStyle) -> None:
-    """Task ``j``'s error against time: its components and norm [mm] (symlog, as (d))."""
+    """Task ``j``'s error against time: its components' magnitudes and its norm [mm].
+
+    On panel (d)'s log axis with its floor, so settled errors a fraction of a mm apart read
+    apart.
+    """
+    # panel (d)'s module draws the arm-arm line of this one: imported here, not at the top
+    from baornn_cli.analysis.plots.timeplots import ERROR_FLOOR_MM, _log_error_axis
+
     n = _arr(log, "task_error").shape[1]
-    e = (_arr(log, "task_x_ref") - _arr(log, "task_x_ee")).reshape(-1, n, 3)[:, j] * _MM
+    e = np.abs(_arr(log, "task_x_ref") - _arr(log, "task_x_ee")).reshape(-1, n, 3)[:, j] * _MM
+    norm = _arr(log, "task_error")[:, j] * _MM
     t = _arr(log, "t")
     if not st.compact:
         for i, (axis, c) in enumerate(zip("xyz", _XYZ_COLORS, strict=True)):
-            _line(ax, t, e[:, i], color=c, lw=0.7 * st.lw, alpha=0.85, label=f"$e_{axis}$")
-    _line(ax, t, _arr(log, "task_error")[:, j] * _MM, color="k", label=r"$\|e\|$")
-    ax.set_yscale("symlog", linthresh=1.0)
-    ax.axhline(0.0, color="0.5", lw=0.5 * st.lw)
+            floor = np.maximum(e[:, i], ERROR_FLOOR_MM)
+            _line(ax, t, floor, color=c, lw=0.7 * st.lw, alpha=0.85, label=f"$|e_{axis}|$")
+    _line(ax, t, np.maximum(norm, ERROR_FLOOR_MM), color="k", label=r"$\|e\|$")
+    _log_error_axis(ax, np.concatenate([norm, e.ravel()] if not st.compact else [norm]), st)
     tasks = list(log.meta.get("tasks") or [])
     link = tasks[j]["ee_link"] if j < len(tasks) else f"task {j + 1}"
     ax.set(ylabel=f"error [{LENGTH_UNIT}]", title=f"task {j + 1} error: {link}")
