@@ -302,7 +302,7 @@ def test_task_panels_use_the_error_panels_log_axis_with_its_floor(tmp_path: Path
     """Each task's error panel is on panel (d)'s log axis, its norm the logged task error
     floored at 0.01 mm (no symlog sliver that hides the settled errors)."""
     from baornn_cli.analysis.plots import figure_runs
-    from baornn_cli.analysis.plots.timeplots import ERROR_FLOOR_MM
+    from baornn_cli.analysis.plots.logaxis import ERROR_FLOOR_MM
     from baornn_cli.runlog.reader import read_run
 
     log = read_run(run_two(tmp_path, "panels", duration=0.3))

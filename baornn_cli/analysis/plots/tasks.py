@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 
+from baornn_cli.analysis.plots.logaxis import ERROR_FLOOR_MM, _log_error_axis
 from baornn_cli.analysis.plots.series import _arr, _line, _time_axis
 from baornn_cli.analysis.plots.style import _MM, _XYZ_COLORS, LENGTH_UNIT, FigStyle
 from baornn_cli.analysis.steps import RunLogLike
@@ -21,9 +22,6 @@ def panel_task(ax: Any, log: RunLogLike, j: int, st: FigStyle) -> None:
     On panel (d)'s log axis with its floor, so settled errors a fraction of a mm apart read
     apart.
     """
-    # panel (d)'s module draws the arm-arm line of this one: imported here, not at the top
-    from baornn_cli.analysis.plots.timeplots import ERROR_FLOOR_MM, _log_error_axis
-
     n = _arr(log, "task_error").shape[1]
     e = np.abs(_arr(log, "task_x_ref") - _arr(log, "task_x_ee")).reshape(-1, n, 3)[:, j] * _MM
     norm = _arr(log, "task_error")[:, j] * _MM
