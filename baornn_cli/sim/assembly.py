@@ -33,7 +33,7 @@ from baornn_cli.inputs.resources import default_urdf
 from baornn_cli.inputs.robots import RobotEntry
 from baornn_cli.inputs.trajectory import load_trajectory
 from baornn_cli.robot.compose import compose_robots, load_parts
-from baornn_cli.robot.loader import load_robot
+from baornn_cli.robot.loader import load_robot, load_robot_of
 from baornn_cli.robot.model import Robot
 from baornn_cli.robot.several_ee import compile_several
 from baornn_cli.robot.srdf import find_srdf, read_srdf
@@ -194,16 +194,7 @@ def _single(config: RunConfig) -> Assembly:
 
 def load_own_robot(config: RunConfig, ee_link: str | None) -> Robot:
     """The run's own robot (``urdf``, its SRDF keys, ``ee_offset``) with ``ee_link``."""
-    return load_robot(
-        config.urdf,
-        ee_link,
-        config.package_paths,
-        ee_offset=config.ee_offset,
-        srdf=config.srdf,
-        group=config.group,
-        state=config.state,
-        discover_srdf=config.find_srdf,
-    )
+    return load_robot_of({**config.to_dict(), "ee_link": ee_link})
 
 
 def _srdf_pairs(robot: Robot, config: RunConfig) -> Robot:
