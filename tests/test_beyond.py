@@ -11,7 +11,7 @@ import polars as pl
 import pytest
 
 from baornn_cli.analysis.beyond import beyond_report
-from baornn_cli.analysis.beyond_arms import ARM_COLUMNS
+from baornn_cli.analysis.beyond_arms import ARM_COLUMNS, _recoveries
 from baornn_cli.analysis.beyond_claims import BLOCKED_ERROR_MIN_M, DEFAULT_RUN, RUNS, check_claims
 from baornn_cli.analysis.beyond_data import check_cost, self_distance_series
 from baornn_cli.analysis.paper import NOT_REPRODUCED, NOT_TESTED, REPRODUCED
@@ -94,6 +94,7 @@ def _table(**overrides: dict[str, Any]) -> pl.DataFrame:
             conflict_s=6.2,
             outside_tracked_fraction=0.97,
             inside_error_max_m=0.085,
+            recovery_s=2.7,
             tasks=2,
         ),
         "two-iiwa-lambda0": _row("two-iiwa-lambda0", **off, arm_min_m=-0.06, tasks=2),
@@ -146,7 +147,9 @@ def test_all_claims_reproduced_on_a_beyond_like_table() -> None:
     assert any("-35.00 mm (link_0|link_7" in e for e in claims[3].evidence)
     assert any("links 5.00 mm apart, tracking error 33.00 mm" in e for e in claims[3].evidence)
     assert any("-60.00 mm (the arms collide)" in e for e in claims[4].evidence)
-    assert any("97.0 %" in e and "85.00 mm" in e for e in claims[4].evidence)
+    assert any(
+        "97.0 %" in e and "85.00 mm" in e and "within 2.70 s" in e for e in claims[4].evidence
+    )
     assert "0.200 rad" in claims[5].evidence[0]
 
 
@@ -172,6 +175,8 @@ def test_all_claims_reproduced_on_a_beyond_like_table() -> None:
         ({"two-iiwa": {"arm_min_m": 0.015}}, {}, 4),  # the arms closer than d_min
         ({"two-iiwa": {"min_distance_m": 0.015}}, {}, 4),  # the rock closer than d_min
         ({"two-iiwa": {"outside_tracked_fraction": 0.5}}, {}, 4),  # not tracked between
+        ({"two-iiwa": {"recovery_s": 12.0}}, {}, 4),  # slower back than from home
+        ({"two-iiwa": {"recovery_s": None}}, {}, 4),  # a hand never back in the band
         ({"dual-arm": {"tasks_converge_s": None}}, {}, 5),  # a hand never settles
         ({"dual-arm": {"tasks_late_rms_m": 0.002}}, {}, 5),
         ({"dual-arm": {"waist_range_rad": 0.0}}, {}, 5),  # the waist does not serve them
@@ -389,3 +394,18 @@ def test_hold_off_is_where_the_penalty_pulls_as_hard_as_tracking() -> None:
         assert slope == pytest.approx(1.0, rel=1e-6)
     assert hold_off(0.005, 1.0, 0.1) == 0.1
     assert hold_off(0.0, 1.0, 0.02) == 0.02
+
+
+def test_recoveries_follow_each_conflict_window() -> None:
+    """After each conflict window a task out of the band is 'recovering' until it is first
+    back in it; the longest recovery is measured; a task never back gives None."""
+    t = np.arange(12) * 0.5
+    conflict = np.array([0, 0, 1, 1, 0, 0, 0, 0, 1, 0, 0, 0], dtype=bool)
+    out = np.array([[0, 0], [0, 0], [1, 0], [1, 0], [1, 0], [1, 0], [0, 0], [0, 0],
+                    [0, 0], [0, 1], [0, 1], [0, 0]], dtype=bool)  # fmt: skip
+    recovering, longest = _recoveries(t, conflict, out)
+    assert np.flatnonzero(recovering[:, 0]).tolist() == [4, 5]  # back at step 6
+    assert np.flatnonzero(recovering[:, 1]).tolist() == [9, 10]  # back at step 11
+    assert longest == pytest.approx(1.0)
+    out[11, 1] = True  # task 1 never back after the second window
+    assert _recoveries(t, conflict, out)[1] is None

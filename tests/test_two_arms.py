@@ -12,11 +12,10 @@ import yourdfpy
 from conftest import baornn, one_line_error
 from test_collision import brute_distance
 
-from baornn_cli.geometry.arm_pairs import BoundedMinimum
 from baornn_cli.geometry.engines import make_engine
+from baornn_cli.geometry.self_pairs import pair_bounds
 from baornn_cli.inputs.config import load_run_config
 from baornn_cli.inputs.resources import default_urdf
-from baornn_cli.inputs.scene import Scene
 from baornn_cli.runlog.reader import read_run
 from baornn_cli.sim.loop import prepare
 from baornn_cli.sim.runner import record_run
@@ -91,49 +90,99 @@ def test_lambda0_arms_collide_and_baornn_keeps_them_apart(tmp_path: Path) -> Non
     assert kept["min_distance"].min() > 0.02
 
 
-@pytest.mark.parametrize("engine", ["coal", "fcl"])
-def test_culled_arm_minimum_is_the_exhaustive_minimum(engine: str) -> None:
-    """Along a random walk with jumps, the engines' arm–arm minimum (coal: culled by the
-    per-pair bounds) equals the minimum over every pair computed one by one; coal's capped
-    minimum (what evaluate asks, capped by the link–obstacle distance) is exact below its
-    cap and the cap above it."""
-    exp = prepare(load_run_config(None, {"traj": "circle", "robots": ROBOTS, "duration": 0}))
-    robot = exp.robot
-    eng = make_engine(engine, robot, Scene(()))
+def approx(expected: object) -> object:
+    """Equal to GJK's tolerance (1e-10 m); a penetration depth (EPA's, below 0) to 1e-6 m."""
+    return pytest.approx(expected, abs=1e-10 if np.min(expected) > 0 else 1e-6)
+
+
+def walk(
+    robot: object, rng: np.random.Generator, n: int, q0: np.ndarray | None = None
+) -> list[np.ndarray]:
+    """A random walk inside the limits from ``q0`` (home): steps of a control run's size and
+    larger, a jump every 50."""
+    q = (robot.home if q0 is None else q0).copy()  # type: ignore[attr-defined]
+    out = []
+    for step in range(n):
+        size = 0.6 if step % 50 == 49 else rng.choice([0.002, 0.01, 0.03])
+        q = np.clip(q + rng.normal(0, size, q.size), robot.lower, robot.upper)  # type: ignore[attr-defined]
+        out.append(q)
+    return out
+
+
+BETWEEN = """obstacles:
+  - {name: ball, sphere: {radius: 0.08}, position: [0.3, 0.55, 0.75]}
+  - {name: block, box: {size: [0.2, 0.1, 0.1]}, position: [0.35, 0.55, 0.2]}
+"""
+MOVING = """obstacles:
+  - name: ball
+    sphere: {radius: 0.08}
+    motion: {type: waypoints, times: [0, 4], points: [[-0.4, 0.55, 0.6], [0.4, 0.55, 0.6]]}
+"""
+
+
+@pytest.mark.parametrize("scene", [BETWEEN, MOVING], ids=["static", "moving"])
+def test_culled_minimum_is_the_exhaustive_minimum(tmp_path: Path, scene: str) -> None:
+    """Along a random walk with jumps, two iiwas with obstacles between them: coal's
+    evaluation (near set and bound) gives the minimum over every link–obstacle and arm–arm
+    pair, and its arm_distance the minimum over every arm pair, both computed in full by a
+    second engine. The walk makes the closest pair change hands between both kinds and the
+    near sets be re-selected, and most queries are settled by the bound alone."""
+    moving = scene == MOVING
+    (tmp_path / "scene.yaml").write_text(scene)
+    values = {
+        "traj": "circle",
+        "robots": ROBOTS,
+        "duration": 0,
+        "scene": str(tmp_path / "scene.yaml"),
+    }
+    exp = prepare(load_run_config(None, values))
+    robot, eng = exp.robot, exp.engine
+    full = make_engine("coal", robot, exp.scene)  # every pair, each query: the reference
     rng = np.random.default_rng(3)
-    q = robot.home.copy()
-    for step in range(300 if engine == "coal" else 30):
-        q = np.clip(q + rng.normal(0, 0.03 if step % 50 else 0.6, q.size), robot.lower, robot.upper)
-        every = eng.arm_distances(q)
-        if engine == "coal":
-            cap = float(rng.uniform(0.0, 1.0))
-            eng._arm_place(q)  # type: ignore[attr-defined]
-            d, _ = eng._arm_bound.minimum(q, cap)  # type: ignore[attr-defined]
-            assert d == pytest.approx(min(every.min(), cap), abs=1e-10)
-        assert eng.arm_distance(q) == pytest.approx(every.min(), abs=1e-10)
+    closest, evaluations = set(), 0
+    lean = [np.pi / 2, 0.3, 0.0, -0.6, 0.0, 0.6, 0.0]  # each arm leaning toward the other
+    for k, q in enumerate(walk(robot, rng, 400, np.array(lean + lean))):
+        if moving:
+            eng.set_time(0.01 * k)
+            full.set_time(0.01 * k)
+        for trial in (q + 1e-3, q - 1e-3, q):  # the antennae, then the step (as the loop)
+            trial = np.clip(trial, robot.lower, robot.upper)
+            _, d, link, _ = eng.evaluate(trial)
+            evaluations += 1
+            links, arms = full.link_distances(trial), full.arm_distances(trial)
+            assert d == approx(min(links.min(), arms.min()))
+        assert eng.link_distances(q) == approx(links)
+        assert eng.arm_distance(q) == approx(arms.min())
+        closest.add(("arm", int(arms.argmin())) if arms.min() < links.min() else ("link", link))
+    assert len(closest) > 5  # the minimum moved between pairs of both kinds
+    assert {kind for kind, _ in closest} == {"arm", "link"}
+    assert 20 < eng.selections < evaluations / 2  # re-selected, and mostly settled by bounds
 
 
-def test_bounded_minimum_never_skips_the_closest_pair() -> None:
-    """The bound alone, on synthetic distances: a pair whose distance drops as fast as its
-    bound allows is still found."""
+def test_fcl_arm_minimum_is_the_exhaustive_minimum() -> None:
+    """The certified fcl engine's arm–arm minimum is the minimum of its every-pair distances."""
+    exp = prepare(load_run_config(None, {"traj": "circle", "robots": ROBOTS, "duration": 0,
+                                         "engine": "fcl"}))  # fmt: skip
+    eng = exp.engine
+    for q in walk(exp.robot, np.random.default_rng(3), 30):
+        assert eng.arm_distance(q) == approx(eng.arm_distances(q).min())
+
+
+def test_pair_bounds_hold_for_arm_pairs() -> None:
+    """The rate rows the culling trusts: between random configurations every arm pair's
+    distance changes by at most ``R_p · |q - q'|`` (computed in full, every pair)."""
     exp = prepare(load_run_config(None, {"traj": "circle", "robots": ROBOTS, "duration": 0}))
-    robot, pairs = exp.robot, exp.engine.arm_pairs
-    B = exp.engine._arm_bound._B  # type: ignore[attr-defined]
-    rng = np.random.default_rng(1)
-    D0 = rng.uniform(0.2, 1.0, len(pairs))
-    q0 = robot.home.copy()
-    state = {"q": q0}
-
-    def dist() -> np.ndarray:  # each pair closes at its bound's rate: the worst case
-        return D0 - B @ np.abs(state["q"] - q0)
-
-    bm = BoundedMinimum(robot, pairs, lambda p: float(dist()[p]), dist)
-    q = q0.copy()
-    for _ in range(200):
-        q = q + rng.normal(0, 2e-3, q.size)
-        state["q"] = q
-        assert bm.minimum(q)[0] == pytest.approx(dist().min(), abs=1e-12)
-        bm.rebase(q)
+    robot, eng = exp.robot, exp.engine
+    R = pair_bounds(robot, eng.arm_pairs)
+    rng = np.random.default_rng(5)
+    worst = 0.0
+    for q in walk(robot, rng, 60):
+        q2 = np.clip(q + rng.normal(0, 0.05, q.size), robot.lower, robot.upper)
+        change = np.abs(eng.arm_distances(q2) - eng.arm_distances(q))
+        bound = R @ np.abs(q2 - q)
+        assert np.all(change <= bound + 1e-9)
+        worst = max(worst, float((change / np.maximum(bound, 1e-12)).max()))
+    assert worst > 0.05  # the bound is not vacuous
 
 
 def test_composed_robot_names_and_tf_frames(tmp_path: Path) -> None:

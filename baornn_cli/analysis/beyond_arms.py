@@ -7,10 +7,13 @@
    which the Lambda = 0 run's arms come within :func:`hold_off` of each other: the distance
    below which the penalty's pull ``beta Lambda / d^(beta+1)`` outweighs the tracking term's
    (at most 1 per metre), so BAORNN holds the arms at least that far apart, or ``d_min`` if
-   larger; following both circles exactly there would bring them closer. Outside the
-   windows, after the warm-up, each task's error is in the 3 mm band at least
-   :data:`TRACKED_FRACTION_MIN` of the time. Inside, what is given up is reported: the time
-   and each task's largest error.
+   larger; following both circles exactly there would bring them closer. A task given way
+   in a window converges again after it, as it does from home: within
+   :data:`~baornn_cli.analysis.paper.CONVERGE_WITHIN_S` of the window's end it is back in the
+   3 mm band. Outside the windows and these recoveries, after the warm-up, each task's
+   error is in the band at least :data:`TRACKED_FRACTION_MIN` of the time. What is given up
+   is reported: the time in the windows, each task's largest error there and the longest
+   recovery.
 6. One dual-arm URDF (two iiwa arms on a torso with a shared waist): each hand tracks its
    own circle (each task converges within the warm-up and its late RMS error is the
    paper's ``<= 1 mm``), the waist joint one coordinate of both chains (it moves).
@@ -50,6 +53,7 @@ ARM_COLUMNS: dict[str, Any] = {
     "conflict_d_m": pl.Float64,
     "outside_tracked_fraction": pl.Float64,
     "inside_error_max_m": pl.Float64,
+    "recovery_s": pl.Float64,
     "tasks": pl.Int64,
     "tasks_converge_s": pl.Float64,
     "tasks_late_rms_m": pl.Float64,
@@ -100,13 +104,18 @@ def arm_rows(logs: Mapping[str, Any]) -> list[dict[str, Any]]:
                 row["tasks_converge_s"] = max(float(t[a[-1] + 1]) if a.size else 0.0 for a in above)
             if name == "two-iiwa" and conflict is not None and len(conflict) == len(t):
                 warm = t > CONVERGE_WITHIN_S
-                outside, inside = warm & ~conflict, warm & conflict
+                inside = warm & conflict
                 ts = float(t[1] - t[0]) if len(t) > 1 else 0.0
                 row["conflict_s"] = float(inside.sum() * ts)
                 row["conflict_d_m"] = reach
-                if outside.any():
-                    within = (e[outside] <= BAND_M).mean(axis=0)
-                    row["outside_tracked_fraction"] = float(within.min())
+                recovering, row["recovery_s"] = _recoveries(t, conflict, e > BAND_M)
+                fractions = [
+                    (e[o, j] <= BAND_M).mean()
+                    for j in range(n)
+                    if (o := warm & ~conflict & ~recovering[:, j]).any()
+                ]
+                if fractions:
+                    row["outside_tracked_fraction"] = float(min(fractions))
                 if inside.any():
                     row["inside_error_max_m"] = float(e[inside].max())
         names = list(log.meta.get("joint_names") or [])
@@ -115,6 +124,38 @@ def arm_rows(logs: Mapping[str, Any]) -> list[dict[str, Any]]:
             row["waist_range_rad"] = float(q.max() - q.min())
         rows.append(row)
     return rows
+
+
+def _recoveries(
+    t: np.ndarray, conflict: np.ndarray, out: np.ndarray
+) -> tuple[np.ndarray, float | None]:
+    """Each task's steps converging again after a conflict window, and the longest such [s].
+
+    Args:
+        t: Step times [s], shape (N,).
+        conflict: The conflict windows' steps, shape (N,).
+        out: Whether each task is out of the band at each step, shape (N, T).
+
+    Returns:
+        ``(recovering, longest)``: the steps from each window's end until the task is first
+        in the band again, shape (N, T); and the longest of those recoveries [s] (0 without
+        any; None if a task is still out of the band at the end of the run).
+    """
+    recovering = np.zeros(out.shape, dtype=bool)
+    longest: float | None = 0.0
+    ends = np.flatnonzero(conflict[:-1] & ~conflict[1:]) + 1  # first step after each window
+    for j in range(out.shape[1]):
+        back = np.flatnonzero(~out[:, j])  # the steps in the band
+        for end in ends.tolist():
+            later = back[back >= end]
+            if not later.size:
+                recovering[end:, j] = True
+                longest = None
+                continue
+            recovering[end : later[0], j] = True
+            if longest is not None:
+                longest = max(longest, float(t[later[0]] - t[end]))
+    return recovering, longest
 
 
 def _mm(v: float | None) -> str:
@@ -138,8 +179,9 @@ def _two_iiwa(table: pl.DataFrame) -> Claim:
         dmin = kept["d_min"]
         apart = kept["arm_min_m"] is not None and kept["arm_min_m"] >= dmin
         rock = kept["min_distance_m"] is not None and kept["min_distance_m"] >= dmin
-        frac = kept["outside_tracked_fraction"]
-        tracked = frac is not None and frac >= TRACKED_FRACTION_MIN
+        frac, back = kept["outside_tracked_fraction"], kept.get("recovery_s")
+        recovered = back is not None and back <= CONVERGE_WITHIN_S
+        tracked = recovered and frac is not None and frac >= TRACKED_FRACTION_MIN
         ok.append(apart and rock and tracked and kept["status"] == "complete")
         ev.append(
             f"two-iiwa: arm–arm minimum {_mm(kept['arm_min_m'])}, "
@@ -147,11 +189,13 @@ def _two_iiwa(table: pl.DataFrame) -> Claim:
             f" ({'both ≥' if apart and rock else 'not both ≥'} d_min = {_mm(dmin)})"
         )
         share = "—" if frac is None else f"{100 * frac:.1f} %"
+        again = "never" if back is None else f"within {back:.2f} s"
         ev.append(
             f"two-iiwa: outside the conflict windows (after {CONVERGE_WITHIN_S:g} s) each task is "
-            f"in the 3 mm band {share} of the time (needed ≥ {100 * TRACKED_FRACTION_MIN:g} %); "
-            f"given up inside them ({kept['conflict_s'] or 0:.1f} s, where the Lambda = 0 arms "
-            f"come within {_mm(kept.get('conflict_d_m'))}, the distance BAORNN holds them "
+            f"in the 3 mm band {share} of the time (needed ≥ {100 * TRACKED_FRACTION_MIN:g} %), "
+            f"back in it after each window {again} (needed ≤ {CONVERGE_WITHIN_S:g} s, as from "
+            f"home); given up inside them ({kept['conflict_s'] or 0:.1f} s, where the Lambda = 0 "
+            f"arms come within {_mm(kept.get('conflict_d_m'))}, the distance BAORNN holds them "
             f"apart at): largest task error {_mm(kept['inside_error_max_m'])}"
         )
     return Claim(

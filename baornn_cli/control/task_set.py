@@ -21,8 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
-from baornn_cli.control.objective import Objective, State
+from baornn_cli.control.objective import Objective, ObjectiveParams, State
 from baornn_cli.control.tasks import Task
+from baornn_cli.geometry.engine import Engine
 from baornn_cli.inputs.trajectory import Trajectory
 
 __all__ = ["TaskObjective", "TaskPaths", "in_frame", "task_errors"]
@@ -99,15 +100,27 @@ def task_errors(x_ref: Sequence[float], x_ee: Sequence[float]) -> list[float]:
 class TaskObjective(Objective):
     """The objective of several tasks: the sum of their tracking terms plus the penalty."""
 
-    @staticmethod
-    def tracking(state: State, x_ref: Sequence[float]) -> float:
-        """``Σ_j ||x_ref,j − f_j(q)||`` [m] (``x_ref``: ``3 T`` floats)."""
-        x = state.x_ee
-        return sum(math.dist(x_ref[i : i + 3], x[i : i + 3]) for i in range(0, len(x), 3))
+    def __init__(
+        self, engine: Engine, params: ObjectiveParams, tasks: tuple[Task, ...] = ()
+    ) -> None:
+        super().__init__(engine, params, tasks)
+        self._slices = [slice(i, i + 3) for i in range(0, 3 * len(tasks), 3)]  # task j's floats
 
-    #: The log's ``error`` of several tasks: the sum of their position errors.
-    position_error = tracking
+    # Methods, not the base's static ones: they read the tasks' slices of this objective.
+    def tracking(self, state: State, x_ref: Sequence[float]) -> float:  # type: ignore[override]
+        """``Σ_j ||x_ref,j − f_j(q)||`` [m] (``x_ref``: ``3 T`` floats)."""
+        x, s = state.x_ee, 0.0
+        for j in self._slices:  # a loop over slices: half the time of a generator of slices
+            s += math.dist(x_ref[j], x[j])
+        return s
+
+    def position_error(self, state: State, x_ref: Sequence[float]) -> float:  # type: ignore[override]
+        """The log's ``error`` of several tasks: the sum of their position errors."""
+        return self.tracking(state, x_ref)
 
     def value(self, state: State, x_ref: Sequence[float]) -> float:
         """``g``: the summed tracking terms plus the penalty."""
-        return self.tracking(state, x_ref) + state.penalty
+        x, s = state.x_ee, state.penalty
+        for j in self._slices:
+            s += math.dist(x_ref[j], x[j])
+        return s

@@ -66,6 +66,9 @@ class CullingMixin:
     :meth:`_init_self_pairs` and :meth:`_init_near_set`.
     """
 
+    #: Whether ``evaluate`` may use a link–obstacle near set (the arms engine queries all).
+    near_set = True
+
     model: pin.Model
     geometry: pin.GeometryModel
     self_pairs: list[tuple[int, int]]
@@ -146,7 +149,7 @@ class CullingMixin:
         """Use a near set when there are many pairs (several obstacles or parts)."""
         live = [i for i in range(n_obstacle_pairs) if self._gdata.activeCollisionPairs[i]]
         self._cullable = [i for i in live if i % max(self._n_parts, 1) not in moving_parts]
-        self._cull = len(live) >= CULL_MIN_PAIRS and bool(self._cullable)
+        self._cull = self.near_set and len(live) >= CULL_MIN_PAIRS and bool(self._cullable)
         if self._cull:
             self._ndata = geometry_data(self.geometry)
             for k in range(len(self.geometry.collisionPairs)):

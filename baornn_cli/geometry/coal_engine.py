@@ -83,11 +83,14 @@ class CoalEngine(CullingMixin, Engine):
         ]
         # The end effector as a point in no pair: every ``computeDistances`` places it with
         # the rest, so ``evaluate`` reads its position with no frame update of its own.
-        self._ee_geom = geometry.addGeometryObject(
-            pin.GeometryObject(
-                "ee", joint[robot.ee_frame], placement[robot.ee_frame], coal.Sphere(0)
+        # (Several, one per task, for a composed robot: ``_ee_frames``.)
+        self._ee_geoms = [
+            geometry.addGeometryObject(
+                pin.GeometryObject(f"ee:{k}" if k else "ee", joint[f], placement[f], coal.Sphere(0))
             )
-        )
+            for k, f in enumerate(self._ee_frames(robot))
+        ]
+        self._ee_geom = self._ee_geoms[0]
         pair_link = []
         for li, a in enumerate(links):
             for b in parts:
@@ -95,9 +98,12 @@ class CoalEngine(CullingMixin, Engine):
                 pair_link.append(li)
         n_obstacle_pairs = len(pair_link)
         candidates = self._candidate_self_pairs() if self_collision else []
-        for a, b in candidates:
+        extra = self._extra = self._extra_pairs(robot)  # after the self pairs, from _arm_start
+        for a, b in candidates + extra:
             geometry.addCollisionPair(pin.CollisionPair(links[a], links[b]))
+        self._arm_start = n_obstacle_pairs + len(candidates)
         self.model, self.geometry = model, geometry
+        self._frame_ids = frames
         # Each obstacle's parts (obstacle-major) as geometry-object proxies, for set_time: they
         # are live (setting one's placement sets the model's).
         self._obstacle_parts = [
@@ -110,9 +116,10 @@ class CoalEngine(CullingMixin, Engine):
         # ``computeDistances`` returns the closest pair of its own kind.
         self._gdata = geometry_data(geometry)
         self._sdata = geometry_data(geometry)
-        for k in range(n_obstacle_pairs, n_obstacle_pairs + len(candidates)):
+        n_all = self._arm_start + len(extra)
+        for k in range(n_obstacle_pairs, n_all):
             self._gdata.deactivateCollisionPair(k)
-        for k in range(n_obstacle_pairs):
+        for k in [*range(n_obstacle_pairs), *range(self._arm_start, n_all)]:
             self._sdata.deactivateCollisionPair(k)
         # Proxies of each pair's result, held in a list: they stay live (each query updates
         # them in place), and reading them costs a tenth of indexing the bound vector.
@@ -121,7 +128,7 @@ class CoalEngine(CullingMixin, Engine):
         # results); read as floats at once.
         self._ee_xyz = self._gdata.oMg[self._ee_geom].translation
         self._ee_rot = self._gdata.oMg[self._ee_geom].rotation  # live too (oriented tasks)
-        self._self_results = list(self._sdata.distanceResults)[n_obstacle_pairs:]
+        self._self_results = list(self._sdata.distanceResults)[n_obstacle_pairs : self._arm_start]
         self._pair_link = pair_link
         self._n_pairs = n_obstacle_pairs
         self._n_parts = len(parts)
@@ -147,6 +154,14 @@ class CoalEngine(CullingMixin, Engine):
         # Many pairs (several obstacles or parts): ``evaluate`` queries a near set in a third
         # GeometryData and proves the rest farther (see coal_culling).
         self._init_near_set(robot, n_obstacle_pairs, moving_parts)
+
+    def _ee_frames(self, robot: Robot) -> list[int]:
+        """Frames placed as end-effector points in every query (the robot's end effector)."""
+        return [robot.ee_frame]
+
+    def _extra_pairs(self, robot: Robot) -> list[tuple[int, int]]:
+        """Link pairs added after the self pairs, inactive in every query (none here)."""
+        return []
 
     def _place(self, placed: list[tuple[int, np.ndarray, np.ndarray]]) -> None:
         self._queried = None  # the obstacles moved: no pair's result is current
