@@ -120,28 +120,32 @@ MOVING = """obstacles:
 """
 
 
-@pytest.mark.parametrize("scene", [BETWEEN, MOVING], ids=["static", "moving"])
-def test_culled_minimum_is_the_exhaustive_minimum(tmp_path: Path, scene: str) -> None:
-    """Along a random walk with jumps, two iiwas with obstacles between them: coal's
-    evaluation (near set and bound) gives the minimum over every link–obstacle and arm–arm
-    pair, and its arm_distance the minimum over every arm pair, both computed in full by a
-    second engine. The walk makes the closest pair change hands between both kinds and the
-    near sets be re-selected, and most queries are settled by the bound alone."""
-    moving = scene == MOVING
-    (tmp_path / "scene.yaml").write_text(scene)
-    values = {
-        "traj": "circle",
-        "robots": ROBOTS,
-        "duration": 0,
-        "scene": str(tmp_path / "scene.yaml"),
-    }
-    exp = prepare(load_run_config(None, values))
+DUAL = ROOT / "experiments" / "beyond" / "dual-arm.yaml"
+LEAN = [np.pi / 2, 0.3, 0.0, -0.6, 0.0, 0.6, 0.0]  # an iiwa leaning toward the other
+
+
+@pytest.mark.parametrize("world", ["two iiwas", "two iiwas, moving ball", "dual-arm URDF"])
+def test_culled_minimum_is_the_exhaustive_minimum(tmp_path: Path, world: str) -> None:
+    """Along a random walk with jumps, with obstacles between the arms: coal's evaluation
+    (near set and bound) gives the minimum over every link–obstacle and arm–arm pair, and its
+    arm_distance the minimum over every arm pair, both computed in full by a second engine;
+    for two robots and for the arms of one URDF (pairs touching at home left out). The walk
+    makes the closest pair change hands (between both kinds, for the two iiwas) and the near
+    sets be re-selected, and most queries are settled by the bound alone."""
+    moving = "moving" in world
+    (tmp_path / "scene.yaml").write_text(MOVING if moving else BETWEEN)
+    values: dict[str, object] = {"duration": 0, "scene": str(tmp_path / "scene.yaml")}
+    if world == "dual-arm URDF":
+        exp = prepare(load_run_config(DUAL, values))
+        start = exp.q0
+    else:
+        exp = prepare(load_run_config(None, {"traj": "circle", "robots": ROBOTS, **values}))
+        start = np.array(LEAN + LEAN)
     robot, eng = exp.robot, exp.engine
     full = make_engine("coal", robot, exp.scene)  # every pair, each query: the reference
     rng = np.random.default_rng(3)
     closest, evaluations = set(), 0
-    lean = [np.pi / 2, 0.3, 0.0, -0.6, 0.0, 0.6, 0.0]  # each arm leaning toward the other
-    for k, q in enumerate(walk(robot, rng, 400, np.array(lean + lean))):
+    for k, q in enumerate(walk(robot, rng, 400, start)):
         if moving:
             eng.set_time(0.01 * k)
             full.set_time(0.01 * k)
@@ -154,8 +158,9 @@ def test_culled_minimum_is_the_exhaustive_minimum(tmp_path: Path, scene: str) ->
         assert eng.link_distances(q) == approx(links)
         assert eng.arm_distance(q) == approx(arms.min())
         closest.add(("arm", int(arms.argmin())) if arms.min() < links.min() else ("link", link))
-    assert len(closest) > 5  # the minimum moved between pairs of both kinds
-    assert {kind for kind, _ in closest} == {"arm", "link"}
+    assert len(closest) > 3  # the minimum moved between pairs
+    if world != "dual-arm URDF":
+        assert {kind for kind, _ in closest} == {"arm", "link"}
     assert 20 < eng.selections < evaluations / 2  # re-selected, and mostly settled by bounds
 
 
@@ -363,3 +368,22 @@ def test_task_panels_use_the_error_panels_log_axis_with_its_floor(tmp_path: Path
         assert ax.get_yscale() == "log"
         (norm,) = [line for line in ax.get_lines() if line.get_label() == r"$\|e\|$"]
         np.testing.assert_allclose(norm.get_ydata(), np.maximum(want[:, j], ERROR_FLOOR_MM))
+
+
+@pytest.mark.parametrize("engine", ["coal", "fcl"])
+def test_self_collision_stays_within_each_arm(engine: str) -> None:
+    """With --self-collision on two robots, the self pairs are each arm's own and the arm
+    pairs the two arms' (no pair is both), so a link pair across the arms is held to d_min,
+    not dself_min; a self pair's distance equals the one a robot alone has."""
+    values = {"traj": "circle", "robots": ROBOTS, "duration": 0, "engine": engine,
+              "self_collision": True}  # fmt: skip
+    exp = prepare(load_run_config(None, values))
+    eng, arm = exp.engine, exp.robot.arm_of
+    assert eng.self_pairs and eng.arm_pairs
+    assert not set(eng.self_pairs) & set(eng.arm_pairs)
+    assert all(arm[a] == arm[b] for a, b in eng.self_pairs)
+    alone = prepare(load_run_config(None, {"traj": "circle", "duration": 0, "engine": engine,
+                                           "self_collision": True})).engine  # fmt: skip
+    q = exp.q0
+    assert 2 * len(alone.self_pairs) == len(eng.self_pairs)
+    assert eng.evaluate(q)[3] == pytest.approx(alone.evaluate(q[:7])[3], abs=1e-10)

@@ -46,7 +46,7 @@ from baornn_cli.inputs.scene import Scene
 from baornn_cli.robot.model import Robot
 
 __all__ = ["ARM_MARGIN", "EPS", "FULL_AT", "NEAR_MARGIN", "ArmsCoalEngine", "ArmsFclEngine",
-           "ee_frames"]  # fmt: skip
+           "ee_frames", "within_arms"]  # fmt: skip
 
 #: Pairs within this much of the minimum at the reference form the evaluation's near set [m].
 NEAR_MARGIN = 0.01
@@ -59,6 +59,16 @@ FULL_AT = 24
 
 #: Margin on the culled pairs' bound for GJK's tolerance and rounding [m].
 EPS = 1e-9
+
+
+def within_arms(robot: Robot, pairs: list[tuple[int, int]]) -> list[tuple[int, int]]:
+    """The self pairs of ``pairs`` that are not arm pairs.
+
+    Self-collision is within each arm (and against a shared torso); two arms' links are arm
+    pairs, under ``d_min``.
+    """
+    arm = set(arm_pairs(robot))
+    return [p for p in pairs if p not in arm]
 
 
 def ee_frames(robot: Robot) -> list[int]:
@@ -76,6 +86,9 @@ class ArmsCoalEngine(CoalEngine):
 
     def _extra_pairs(self, robot: Robot) -> list[tuple[int, int]]:
         return arm_pairs(robot)
+
+    def _candidate_self_pairs(self) -> list[tuple[int, int]]:
+        return within_arms(self.robot, super()._candidate_self_pairs())
 
     def __init__(self, robot: Robot, scene: Scene, self_collision: bool = False) -> None:
         super().__init__(robot, scene, self_collision)
@@ -283,6 +296,9 @@ class ArmsCoalEngine(CoalEngine):
 
 class ArmsFclEngine(FclEngine):
     """The certified fcl engine with arm–arm pairs and several end effectors."""
+
+    def _candidate_self_pairs(self) -> list[tuple[int, int]]:
+        return within_arms(self.robot, super()._candidate_self_pairs())
 
     def __init__(self, robot: Robot, scene: Scene, self_collision: bool = False) -> None:
         super().__init__(robot, scene, self_collision)
