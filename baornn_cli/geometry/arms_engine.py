@@ -130,15 +130,13 @@ class ArmsCoalEngine(CoalEngine):
         self._a_res: list[object] = []  # their results in _gdata
         self._L = np.zeros(n)  # every pair's lower bound at _ref_q [m]
         self._ref_q = np.array(robot.home, dtype=float)
-        # The culled pairs' bounds at _ref_q (+inf for a pair in the near set), their smallest
-        # and the largest rate of any pair: the evaluation's and the log's arm pairs'.
-        self._cL, self._cd, self._cr = self._L, 0.0, self._R.max(axis=0, initial=0.0)
+        # The culled pairs' bounds at _ref_q (+inf for a pair in a near set) and their smallest,
+        # the evaluation's and the log's arm pairs', and the largest rate of any such pair
+        # (set by each selection; none without pairs).
         self._R_arm = self._R[self._is_arm]
-        self._aL, self._ad, self._ar = (
-            self._L[self._is_arm],
-            0.0,
-            self._R_arm.max(axis=0, initial=0.0),
-        )
+        self._cL, self._aL = self._L, self._L[self._is_arm]
+        self._cd = self._ad = math.inf
+        self._cr, self._ar = self._R.max(axis=0, initial=0.0), self._R_arm.max(axis=0, initial=0.0)
         self._arm_min = math.inf
         self.selections = self.computed = 0  # re-selections and pairs computed in them
         if n:
@@ -184,26 +182,32 @@ class ArmsCoalEngine(CoalEngine):
             L[pos] = [self._gres[k].min_distance for k in self._pairs[pos].tolist()]
             exact[pos] = True
         d_always = min([self._eres[k].min_distance for k in self._always], default=math.inf)
-        while True:  # compute the pairs whose bound falls within a margin, until none does
+        # Compute the pairs whose bound falls within a margin of the minimum. The minima only
+        # fall as pairs are computed, so one pass does, and a second only for the arm pairs
+        # near the first arm pair computed (when none was exact).
+        arm_known = bool((exact & arm).any()) or not arm.any()
+        while True:
             d0 = min(float(L[exact].min(initial=math.inf)), d_always)
             need = ~exact & (d0 + NEAR_MARGIN >= L)
-            if arm.any():
+            if arm_known:
                 da = float(L[exact & arm].min(initial=math.inf))
-                if math.isinf(da):  # no arm pair exact yet: the one of the smallest bound
-                    need[np.flatnonzero(arm)[L[arm].argmin()]] = True
                 need |= ~exact & arm & (da + ARM_MARGIN >= L)
+            else:  # no arm pair exact yet: the one of the smallest bound
+                need[np.flatnonzero(arm)[L[arm].argmin()]] = True
             pos = np.flatnonzero(need)
-            if not len(pos):
-                break
             if len(pos) > FULL_AT:  # far from the reference: every pair at once
                 L, exact[:] = self._full(q), True
                 self.computed += len(L)
-                continue
+                break
             geometry, edata = self.geometry, self._edata  # placed at q by the query of q
             L[pos] = [pin.computeDistance(geometry, edata, k).min_distance
                       for k in self._pairs[pos].tolist()]  # fmt: skip
             exact[pos] = True
             self.computed += len(pos)
+            if arm_known:
+                break
+            arm_known = True
+        d0 = min(float(L[exact].min(initial=math.inf)), d_always)
         in_e = exact & (d0 + NEAR_MARGIN >= L)
         self._arm_min = float(L[exact & arm].min(initial=math.inf))
         in_a = exact & arm & (self._arm_min + ARM_MARGIN >= L)

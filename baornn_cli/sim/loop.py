@@ -335,7 +335,7 @@ def simulate(
             x_ee = state.x_ee
             extra = {
                 "arm_distance": d_arm if arms else None,
-                "tasks": (x_ref, x_ee) if tasks else None,
+                "tasks": (x_list[i], x_ee) if tasks else None,
             }
             x_ref, x_ee = x_ref_all[i, :3], x_ee[:3]
         else:

@@ -20,7 +20,7 @@ def panel_task(ax: Any, log: RunLogLike, j: int, st: FigStyle) -> None:
     """Task ``j``'s error against time: its components' magnitudes and its norm [mm].
 
     On panel (d)'s log axis with its floor, so settled errors a fraction of a mm apart read
-    apart.
+    apart: the norm drawn at the floor below it, a component left out there.
     """
     n = _arr(log, "task_error").shape[1]
     e = np.abs(_arr(log, "task_x_ref") - _arr(log, "task_x_ee")).reshape(-1, n, 3)[:, j] * _MM
@@ -28,8 +28,9 @@ def panel_task(ax: Any, log: RunLogLike, j: int, st: FigStyle) -> None:
     t = _arr(log, "t")
     if not st.compact:
         for i, (axis, c) in enumerate(zip("xyz", _XYZ_COLORS, strict=True)):
-            floor = np.maximum(e[:, i], ERROR_FLOOR_MM)
-            _line(ax, t, floor, color=c, lw=0.7 * st.lw, alpha=0.85, label=f"$|e_{axis}|$")
+            # Below the floor a component is not drawn (gaps), not laid along it as a band.
+            above = np.where(e[:, i] >= ERROR_FLOOR_MM, e[:, i], np.nan)
+            _line(ax, t, above, color=c, lw=0.7 * st.lw, alpha=0.85, label=f"$|e_{axis}|$")
     _line(ax, t, np.maximum(norm, ERROR_FLOOR_MM), color="k", label=r"$\|e\|$")
     _log_error_axis(ax, np.concatenate([norm, e.ravel()] if not st.compact else [norm]), st)
     tasks = list(log.meta.get("tasks") or [])
