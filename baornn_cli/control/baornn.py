@@ -35,7 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from baornn_cli.control.base import StepOutput
-from baornn_cli.control.limits import Limits, StepLimiter
+from baornn_cli.control.limits import Limits, StepLimiter, clip_into
 from baornn_cli.control.objective import Objective, State
 from baornn_cli.errors import ConfigError
 
@@ -139,7 +139,7 @@ class Baornn:
             assert self._limits is not None
             step = self._limits.step
             box = self._box = (self._q_k - step, self._q_k + step)
-        return np.clip(q, box[0], box[1], out=q)
+        return clip_into(q, box[0], box[1])
 
     def _brake(self, state: State, x_ref: list[float], g: float) -> tuple[State, float]:
         """A rejected step under acceleration limits: the box's point nearest ``q_k``.
@@ -148,10 +148,10 @@ class Baornn:
         else ``state`` and ``g`` unchanged (the distance constraint wins over the bound).
         """
         assert self._box is not None
-        q = np.clip(state.q, self._box[0], self._box[1])
-        if np.array_equal(q, state.q):
+        q = clip_into(state.q.copy(), self._box[0], self._box[1])
+        if not (q != state.q).any():  # q_k is in the box (np.array_equal, less its wrapper)
             return state, g
-        np.clip(q, self.objective.lower, self.objective.upper, out=q)
+        clip_into(q, self.objective.lower, self.objective.upper)
         braked = self.objective.state(q)
         if not braked.feasible:
             return state, g

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -35,7 +35,7 @@ from baornn_cli.errors import ConfigError
 if TYPE_CHECKING:
     from baornn_cli.inputs.config import RunConfig
 
-__all__ = ["LIMIT_AWARE", "Limits", "StepLimiter", "applies_limits"]
+__all__ = ["LIMIT_AWARE", "Limits", "StepLimiter", "applies_limits", "clip_into"]
 
 LIMIT_AWARE = "applies_limits"
 """Class attribute a controller sets (True) to say its steps already go through
@@ -67,8 +67,13 @@ class Limits:
     ts: float
     velocity: np.ndarray
     accel: np.ndarray | None = None
+    _step: np.ndarray = field(init=False, repr=False, compare=False)  # velocity * ts
+    _dd: np.ndarray | None = field(init=False, repr=False, compare=False)  # accel * ts²
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "_step", self.velocity * self.ts)
+        dd = None if self.accel is None else self.accel * (self.ts * self.ts)
+        object.__setattr__(self, "_dd", dd)
         if not (self.ts > 0 and math.isfinite(self.ts)):
             raise ConfigError(f"ts: {self.ts} out of range (allowed: finite > 0 [s])")
         if not np.all(self.velocity > 0):
@@ -107,7 +112,7 @@ class Limits:
     @property
     def step(self) -> np.ndarray:
         """Largest joint move per step ``velocity * Ts`` [rad or m], shape (m,)."""
-        return self.velocity * self.ts
+        return self._step
 
     @property
     def active(self) -> bool:
@@ -121,19 +126,26 @@ class Limits:
             q: ``q_k``, shape (m,).
             dq_prev: The previous executed step ``q_k - q_{k-1}``, shape (m,).
         """
-        step = self.step
+        step, dd = self._step, self._dd
         lo, hi = q - step, q + step
-        if self.accel is not None:
-            dd = self.accel * (self.ts * self.ts)
-            np.maximum(lo, q + dq_prev - dd, out=lo)
-            np.minimum(hi, q + dq_prev + dd, out=hi)
+        if dd is not None:
+            coast = q + dq_prev  # q_{k+1} at the previous step's velocity
+            np.maximum(lo, coast - dd, out=lo)
+            np.minimum(hi, coast + dd, out=hi)
         return lo, hi
 
     def clip(self, q_next: np.ndarray, box: tuple[np.ndarray, np.ndarray]) -> np.ndarray:
         """``P_Omega``: clip ``q_next`` (in place) into ``box``, then the position limits."""
-        np.clip(q_next, box[0], box[1], out=q_next)
-        np.clip(q_next, self.lower, self.upper, out=q_next)
-        return q_next
+        return clip_into(clip_into(q_next, *box), self.lower, self.upper)
+
+
+def clip_into(q: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """``np.clip(q, lo, hi, out=q)`` as its two ufuncs.
+
+    The same values, without ``np.clip``'s Python wrapper (a few µs a call, on the hot path
+    of a limited step).
+    """
+    return np.minimum(np.maximum(q, lo, out=q), hi, out=q)
 
 
 class StepLimiter:
