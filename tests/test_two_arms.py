@@ -387,3 +387,18 @@ def test_self_collision_stays_within_each_arm(engine: str) -> None:
     q = exp.q0
     assert 2 * len(alone.self_pairs) == len(eng.self_pairs)
     assert eng.evaluate(q)[3] == pytest.approx(alone.evaluate(q[:7])[3], abs=1e-10)
+
+
+def test_run_summary_names_every_task_and_the_arm_arm_minimum(tmp_path: Path) -> None:
+    """`baornn run` on two robots: the summary lists each task's end effector and the run's
+    arm–arm minimum, the one the log's arm_distance has; a run of one robot shows neither."""
+    out = tmp_path / "two.mcap"
+    proc = baornn("run", "--config", str(WORLD), "--duration", "0.5", "--out", str(out),
+                  env={"COLUMNS": "200"})  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    assert "left/flange, right/flange (one per task)" in proc.stdout
+    arm = read_run(out).steps["arm_distance"].to_numpy()
+    assert f"arm–arm minimum                 │ {arm.min() * 1e3:.3f} mm" in proc.stdout
+    one = baornn("run", "--traj", "circle", "--duration", "0.1",
+                 "--out", str(tmp_path / "one.mcap"), env={"COLUMNS": "200"})  # fmt: skip
+    assert "arm–arm" not in one.stdout and "one per task" not in one.stdout

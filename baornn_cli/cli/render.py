@@ -12,6 +12,7 @@ from rich.table import Table
 
 if TYPE_CHECKING:
     from baornn_cli.sim.loop import Experiment, RunResult
+    from baornn_cli.sim.runstats import RunStats
 
 
 def _fmt_mm(v: float) -> str:
@@ -70,6 +71,21 @@ def executable_row(exp: Experiment, result: RunResult) -> str:
     return text
 
 
+def _ee_row(exp: Experiment) -> str:
+    """The summary's end effector: the robot's and why, or every task's link."""
+    if exp.task_set:
+        return f"{', '.join(t.ee_link for t in exp.task_set)} (one per task)"
+    return f"{exp.robot.ee_link} ({exp.robot.ee_reason})"
+
+
+def _arm_rows(exp: Experiment, s: RunStats) -> list[tuple[str, str]]:
+    """The summary's arm–arm minimum, for a run of several robots (none otherwise)."""
+    if not exp.engine.arm_pairs or not math.isfinite(s.arm_min_distance):
+        return []
+    return [("arm–arm minimum", f"{_fmt_mm(s.arm_min_distance)} at t = {s.arm_min_time:.3f} s"
+             f" ({s.arm_collision_steps} steps in contact)")]  # fmt: skip
+
+
 def summary_table(exp: Experiment, result: RunResult, path: Path) -> Table:
     """The end-of-run summary of ``baornn run``.
 
@@ -112,7 +128,7 @@ def summary_table(exp: Experiment, result: RunResult, path: Path) -> Table:
         ),
         ("robot", f"{robot.name}: {describe_urdf(exp.config.urdf)}"),
         *([("SRDF", srdf_line(robot.srdf))] if robot.srdf else []),
-        ("end effector", f"{robot.ee_link} ({robot.ee_reason})"),
+        ("end effector", _ee_row(exp)),
         ("controlled joints", joints + (f" (held: {held})" if held else "")),
         ("start pose", _start_row(exp)),
         ("scene", f"{describe_scene(exp.config.scene)}: {obstacles}"),
@@ -125,6 +141,7 @@ def summary_table(exp: Experiment, result: RunResult, path: Path) -> Table:
             if math.isfinite(s.min_distance)
             else "no obstacles",
         ),
+        *_arm_rows(exp, s),
         ("collisions", f"{s.collision_steps} steps in {s.collision_episodes} episodes"),
         ("executable on the URDF's limits", executable_row(exp, result)),
         ("accepted steps", f"{100 * s.acceptance:.1f} %"),

@@ -332,6 +332,8 @@ def simulate(
         if multi:  # several robots or tasks: the first task's fields, then everyone's
             if d_arm is None or moved_arm is not q:
                 d_arm, moved_arm = engine.arm_distance(q), q
+            if arms:
+                stats.add_arm(t, d_arm)
             x_ee = state.x_ee
             extra = {
                 "arm_distance": d_arm if arms else None,

@@ -50,6 +50,9 @@ class RunStats:
     orientation_max: float = math.nan
     last_orientation_error: float = math.nan
     _orientation_out: bool = False  # the step's orientation error is outside its band
+    arm_min_distance: float = math.inf  # runs of several robots: the arm–arm minimum [m]
+    arm_min_time: float = math.nan
+    arm_collision_steps: int = 0
 
     def add(
         self,
@@ -101,6 +104,12 @@ class RunStats:
             self._in_collision = collided
         b = (math.log10(max(compute_us, 1e-1)) - _LOG_MIN) * _BINS_PER_DECADE
         self._hist[min(int(b), _LAST_BIN)] += 1
+
+    def add_arm(self, t: float, arm_distance: float) -> None:
+        """Account for the arm–arm minimum distance of the step at ``t`` [s] (several robots)."""
+        if arm_distance < self.arm_min_distance:
+            self.arm_min_distance, self.arm_min_time = arm_distance, t
+        self.arm_collision_steps += arm_distance <= 0.0
 
     def add_orientation(self, orientation_error: float) -> None:
         """Account for the orientation error of the step :meth:`add` accounts for next [rad]."""
