@@ -130,9 +130,9 @@ class ArmsCoalEngine(CoalEngine):
         self._a_res: list[object] = []  # their results in _gdata
         self._L = np.zeros(n)  # every pair's lower bound at _ref_q [m]
         self._ref_q = np.array(robot.home, dtype=float)
-        # The culled pairs' bounds at _ref_q (+inf for a pair in a near set) and their smallest,
-        # the evaluation's and the log's arm pairs', and the largest rate of any such pair
-        # (set by each selection; none without pairs).
+        # The culled pairs' bounds at _ref_q (+inf for a pair in the near set) and their
+        # smallest, the evaluation's and the log's arm pairs' (set by each selection), and the
+        # largest rate of any pair of each kind (the one bound for all).
         self._R_arm = self._R[self._is_arm]
         self._cL, self._aL = self._L, self._L[self._is_arm]
         self._cd = self._ad = math.inf
