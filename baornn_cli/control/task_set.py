@@ -120,7 +120,7 @@ class TaskObjective(Objective):
 
     def value(self, state: State, x_ref: Sequence[float]) -> float:
         """``g``: the summed tracking terms plus the penalty."""
-        x, s = state.x_ee, state.penalty
+        x, s = state.x_ee, state.penalty  # tracking's loop inlined: four calls a control step
         for j in self._slices:
             s += math.dist(x_ref[j], x[j])
         return s

@@ -138,7 +138,7 @@ class ArmsCoalEngine(CoalEngine):
         self._cd = self._ad = math.inf
         self._cr, self._ar = self._R.max(axis=0, initial=0.0), self._R_arm.max(axis=0, initial=0.0)
         self._arm_min = math.inf
-        self.selections = self.computed = 0  # re-selections and pairs computed in them
+        self.selections = 0  # re-selections (tested: most queries are settled by bounds)
         if n:
             self._equery(robot.home)
             self._select(robot.home)
@@ -197,13 +197,11 @@ class ArmsCoalEngine(CoalEngine):
             pos = np.flatnonzero(need)
             if len(pos) > FULL_AT:  # far from the reference: every pair at once
                 L, exact[:] = self._full(q), True
-                self.computed += len(L)
                 break
             geometry, edata = self.geometry, self._edata  # placed at q by the query of q
             L[pos] = [pin.computeDistance(geometry, edata, k).min_distance
                       for k in self._pairs[pos].tolist()]  # fmt: skip
             exact[pos] = True
-            self.computed += len(pos)
             if arm_known:
                 break
             arm_known = True
@@ -271,15 +269,12 @@ class ArmsCoalEngine(CoalEngine):
         pin.computeDistances(self.model, self._data, self.geometry, self._adata, q)
         return np.array([r.min_distance for r in self._arm_results])
 
-    def ee_positions(self, q: np.ndarray) -> np.ndarray:
-        """Every task's end-effector position at ``q`` [m], shape (T, 3)."""
+    def ee_position(self, q: np.ndarray) -> np.ndarray:
+        """Every task's end-effector position at ``q`` [m], shape (3 T,), task after task."""
         pin.forwardKinematics(self.model, self._data, q)
         frames = [self._frame_ids[f] for f in ee_frames(self.robot)]
-        return np.array([pin.updateFramePlacement(self.model, self._data, f).translation
-                         for f in frames])  # fmt: skip
-
-    def ee_position(self, q: np.ndarray) -> np.ndarray:  # noqa: D102
-        return self.ee_positions(q).reshape(-1)
+        return np.concatenate([pin.updateFramePlacement(self.model, self._data, f).translation
+                               for f in frames])  # fmt: skip
 
     def evaluate(self, q: np.ndarray) -> tuple[tuple[float, ...], float, int, float]:  # noqa: D102
         # The evaluation's near set in one query, and the bound of the pairs it leaves out.
@@ -324,11 +319,8 @@ class ArmsFclEngine(FclEngine):
             return math.inf
         return self.world.self_min_distance(self._posed(q)[0], self.arm_pairs)
 
-    def ee_positions(self, q: np.ndarray) -> np.ndarray:  # noqa: D102
-        return self._posed(q)[1]
-
     def ee_position(self, q: np.ndarray) -> np.ndarray:  # noqa: D102
-        return self.ee_positions(q).reshape(-1)
+        return self._posed(q)[1].reshape(-1)
 
     def evaluate(self, q: np.ndarray) -> tuple[tuple[float, ...], float, int, float]:  # noqa: D102
         _, d, link, d_self = super().evaluate(q)
